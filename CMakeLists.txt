@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(swarmform VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_SOURCE_DIR}/build/bin CACHE PATH "where programs go")
+
+option(SWARMFORM_WERROR "treat warnings as errors" ON)
+option(SWARMFORM_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SWARMFORM_BENCH "build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+if(SWARMFORM_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(SWARMFORM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(cli)
+
+enable_testing()
+add_subdirectory(tests)
+if(SWARMFORM_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+file(GLOB SWARMFORM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${SWARMFORM_BENCHES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE swarmform_core benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE SWARMFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

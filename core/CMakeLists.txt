@@ -1,0 +1,6 @@
+# The algorithms: no DDS in here.
+file(GLOB SWARMFORM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(swarmform_core STATIC ${SWARMFORM_CORE_SOURCES})
+target_include_directories(swarmform_core PUBLIC include PRIVATE src)
+target_link_libraries(swarmform_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt
+                      PRIVATE yaml-cpp Threads::Threads)

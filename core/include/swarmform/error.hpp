@@ -1,0 +1,28 @@
+// The error every loader and validator throws on bad input: it names the file, the field and
+// the problem, and the programs turn it into exit code 2.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace swarmform {
+
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string file, std::string field, std::string problem);
+  const std::string& file() const { return file_; }
+  const std::string& field() const { return field_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string file_, field_, problem_;
+};
+
+// A problem with a well-formed input that has no solution (a pattern that cannot fit, robots
+// that cannot be placed). Also exit code 2: the user must change the scenario.
+class InfeasibleError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace swarmform

@@ -1,0 +1,38 @@
+// Grouping (the paper's Section III): K-means with fixed group sizes, whose assignment step is
+// an exact transportation problem.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "swarmform/geometry.hpp"
+
+namespace swarmform {
+
+// Exact minimum of sum_i |p_i - centroid[group_i]|^2 with exactly sizes[k] points in group k
+// (sum of sizes == points.size()). Returns group of each point. Ties go to the lower index.
+std::vector<int> transport_assign(const Points& points, const Points& centroids,
+                                  const std::vector<int>& sizes);
+
+struct Grouping {
+  std::vector<int> group_of;  // per robot
+  Points centroids;
+  double objective = 0;  // sum of squared distances to the group centroids (2)
+  int iterations = 0;    // of the restart that won
+  int restart = 0;       // which restart won
+};
+
+struct GroupingOptions {
+  std::uint64_t seed = 1;
+  int restarts = 8;
+  int max_iterations = 200;
+};
+
+// Dispersed initial centroids (a seeded first robot, then each next robot farthest from those
+// chosen), then transport step and centroid update until the centroids do not change; the
+// restart with the least objective wins. Groups of equal size are then given their patterns
+// left to right by centroid x (it does not change the objective, and the letters read better).
+Grouping group_robots(const Points& starts, const std::vector<int>& sizes,
+                      const GroupingOptions& options);
+
+}  // namespace swarmform

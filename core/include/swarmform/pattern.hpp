@@ -1,0 +1,63 @@
+// Optimal patterns (the paper's Algorithm 1) and the rule that keeps the patterns of
+// different groups apart.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "swarmform/geometry.hpp"
+#include "swarmform/scenario.hpp"
+
+namespace swarmform {
+
+struct PatternSettings {
+  Box workspace;
+  double radius = 1;  // every robot's radius
+  std::vector<Disk> obstacles;
+  ObstacleModel obstacle_model;
+  long max_nodes = 200000;
+  double letter_gap = 4;  // least gap between the goal boxes of two groups
+  double reading_order_tolerance = 0.10;
+
+  static PatternSettings from(const Scenario& scenario);
+};
+
+// One group's task: its robots' positions and its desired pattern S (same count).
+struct GroupTask {
+  Points starts;
+  Points pattern;
+  std::string label;  // names the pattern in messages
+};
+
+struct PlacedPattern {
+  std::vector<int> point_of_robot;  // robot i of the group goes to pattern point [i]
+  Points goals;                     // per robot: alpha * S[point_of_robot[i]] + offset
+  double alpha = 1;
+  Vec2 offset{0, 0};
+  double cost = 0;  // sum of squared start-to-goal distances
+  bool proven_optimal = true;
+  long nodes = 0;  // branch-and-bound nodes
+};
+
+// Algorithm 1 for one group: the assignment with pseudo-cost -p_i.s_j, then the MIQP (13)
+// under (16)-(18) to its global optimum. Throws InfeasibleError naming the pattern.
+PlacedPattern optimal_pattern(const GroupTask& task, const PatternSettings& settings);
+
+enum class LayoutRule {
+  kIndependent,   // every group's own optimum; they do not come near each other
+  kSeparated,     // joint optimum with the goal boxes of every two groups letter_gap apart
+  kReadingOrder,  // joint optimum with the boxes left to right in scenario order
+};
+const char* to_string(LayoutRule rule);
+
+struct Layout {
+  std::vector<PlacedPattern> groups;
+  LayoutRule rule = LayoutRule::kIndependent;
+  double cost = 0;
+};
+
+// Every group's optimal pattern such that no two groups' goal boxes come closer than
+// settings.letter_gap (so goals of different groups are >= 2r apart); see docs/method.md.
+Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings& settings);
+
+}  // namespace swarmform

@@ -1,0 +1,59 @@
+// Convex QPs with a diagonal Hessian and linear inequalities, and a branch-and-bound over
+// disjunctions of linear constraints on top of them: the mixed-integer convex QP of the
+// paper's Algorithm 1, solved to a proven global optimum.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+namespace swarmform {
+
+// a . x >= b
+struct LinearConstraint {
+  Eigen::VectorXd a;
+  double b = 0;
+};
+
+// minimize  sum_i weight[i] * (x[i] - target[i])^2 + constant   subject to constraints.
+struct DiagonalQp {
+  Eigen::VectorXd weight;  // all > 0
+  Eigen::VectorXd target;
+  double constant = 0;
+  std::vector<LinearConstraint> constraints;
+
+  double objective(const Eigen::VectorXd& x) const;
+};
+
+struct QpSolution {
+  Eigen::VectorXd x;
+  double objective = 0;
+};
+
+// Exact solution (dual active-set method of Goldfarb and Idnani); nullopt if infeasible.
+// `extra` constraints are added to qp.constraints (the branch-and-bound's choices).
+std::optional<QpSolution> solve_qp(const DiagonalQp& qp,
+                                   const std::vector<const LinearConstraint*>& extra = {});
+
+// At least one of `options` must hold.
+struct Disjunction {
+  std::vector<LinearConstraint> options;
+};
+
+struct MiqpResult {
+  bool feasible = false;
+  bool proven_optimal = false;  // false only if the node limit was reached
+  QpSolution solution;
+  long nodes = 0;
+};
+
+// Global optimum of the QP under every disjunction, by best-first branch and bound: each node
+// solves the QP with the options chosen so far; the most violated disjunction is branched on.
+MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disjunctions,
+                      long max_nodes);
+
+// Tolerance on constraint violation, in the constraint's own units after normalising a to
+// unit length (distances in workspace units).
+inline constexpr double kFeasibilityTolerance = 1e-9;
+
+}  // namespace swarmform

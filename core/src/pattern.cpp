@@ -177,6 +177,11 @@ PlacedPattern place(const GroupModel& g, const Eigen::VectorXd& x, std::size_t k
 std::vector<PlacedPattern> solve_joint(const std::vector<GroupModel>& groups, JointProblem jp,
                                        const PatternSettings& settings) {
   const MiqpResult r = solve_miqp(jp.qp, jp.disjunctions, settings.max_nodes);
+  if (!r.feasible && r.node_limit_reached)
+    throw InfeasibleError(fmt::format(
+        "the pattern search reached solver.max_nodes = {} before it found a feasible placement; "
+        "raise solver.max_nodes",
+        settings.max_nodes));
   if (!r.feasible) return {};
   std::vector<PlacedPattern> placed;
   for (std::size_t k = 0; k < groups.size(); ++k) placed.push_back(place(groups[k], r.solution.x, k, r));
@@ -186,15 +191,6 @@ std::vector<PlacedPattern> solve_joint(const std::vector<GroupModel>& groups, Jo
 double gap_between(const Box& a, const Box& b) {
   const Vec2 gap = (b.min - a.max).cwiseMax(a.min - b.max);
   return std::max(gap.x(), gap.y());
-}
-
-bool separated(const std::vector<PlacedPattern>& placed, double letter_gap) {
-  for (std::size_t i = 0; i < placed.size(); ++i)
-    for (std::size_t j = i + 1; j < placed.size(); ++j)
-      if (gap_between(bounding_box(placed[i].goals), bounding_box(placed[j].goals)) <
-          letter_gap - 1e-7)
-        return false;
-  return true;
 }
 
 bool in_reading_order(const std::vector<PlacedPattern>& placed, double letter_gap) {
@@ -238,36 +234,69 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
 
   const auto n = static_cast<Eigen::Index>(3 * groups.size());
 
-  if (!separated(layout.groups, settings.letter_gap)) {
-    // The independent optima come too close: the joint optimum with a four-way disjunction per
-    // pair of groups (left of, right of, below, above).
-    JointProblem jp = build(groups, settings);
-    for (std::size_t i = 0; i < groups.size(); ++i) {
-      for (std::size_t j = i + 1; j < groups.size(); ++j) {
-        Disjunction d;
-        for (int axis = 0; axis < 2; ++axis) {
-          d.options.push_back(before(n, groups, i, j, axis, settings.letter_gap));
-          d.options.push_back(before(n, groups, j, i, axis, settings.letter_gap));
+  // Groups whose optima come too close are solved together, with a four-way disjunction per
+  // pair (left of, right of, below, above); merging repeats until no two components conflict.
+  // Each joint solve is a relaxation of the whole problem whose optimum is feasible at the end,
+  // so the result is the global optimum.
+  std::vector<int> component(groups.size());
+  for (std::size_t g = 0; g < groups.size(); ++g) component[g] = static_cast<int>(g);
+  while (true) {
+    bool merged = false;
+    for (std::size_t i = 0; i < groups.size(); ++i)
+      for (std::size_t j = i + 1; j < groups.size(); ++j)
+        if (component[i] != component[j] &&
+            gap_between(bounding_box(layout.groups[i].goals), bounding_box(layout.groups[j].goals)) <
+                settings.letter_gap - 1e-7) {
+          const int from = component[j], to = component[i];
+          for (int& c : component)
+            if (c == from) c = to;
+          merged = true;
         }
-        jp.disjunctions.push_back(std::move(d));
+    if (!merged) break;
+    std::vector<int> ids;
+    for (std::size_t g = 0; g < groups.size(); ++g) ids.push_back(component[g]);
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    for (int id : ids) {
+      std::vector<std::size_t> members;
+      for (std::size_t g = 0; g < groups.size(); ++g)
+        if (component[g] == id) members.push_back(g);
+      if (members.size() < 2) continue;
+      std::vector<GroupModel> sub;
+      for (std::size_t g : members) sub.push_back(groups[g]);
+      const auto m = static_cast<Eigen::Index>(3 * sub.size());
+      JointProblem jp = build(sub, settings);
+      for (std::size_t a = 0; a < sub.size(); ++a) {
+        for (std::size_t b = a + 1; b < sub.size(); ++b) {
+          Disjunction d;
+          for (int axis = 0; axis < 2; ++axis) {
+            d.options.push_back(before(m, sub, a, b, axis, settings.letter_gap));
+            d.options.push_back(before(m, sub, b, a, axis, settings.letter_gap));
+          }
+          jp.disjunctions.push_back(std::move(d));
+        }
       }
+      auto placed = solve_joint(sub, std::move(jp), settings);
+      if (placed.empty())
+        throw InfeasibleError(fmt::format(
+            "the patterns fit one by one but not together: no placement keeps every two of them "
+            "{:.4g} apart inside the workspace",
+            settings.letter_gap));
+      for (std::size_t a = 0; a < members.size(); ++a) layout.groups[members[a]] = std::move(placed[a]);
     }
-    auto placed = solve_joint(groups, std::move(jp), settings);
-    if (placed.empty())
-      throw InfeasibleError(fmt::format(
-          "the {} patterns fit one by one but not together: no placement keeps every two of them "
-          "{:.4g} apart inside the workspace",
-          tasks.size(), settings.letter_gap));
-    layout.groups = std::move(placed);
     layout.rule = LayoutRule::kSeparated;
-    layout.cost = total_cost(layout.groups);
   }
+  layout.cost = total_cost(layout.groups);
   if (in_reading_order(layout.groups, settings.letter_gap)) return layout;
 
   // Left to right in scenario order, if that costs little more.
   JointProblem ordered = build(groups, settings);
   for (std::size_t i = 0; i + 1 < groups.size(); ++i)
     ordered.qp.constraints.push_back(before(n, groups, i, i + 1, 0, settings.letter_gap));
+  // Its QP relaxation bounds its cost from below: skip the search when even that costs too much.
+  const auto relaxed = solve_qp(ordered.qp);
+  if (!relaxed || relaxed->objective > (1 + settings.reading_order_tolerance) * layout.cost)
+    return layout;
   auto placed = solve_joint(groups, std::move(ordered), settings);
   const double cost = total_cost(placed);
   if (!placed.empty() && cost <= (1 + settings.reading_order_tolerance) * layout.cost) {

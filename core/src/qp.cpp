@@ -1,6 +1,8 @@
 // Hand-written on purpose: the MIQP of Algorithm 1 is the heart of the project, and its QPs are
 // tiny (3 variables per group), so a dedicated exact dual active-set method (Goldfarb-Idnani
-// on the least-distance form) beats any general solver in speed, with no dependency.
+// on the least-distance form) beats any general solver, with no dependency. The dual method
+// also suits branch and bound: a child adds one constraint to its parent, so it starts from
+// the parent's optimum, which stays dual feasible, and usually needs one or two steps.
 #include "swarmform/qp.hpp"
 
 #include <Eigen/Cholesky>
@@ -18,104 +20,114 @@ double DiagonalQp::objective(const Eigen::VectorXd& x) const {
 
 namespace {
 
-// The QP in least-distance form: minimise |y|^2 subject to g_k . y >= h_k, |g_k| = 1,
-// where y = sqrt(weight) * (x - target).
-struct LeastDistance {
-  Eigen::MatrixXd g;  // one constraint per column
-  Eigen::VectorXd h;
-  bool trivially_infeasible = false;
+// Every constraint in least-distance form: minimise |y|^2 subject to g_k . y >= h_k with
+// |g_k| = 1, where y = sqrt(weight) * (x - target). Slacks are then distances.
+class ConstraintPool {
+ public:
+  explicit ConstraintPool(const DiagonalQp& qp)
+      : qp_(qp), inv_sqrt_w_(qp.weight.array().sqrt().inverse()) {}
+
+  // Index of the added constraint, or kAlwaysTrue / kNeverTrue for a zero row.
+  static constexpr int kAlwaysTrue = -1, kNeverTrue = -2;
+  int add(const LinearConstraint& c) {
+    const Eigen::VectorXd scaled = (c.a.array() * inv_sqrt_w_).matrix();
+    const double norm = scaled.norm();
+    const double rhs = c.b - c.a.dot(qp_.target);
+    if (norm == 0) return rhs > kFeasibilityTolerance ? kNeverTrue : kAlwaysTrue;
+    g_.push_back(scaled / norm);
+    h_.push_back(rhs / norm);
+    return static_cast<int>(g_.size()) - 1;
+  }
+  double slack(int k, const Eigen::VectorXd& y) const { return g_[k].dot(y) - h_[k]; }
+  const Eigen::VectorXd& g(int k) const { return g_[k]; }
+  double h(int k) const { return h_[k]; }
+  Eigen::VectorXd to_x(const Eigen::VectorXd& y) const {
+    return qp_.target + (y.array() * inv_sqrt_w_).matrix();
+  }
+  Eigen::Index dim() const { return qp_.weight.size(); }
+
+ private:
+  const DiagonalQp& qp_;
+  Eigen::ArrayXd inv_sqrt_w_;
+  std::vector<Eigen::VectorXd> g_;
+  std::vector<double> h_;
 };
 
-LeastDistance to_least_distance(const DiagonalQp& qp,
-                                const std::vector<const LinearConstraint*>& extra) {
-  const Eigen::ArrayXd inv_sqrt_w = qp.weight.array().sqrt().inverse();
-  const std::size_t m = qp.constraints.size() + extra.size();
-  LeastDistance ld;
-  ld.g.resize(qp.weight.size(), static_cast<Eigen::Index>(m));
-  ld.h.resize(static_cast<Eigen::Index>(m));
-  Eigen::Index col = 0;
-  auto add = [&](const LinearConstraint& c) {
-    Eigen::VectorXd scaled = (c.a.array() * inv_sqrt_w).matrix();
-    const double norm = scaled.norm();
-    const double rhs = c.b - c.a.dot(qp.target);
-    if (norm == 0) {
-      if (rhs > kFeasibilityTolerance) ld.trivially_infeasible = true;
-      return;
-    }
-    ld.g.col(col) = scaled / norm;
-    ld.h(col) = rhs / norm;
-    ++col;
-  };
-  for (const auto& c : qp.constraints) add(c);
-  for (const auto* c : extra) add(*c);
-  ld.g.conservativeResize(Eigen::NoChange, col);
-  ld.h.conservativeResize(col);
-  return ld;
-}
+// A dual feasible point: y with the active constraints and their multipliers.
+struct DualState {
+  Eigen::VectorXd y;
+  std::vector<int> active;
+  std::vector<double> u;
+};
 
-// Goldfarb-Idnani with the identity Hessian: start at the unconstrained optimum y = 0 and add
-// the most violated constraint at a time, dropping active ones whose multiplier would turn
-// negative. Every iterate is dual feasible, so infeasibility shows up as a direction in which
-// the dual grows without bound.
-std::optional<Eigen::VectorXd> solve_least_distance(const LeastDistance& ld) {
-  const Eigen::Index n = ld.g.rows();
-  const Eigen::Index m = ld.g.cols();
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(n);
-  std::vector<Eigen::Index> active;
-  std::vector<double> u;  // multipliers of the active constraints
-  const long max_iterations = 50 * (m + n) + 100;
+// Goldfarb-Idnani with the identity Hessian: from a dual feasible state, add the most violated
+// constraint of `set` at a time, dropping active ones whose multiplier would turn negative.
+// Infeasibility shows up as a direction in which the dual grows without bound.
+bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualState& s) {
+  const Eigen::Index n = pool.dim();
+  const long max_iterations = 50 * static_cast<long>(set.size() + n) + 100;
   long iterations = 0;
-
+  Eigen::MatrixXd nm;
   while (true) {
-    Eigen::Index p = -1;
+    int p = -1;
     double worst = -kFeasibilityTolerance;
-    for (Eigen::Index k = 0; k < m; ++k) {
-      const double slack = ld.g.col(k).dot(y) - ld.h(k);
-      if (slack < worst && std::find(active.begin(), active.end(), k) == active.end()) {
+    for (int k : set) {
+      const double slack = pool.slack(k, s.y);
+      if (slack < worst && std::find(s.active.begin(), s.active.end(), k) == s.active.end()) {
         worst = slack;
         p = k;
       }
     }
-    if (p < 0) return y;
-    const Eigen::VectorXd np = ld.g.col(p);
+    if (p < 0) return true;
+    const Eigen::VectorXd& np = pool.g(p);
     double up = 0;
     while (true) {
       if (++iterations > max_iterations) throw std::runtime_error("QP solver did not converge");
-      const auto k = static_cast<Eigen::Index>(active.size());
+      const auto k = static_cast<Eigen::Index>(s.active.size());
       Eigen::VectorXd z = np;
       Eigen::VectorXd r(k);
       if (k > 0) {
-        Eigen::MatrixXd nm(n, k);
-        for (Eigen::Index j = 0; j < k; ++j) nm.col(j) = ld.g.col(active[j]);
+        nm.resize(n, k);
+        for (Eigen::Index j = 0; j < k; ++j) nm.col(j) = pool.g(s.active[j]);
         r = (nm.transpose() * nm).ldlt().solve(nm.transpose() * np);
-        z -= nm * r;
+        z.noalias() -= nm * r;
       }
       double t1 = std::numeric_limits<double>::infinity();
       Eigen::Index drop = -1;
       for (Eigen::Index j = 0; j < k; ++j) {
-        if (r(j) > 1e-12 && u[j] / r(j) < t1) {
-          t1 = u[j] / r(j);
+        if (r(j) > 1e-12 && s.u[j] / r(j) < t1) {
+          t1 = s.u[j] / r(j);
           drop = j;
         }
       }
       const double zz = z.squaredNorm();
-      const bool step_in_primal = zz > 1e-20;
-      if (!step_in_primal && drop < 0) return std::nullopt;
-      const double t2 = step_in_primal ? -(np.dot(y) - ld.h(p)) / zz
-                                       : std::numeric_limits<double>::infinity();
+      const bool primal_step = zz > 1e-20;
+      if (!primal_step && drop < 0) return false;
+      const double t2 = primal_step ? -pool.slack(p, s.y) / zz : std::numeric_limits<double>::infinity();
       const double t = std::min(t1, t2);
-      if (step_in_primal) y += t * z;
-      for (Eigen::Index j = 0; j < k; ++j) u[j] = std::max(0.0, u[j] - t * r(j));
+      if (primal_step) s.y += t * z;
+      for (Eigen::Index j = 0; j < k; ++j) s.u[j] = std::max(0.0, s.u[j] - t * r(j));
       up += t;
       if (t2 <= t1) {
-        active.push_back(p);
-        u.push_back(up);
+        s.active.push_back(p);
+        s.u.push_back(up);
         break;
       }
-      active.erase(active.begin() + drop);
-      u.erase(u.begin() + drop);
+      s.active.erase(s.active.begin() + drop);
+      s.u.erase(s.u.begin() + drop);
     }
   }
+}
+
+// The base constraints of a QP in a pool; nullopt if one is a zero row that can never hold.
+std::optional<std::vector<int>> add_all(ConstraintPool& pool, const std::vector<LinearConstraint>& cs) {
+  std::vector<int> set;
+  for (const auto& c : cs) {
+    const int k = pool.add(c);
+    if (k == ConstraintPool::kNeverTrue) return std::nullopt;
+    if (k >= 0) set.push_back(k);
+  }
+  return set;
 }
 
 }  // namespace
@@ -123,32 +135,54 @@ std::optional<Eigen::VectorXd> solve_least_distance(const LeastDistance& ld) {
 std::optional<QpSolution> solve_qp(const DiagonalQp& qp,
                                    const std::vector<const LinearConstraint*>& extra) {
   if ((qp.weight.array() <= 0).any()) throw std::invalid_argument("QP weights must be positive");
-  const LeastDistance ld = to_least_distance(qp, extra);
-  if (ld.trivially_infeasible) return std::nullopt;
-  const auto y = solve_least_distance(ld);
-  if (!y) return std::nullopt;
-  QpSolution s;
-  s.x = qp.target + (y->array() / qp.weight.array().sqrt()).matrix();
-  s.objective = qp.objective(s.x);
-  return s;
+  ConstraintPool pool(qp);
+  auto set = add_all(pool, qp.constraints);
+  if (!set) return std::nullopt;
+  for (const auto* c : extra) {
+    const int k = pool.add(*c);
+    if (k == ConstraintPool::kNeverTrue) return std::nullopt;
+    if (k >= 0) set->push_back(k);
+  }
+  DualState s{Eigen::VectorXd::Zero(qp.weight.size()), {}, {}};
+  if (!solve_ldp(pool, *set, s)) return std::nullopt;
+  QpSolution out;
+  out.x = pool.to_x(s.y);
+  out.objective = qp.objective(out.x);
+  return out;
 }
 
 namespace {
 
-// Positive when violated: the distance by which x misses the half-plane.
-double violation(const LinearConstraint& c, const Eigen::VectorXd& x) {
-  const double norm = c.a.norm();
-  return norm == 0 ? c.b : (c.b - c.a.dot(x)) / norm;
-}
+struct Node {
+  double bound;
+  long id;
+  std::vector<int> set;  // pool indices of the constraints in force
+  DualState state;
+};
 
-// Index of the disjunction x violates most, or -1 if x satisfies them all.
-long most_violated(const std::vector<Disjunction>& disjunctions, const Eigen::VectorXd& x) {
+struct WorseBound {
+  bool operator()(const Node& a, const Node& b) const {
+    return a.bound > b.bound || (a.bound == b.bound && a.id > b.id);
+  }
+};
+
+// Options of every disjunction in the pool. An option that always holds satisfies its
+// disjunction for good; one that never holds is left out.
+struct PooledDisjunction {
+  std::vector<int> options;
+  bool always = false;
+};
+
+// Index of the disjunction y violates most, or -1 if y satisfies them all.
+long most_violated(const ConstraintPool& pool, const std::vector<PooledDisjunction>& ds,
+                   const Eigen::VectorXd& y) {
   long best = -1;
-  double worst = kFeasibilityTolerance * 10;
-  for (std::size_t d = 0; d < disjunctions.size(); ++d) {
+  double worst = 10 * kFeasibilityTolerance;
+  for (std::size_t d = 0; d < ds.size(); ++d) {
+    if (ds[d].always) continue;
     double least = std::numeric_limits<double>::infinity();
-    for (const auto& option : disjunctions[d].options) {
-      least = std::min(least, violation(option, x));
+    for (int k : ds[d].options) {
+      least = std::min(least, -pool.slack(k, y));
       if (least <= worst) break;
     }
     if (least > worst) {
@@ -159,38 +193,46 @@ long most_violated(const std::vector<Disjunction>& disjunctions, const Eigen::Ve
   return best;
 }
 
-struct Node {
-  double bound;
-  long id;
-  std::vector<std::pair<int, int>> choices;  // (disjunction, option)
-  QpSolution solution;
-};
-
-struct WorseBound {
-  bool operator()(const Node& a, const Node& b) const {
-    return a.bound > b.bound || (a.bound == b.bound && a.id > b.id);
-  }
-};
-
 }  // namespace
 
 MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disjunctions,
                       long max_nodes) {
+  if ((qp.weight.array() <= 0).any()) throw std::invalid_argument("QP weights must be positive");
   MiqpResult result;
-  auto solve_node = [&](const std::vector<std::pair<int, int>>& choices) {
-    std::vector<const LinearConstraint*> extra;
-    extra.reserve(choices.size());
-    for (const auto& [d, o] : choices) extra.push_back(&disjunctions[d].options[o]);
-    return solve_qp(qp, extra);
-  };
+  ConstraintPool pool(qp);
+  auto base = add_all(pool, qp.constraints);
+  if (!base) return result;
+  std::vector<PooledDisjunction> pooled(disjunctions.size());
+  for (std::size_t d = 0; d < disjunctions.size(); ++d) {
+    for (const auto& option : disjunctions[d].options) {
+      const int k = pool.add(option);
+      if (k == ConstraintPool::kAlwaysTrue) pooled[d].always = true;
+      if (k >= 0) pooled[d].options.push_back(k);
+    }
+    if (!pooled[d].always && pooled[d].options.empty()) return result;  // nothing can hold
+  }
+  auto objective = [&](const DualState& s) { return s.y.squaredNorm() + qp.constant; };
+
   std::priority_queue<Node, std::vector<Node>, WorseBound> open;
   long next_id = 0;
-  if (auto root = solve_node({})) {
-    open.push(Node{root->objective, next_id++, {}, std::move(*root)});
+  {
+    Node root{0, next_id++, *base, DualState{Eigen::VectorXd::Zero(qp.weight.size()), {}, {}}};
+    if (solve_ldp(pool, root.set, root.state)) {
+      root.bound = objective(root.state);
+      open.push(std::move(root));
+    }
   }
   double incumbent = std::numeric_limits<double>::infinity();
+  DualState best;
   auto improves = [&](double bound) {
     return !std::isfinite(incumbent) || bound < incumbent - 1e-12 * std::abs(incumbent);
+  };
+  auto finish = [&](const DualState& s, bool proven) {
+    result.feasible = true;
+    result.proven_optimal = proven;
+    result.solution.x = pool.to_x(s.y);
+    result.solution.objective = qp.objective(result.solution.x);
+    return result;
   };
 
   while (!open.empty()) {
@@ -198,32 +240,29 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     open.pop();
     ++result.nodes;
     if (!improves(node.bound)) continue;
-    const long d = most_violated(disjunctions, node.solution.x);
-    if (d < 0) {
-      // Best first: no open node can do better than this feasible one.
-      result.feasible = true;
-      result.proven_optimal = true;
-      result.solution = std::move(node.solution);
-      return result;
+    const long d = most_violated(pool, pooled, node.state.y);
+    // Best first: no open node can do better than this feasible one.
+    if (d < 0) return finish(node.state, true);
+    if (result.nodes >= max_nodes) {
+      result.node_limit_reached = true;
+      break;
     }
-    if (result.nodes >= max_nodes) break;
-    const auto& options = disjunctions[static_cast<std::size_t>(d)].options;
-    for (std::size_t o = 0; o < options.size(); ++o) {
-      auto choices = node.choices;
-      choices.emplace_back(static_cast<int>(d), static_cast<int>(o));
-      auto child = solve_node(choices);
-      if (!child || !improves(child->objective)) continue;
-      if (most_violated(disjunctions, child->x) < 0) {
-        incumbent = child->objective;
-        result.feasible = true;
-        result.solution = *child;
+    for (int k : pooled[static_cast<std::size_t>(d)].options) {
+      Node child{0, next_id++, node.set, node.state};
+      child.set.push_back(k);
+      if (!solve_ldp(pool, child.set, child.state)) continue;
+      child.bound = objective(child.state);
+      if (!improves(child.bound)) continue;
+      if (most_violated(pool, pooled, child.state.y) < 0) {
+        incumbent = child.bound;
+        best = child.state;
       }
-      open.push(Node{child->objective, next_id++, std::move(choices), std::move(*child)});
+      open.push(std::move(child));
     }
   }
-  // Either infeasible (the tree is exhausted without a feasible leaf), or the node limit was
+  // The tree is exhausted (infeasible unless an incumbent was found), or the node limit was
   // reached: then the best feasible solution seen, if any, is returned unproven.
-  result.proven_optimal = open.empty() && result.feasible;
+  if (std::isfinite(incumbent)) return finish(best, open.empty());
   return result;
 }
 

@@ -43,6 +43,7 @@ struct Disjunction {
 struct MiqpResult {
   bool feasible = false;
   bool proven_optimal = false;  // false only if the node limit was reached
+  bool node_limit_reached = false;
   QpSolution solution;
   long nodes = 0;
 };

@@ -1,0 +1,262 @@
+#include "swarmform/pattern.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <numbers>
+#include <numeric>
+
+#include "swarmform/error.hpp"
+#include "swarmform/rng.hpp"
+
+using namespace swarmform;
+
+namespace {
+
+// Reference: min over (alpha, d) of sum |p_i - alpha s_pi(i) - d|^2 for one permutation and one
+// set of linear constraints, by enumerating active sets of the full (non-diagonal) KKT system.
+// Independent of the library: other parametrisation, other method.
+double brute_qp(const Eigen::Matrix3d& h, const Eigen::Vector3d& g, double c0,
+                const std::vector<std::pair<Eigen::Vector3d, double>>& cs) {
+  double best = std::numeric_limits<double>::infinity();
+  const int m = static_cast<int>(cs.size());
+  for (int mask = 0; mask < (1 << m); ++mask) {
+    const int k = __builtin_popcount(static_cast<unsigned>(mask));
+    if (k > 3) continue;
+    Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(3 + k, 3 + k);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(3 + k);
+    kkt.topLeftCorner(3, 3) = h;
+    rhs.head(3) = -g;
+    for (int i = 0, row = 3; i < m; ++i) {
+      if (!(mask >> i & 1)) continue;
+      kkt.block(row, 0, 1, 3) = cs[i].first.transpose();
+      kkt.block(0, row, 3, 1) = cs[i].first;
+      rhs(row) = cs[i].second;
+      ++row;
+    }
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(kkt);
+    if (lu.rank() < 3 + k) continue;
+    const Eigen::Vector3d x = lu.solve(rhs).head(3);
+    bool ok = true;
+    for (const auto& [a, b] : cs) ok = ok && a.dot(x) >= b - 1e-9;
+    if (ok) best = std::min(best, 0.5 * x.dot(h * x) + g.dot(x) + c0);
+  }
+  return best;
+}
+
+double brute_force_pattern(const Points& p, const Points& s, const PatternSettings& st) {
+  const int n = static_cast<int>(p.size());
+  std::vector<int> perm(n);
+  std::iota(perm.begin(), perm.end(), 0);
+  double min_sep = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) min_sep = std::min(min_sep, (s[i] - s[j]).norm());
+  const double r = st.radius;
+  const int sides = st.obstacle_model.sides;
+  const int m = static_cast<int>(st.obstacles.size());
+  double best = std::numeric_limits<double>::infinity();
+  do {
+    // sum |p - alpha s - d|^2 = 1/2 x^T H x + g^T x + c0 with x = (alpha, d1, d2).
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    double c0 = 0;
+    for (int i = 0; i < n; ++i) {
+      const Vec2& sp = s[perm[i]];
+      Eigen::Matrix<double, 2, 3> jac;
+      jac << sp.x(), 1, 0, sp.y(), 0, 1;
+      h += 2 * jac.transpose() * jac;
+      g += -2 * jac.transpose() * p[i];
+      c0 += p[i].squaredNorm();
+    }
+    std::vector<std::pair<Eigen::Vector3d, double>> base;
+    if (std::isfinite(min_sep)) base.push_back({{1, 0, 0}, 2 * r / min_sep});
+    double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+    for (const auto& q : s) xmin = std::min(xmin, q.x()), xmax = std::max(xmax, q.x()),
+                            ymin = std::min(ymin, q.y()), ymax = std::max(ymax, q.y());
+    base.push_back({{xmin, 1, 0}, st.workspace.min.x() + r});
+    base.push_back({{-xmax, -1, 0}, -(st.workspace.max.x() - r)});
+    base.push_back({{ymin, 0, 1}, st.workspace.min.y() + r});
+    base.push_back({{-ymax, 0, -1}, -(st.workspace.max.y() - r)});
+    const int choices = n * m;
+    long combos = 1;
+    for (int c = 0; c < choices; ++c) combos *= sides;
+    for (long code = 0; code < combos; ++code) {
+      auto cs = base;
+      long rest = code;
+      for (int c = 0; c < choices; ++c) {
+        const int side = static_cast<int>(rest % sides);
+        rest /= sides;
+        const Vec2& sp = s[c / m];
+        const Disk& o = st.obstacles[c % m];
+        const double ang = 2 * std::numbers::pi * side / sides;
+        const Vec2 nrm(std::cos(ang), std::sin(ang));
+        cs.push_back({{nrm.dot(sp), nrm.x(), nrm.y()}, r + o.radius + nrm.dot(o.center)});
+      }
+      best = std::min(best, brute_qp(h, g, c0, cs));
+    }
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  return best;
+}
+
+void expect_valid(const PlacedPattern& pp, const GroupTask& t, const PatternSettings& st) {
+  const double r = st.radius;
+  std::vector<int> sorted = pp.point_of_robot;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < sorted.size(); ++i) ASSERT_EQ(sorted[i], static_cast<int>(i));
+  double cost = 0;
+  for (std::size_t i = 0; i < pp.goals.size(); ++i) {
+    const Vec2 expect = pp.alpha * t.pattern[pp.point_of_robot[i]] + pp.offset;
+    EXPECT_LT((pp.goals[i] - expect).norm(), 1e-9);
+    cost += (pp.goals[i] - t.starts[i]).squaredNorm();
+    EXPECT_GE(pp.goals[i].x(), st.workspace.min.x() + r - 1e-7);
+    EXPECT_LE(pp.goals[i].x(), st.workspace.max.x() - r + 1e-7);
+    EXPECT_GE(pp.goals[i].y(), st.workspace.min.y() + r - 1e-7);
+    EXPECT_LE(pp.goals[i].y(), st.workspace.max.y() - r + 1e-7);
+    for (const Disk& o : st.obstacles) EXPECT_GE((pp.goals[i] - o.center).norm(), r + o.radius - 1e-7);
+  }
+  EXPECT_NEAR(cost, pp.cost, 1e-7 * std::max(1.0, cost));
+  EXPECT_GE(min_pairwise_distance(pp.goals), 2 * r - 1e-7);
+}
+
+PatternSettings small_world(int sides) {
+  PatternSettings st;
+  st.workspace = {{0, 0}, {20, 20}};
+  st.radius = 0.5;
+  st.obstacle_model.sides = sides;
+  st.obstacles = {{{10, 10}, 2.0}};
+  return st;
+}
+
+}  // namespace
+
+TEST(OptimalPattern, EqualsBruteForceOverAssignmentsAndDisjuncts) {
+  Rng rng(3);
+  int obstructed = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const int sides = trial % 3 == 0 ? 4 : (trial % 3 == 1 ? 6 : 8);
+    PatternSettings st = small_world(sides);
+    const int n = 2 + trial % 2;  // 2 or 3 points: 3! x 8^3 cases at most
+    GroupTask t;
+    for (int i = 0; i < n; ++i) {
+      // Robots around the obstacle, so that the unconstrained optimum falls on it.
+      t.starts.emplace_back(10 + rng.uniform(-4, 4), 10 + rng.uniform(-4, 4));
+      t.pattern.emplace_back(rng.uniform(0, 3), rng.uniform(0, 3));
+    }
+    t.label = "test";
+    const PlacedPattern got = optimal_pattern(t, st);
+    const double expected = brute_force_pattern(t.starts, t.pattern, st);
+    EXPECT_NEAR(got.cost, expected, 1e-6 * std::max(1.0, expected)) << "trial " << trial;
+    EXPECT_TRUE(got.proven_optimal);
+    expect_valid(got, t, st);
+    if (got.nodes > 1) ++obstructed;
+  }
+  EXPECT_GT(obstructed, 5);  // the obstacle really got in the way in many trials
+}
+
+TEST(OptimalPattern, SquareModelIsMoreConservativeThanOctagon) {
+  Rng rng(8);
+  for (int trial = 0; trial < 20; ++trial) {
+    GroupTask t;
+    for (int i = 0; i < 6; ++i) {
+      t.starts.emplace_back(10 + rng.uniform(-3, 3), 10 + rng.uniform(-3, 3));
+      t.pattern.emplace_back(i % 3, i / 3 + 0.3 * rng.uniform01());  // spacing ~1: alpha ~1
+    }
+    const double square = optimal_pattern(t, small_world(4)).cost;
+    const double octagon = optimal_pattern(t, small_world(8)).cost;
+    // The octagon lies inside the square, so every square-feasible placement is octagon-feasible.
+    EXPECT_LE(octagon, square + 1e-9);
+    expect_valid(optimal_pattern(t, small_world(16)), t, small_world(16));
+  }
+}
+
+TEST(OptimalPattern, PatternThatCannotFitNamesIt) {
+  PatternSettings st = small_world(8);
+  st.workspace = {{0, 0}, {3, 3}};
+  st.obstacles.clear();
+  // Points 0.01 apart need alpha >= 100, which makes the pattern 100 wide.
+  GroupTask t{{{1, 1}, {2, 2}, {1.5, 1}}, {{0, 0}, {0.01, 0}, {1, 0}}, "Q"};
+  try {
+    optimal_pattern(t, st);
+    FAIL() << "expected InfeasibleError";
+  } catch (const InfeasibleError& e) {
+    EXPECT_NE(std::string(e.what()).find("pattern Q cannot fit"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PlacePatterns, CollidingOptimaAreSeparatedAtLeastCost) {
+  // Two groups with starts on top of each other: their independent optima coincide.
+  PatternSettings st;
+  st.workspace = {{0, 0}, {30, 30}};
+  st.radius = 0.5;
+  st.letter_gap = 2;
+  Rng rng(4);
+  std::vector<GroupTask> tasks(2);
+  for (int g = 0; g < 2; ++g) {
+    tasks[g].label = g ? "B" : "A";
+    for (int i = 0; i < 4; ++i) {
+      tasks[g].starts.emplace_back(15 + rng.uniform(-2, 2), 15 + rng.uniform(-2, 2));
+      tasks[g].pattern.emplace_back(i % 2, i / 2);  // a unit square of 4 points
+    }
+  }
+  const double independent =
+      optimal_pattern(tasks[0], st).cost + optimal_pattern(tasks[1], st).cost;
+  const Layout layout = place_patterns(tasks, st);
+  EXPECT_NE(layout.rule, LayoutRule::kIndependent);
+  EXPECT_GE(layout.cost, independent - 1e-9);
+  const Box a = bounding_box(layout.groups[0].goals), b = bounding_box(layout.groups[1].goals);
+  const double gap = std::max({b.min.x() - a.max.x(), a.min.x() - b.max.x(), b.min.y() - a.max.y(),
+                               a.min.y() - b.max.y()});
+  EXPECT_GE(gap, st.letter_gap - 1e-7);
+  for (int g = 0; g < 2; ++g) expect_valid(layout.groups[g], tasks[g], st);
+
+  // Any separated placement bounds the optimum from above: scan both squares at scale 1 on the
+  // starts' centroids, pushed apart along each axis.
+  double sampled = std::numeric_limits<double>::infinity();
+  for (double shift = 0; shift <= 12; shift += 0.01) {
+    for (int dir = 0; dir < 4; ++dir) {
+      const Vec2 unit = dir == 0 ? Vec2(1, 0) : dir == 1 ? Vec2(-1, 0) : dir == 2 ? Vec2(0, 1) : Vec2(0, -1);
+      // Both squares at scale 1 (alpha_min), centred on the starts' centroids, pushed apart.
+      double cost = 0;
+      for (int g = 0; g < 2; ++g) {
+        Vec2 mean(0, 0);
+        for (const auto& p : tasks[g].starts) mean += p;
+        mean /= 4;
+        const Vec2 centre = mean + (g ? 0.5 : -0.5) * shift * unit;
+        const PlacedPattern base = optimal_pattern(tasks[g], st);
+        for (int i = 0; i < 4; ++i) {
+          const Vec2 goal = tasks[g].pattern[base.point_of_robot[i]] - Vec2(0.5, 0.5) + centre;
+          cost += (goal - tasks[g].starts[i]).squaredNorm();
+        }
+      }
+      if (shift >= 1 + st.letter_gap) sampled = std::min(sampled, cost);
+    }
+  }
+  EXPECT_LE(layout.cost, sampled + 1e-9);
+}
+
+TEST(PlacePatterns, ReadingOrderWhenItCostsLittle) {
+  PatternSettings st;
+  st.workspace = {{0, 0}, {40, 20}};
+  st.radius = 0.5;
+  st.letter_gap = 2;
+  st.reading_order_tolerance = 10;
+  // Group 0's robots on the right, group 1's on the left: reading order costs something.
+  std::vector<GroupTask> tasks(2);
+  for (int g = 0; g < 2; ++g) {
+    for (int i = 0; i < 3; ++i) {
+      tasks[g].starts.emplace_back((g ? 17 : 23) + (i == 0 ? -2 : i == 1 ? 2 : 0), 10 + 3 * i);
+      tasks[g].pattern.emplace_back(0, i);
+    }
+  }
+  st.reading_order_tolerance = 0;
+  const Layout unordered = place_patterns(tasks, st);
+  EXPECT_NE(unordered.rule, LayoutRule::kReadingOrder);
+  st.reading_order_tolerance = 10;
+  Layout layout = place_patterns(tasks, st);
+  EXPECT_EQ(layout.rule, LayoutRule::kReadingOrder);
+  EXPECT_GT(layout.cost, unordered.cost);
+  EXPECT_LE(layout.cost, 11 * unordered.cost);
+  EXPECT_LT(bounding_box(layout.groups[0].goals).max.x() + st.letter_gap - 1e-7,
+            bounding_box(layout.groups[1].goals).min.x() + 1e-6);
+}

@@ -1,0 +1,148 @@
+#include "swarmform/qp.hpp"
+
+#include <gtest/gtest.h>
+
+#include "brute_force_qp.hpp"
+#include "swarmform/rng.hpp"
+
+using namespace swarmform;
+using swarmform::testing::brute_force_qp;
+
+namespace {
+
+DiagonalQp random_qp(Rng& rng, int n) {
+  DiagonalQp qp;
+  qp.weight.resize(n);
+  qp.target.resize(n);
+  for (int i = 0; i < n; ++i) {
+    qp.weight(i) = rng.uniform(0.1, 10);
+    qp.target(i) = rng.uniform(-5, 5);
+  }
+  qp.constant = rng.uniform(-1, 1);
+  return qp;
+}
+
+LinearConstraint random_constraint(Rng& rng, int n, double spread) {
+  LinearConstraint c{Eigen::VectorXd(n), rng.uniform(-spread, spread)};
+  for (int i = 0; i < n; ++i) c.a(i) = rng.uniform(-1, 1);
+  return c;
+}
+
+}  // namespace
+
+TEST(Qp, UnconstrainedIsTheTarget) {
+  DiagonalQp qp;
+  qp.weight = Eigen::Vector3d(1, 2, 3);
+  qp.target = Eigen::Vector3d(1, -2, 0.5);
+  qp.constant = 7;
+  const auto s = solve_qp(qp);
+  ASSERT_TRUE(s);
+  EXPECT_LT((s->x - qp.target).norm(), 1e-12);
+  EXPECT_DOUBLE_EQ(s->objective, 7);
+}
+
+TEST(Qp, MatchesActiveSetEnumerationOnRandomProblems) {
+  Rng rng(11);
+  int infeasible = 0;
+  for (int trial = 0; trial < 600; ++trial) {
+    const int n = 1 + static_cast<int>(rng.below(4));
+    const int m = static_cast<int>(rng.below(9));
+    DiagonalQp qp = random_qp(rng, n);
+    for (int k = 0; k < m; ++k) qp.constraints.push_back(random_constraint(rng, n, 6));
+    const auto expected = brute_force_qp(qp, qp.constraints);
+    const auto got = solve_qp(qp);
+    ASSERT_EQ(expected.has_value(), got.has_value()) << "trial " << trial;
+    if (!got) {
+      ++infeasible;
+      continue;
+    }
+    EXPECT_NEAR(got->objective, *expected, 1e-7 * std::max(1.0, std::abs(*expected))) << trial;
+    for (const auto& c : qp.constraints) EXPECT_GE(c.a.dot(got->x), c.b - 1e-7);
+  }
+  EXPECT_GT(infeasible, 5);  // the sample covers infeasible problems too
+}
+
+TEST(Qp, DetectsContradictionAndZeroRows) {
+  DiagonalQp qp;
+  qp.weight = Eigen::Vector2d(1, 1);
+  qp.target = Eigen::Vector2d(0, 0);
+  qp.constraints.push_back({Eigen::Vector2d(1, 0), 1});
+  qp.constraints.push_back({Eigen::Vector2d(-1, 0), 0});  // x <= 0 and x >= 1
+  EXPECT_FALSE(solve_qp(qp));
+  qp.constraints.pop_back();
+  qp.constraints.push_back({Eigen::Vector2d(0, 0), -1});  // 0 >= -1 always holds
+  ASSERT_TRUE(solve_qp(qp));
+  qp.constraints.push_back({Eigen::Vector2d(0, 0), 1});  // 0 >= 1 never holds
+  EXPECT_FALSE(solve_qp(qp));
+}
+
+TEST(Qp, DegenerateDuplicateConstraints) {
+  DiagonalQp qp;
+  qp.weight = Eigen::Vector2d(1, 4);
+  qp.target = Eigen::Vector2d(0, 0);
+  for (int i = 0; i < 5; ++i) qp.constraints.push_back({Eigen::Vector2d(1, 1), 2});
+  qp.constraints.push_back({Eigen::Vector2d(2, 2), 4});
+  const auto s = solve_qp(qp);
+  ASSERT_TRUE(s);
+  EXPECT_NEAR(s->x(0), 1.6, 1e-9);  // minimise x^2 + 4 y^2 on x + y = 2
+  EXPECT_NEAR(s->x(1), 0.4, 1e-9);
+}
+
+// Brute force over every choice of one option per disjunction.
+static std::optional<double> enumerate_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& ds) {
+  std::optional<double> best;
+  std::vector<std::size_t> pick(ds.size(), 0);
+  while (true) {
+    auto cs = qp.constraints;
+    for (std::size_t d = 0; d < ds.size(); ++d) cs.push_back(ds[d].options[pick[d]]);
+    if (auto f = brute_force_qp(qp, cs); f && (!best || *f < *best)) best = f;
+    std::size_t d = 0;
+    while (d < ds.size() && ++pick[d] == ds[d].options.size()) pick[d++] = 0;
+    if (d == ds.size()) break;
+  }
+  return best;
+}
+
+TEST(Miqp, MatchesEnumerationOfAllDisjunctChoices) {
+  Rng rng(5);
+  int feasible = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    const int n = 2 + static_cast<int>(rng.below(2));
+    DiagonalQp qp = random_qp(rng, n);
+    for (int k = 0; k < 2; ++k) qp.constraints.push_back(random_constraint(rng, n, 3));
+    std::vector<Disjunction> ds(1 + rng.below(3));
+    for (auto& d : ds)
+      for (int o = 0; o < 2 + static_cast<int>(rng.below(3)); ++o)
+        d.options.push_back(random_constraint(rng, n, 4));
+    const auto expected = enumerate_miqp(qp, ds);
+    const MiqpResult got = solve_miqp(qp, ds, 100000);
+    ASSERT_EQ(expected.has_value(), got.feasible) << "trial " << trial;
+    if (!got.feasible) continue;
+    ++feasible;
+    EXPECT_TRUE(got.proven_optimal);
+    EXPECT_NEAR(got.solution.objective, *expected, 1e-7 * std::max(1.0, std::abs(*expected)));
+    for (const auto& d : ds) {
+      bool any = false;
+      for (const auto& o : d.options) any = any || o.a.dot(got.solution.x) >= o.b - 1e-7;
+      EXPECT_TRUE(any);
+    }
+  }
+  EXPECT_GT(feasible, 50);
+}
+
+TEST(Miqp, NodeLimitReportsUnproven) {
+  // A point kept outside a square around the origin while it wants to sit at the origin:
+  // the first node is infeasible for the disjunction, so a limit of one node stops early.
+  DiagonalQp qp;
+  qp.weight = Eigen::Vector2d(1, 1);
+  qp.target = Eigen::Vector2d(0.1, 0.2);
+  Disjunction d;
+  d.options = {{Eigen::Vector2d(1, 0), 1}, {Eigen::Vector2d(-1, 0), 1}, {Eigen::Vector2d(0, 1), 1},
+               {Eigen::Vector2d(0, -1), 1}};
+  const auto full = solve_miqp(qp, {d}, 100);
+  ASSERT_TRUE(full.feasible);
+  EXPECT_TRUE(full.proven_optimal);
+  EXPECT_NEAR(full.solution.x(1), 1, 1e-9);  // the nearest side: y >= 1 (0.8 away)
+  const auto limited = solve_miqp(qp, {d}, 1);
+  EXPECT_FALSE(limited.proven_optimal);
+}

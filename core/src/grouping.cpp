@@ -140,6 +140,34 @@ Points dispersed_start(const Points& points, int k, Rng& rng) {
   return chosen;
 }
 
+struct Run {
+  std::vector<int> group;
+  Points centroids;
+  double objective = std::numeric_limits<double>::infinity();
+  int iterations = 0;
+};
+
+// Lloyd iterations with the exact transportation step, from the given centroids.
+Run kmeans(const Points& starts, Points centroids, const std::vector<int>& sizes, int max_iterations) {
+  const int k = static_cast<int>(sizes.size());
+  Run run;
+  run.centroids = std::move(centroids);
+  while (run.iterations < max_iterations) {
+    ++run.iterations;
+    std::vector<int> next = transport_assign(starts, run.centroids, sizes);
+    if (next == run.group) break;  // same groups, so the same centroids: a fixed point
+    Points next_centroids = centroids_of(starts, next, k);
+    const double next_objective = objective_of(starts, next, next_centroids);
+    // Each step can only lower the objective; among ties (points on a grid) it could cycle
+    // through equal-cost groupings, so a step that does not lower it ends the run.
+    if (!run.group.empty() && !(next_objective < run.objective - 1e-12 * run.objective)) break;
+    run.group = std::move(next);
+    run.centroids = std::move(next_centroids);
+    run.objective = next_objective;
+  }
+  return run;
+}
+
 }  // namespace
 
 Grouping group_robots(const Points& starts, const std::vector<int>& sizes,
@@ -150,26 +178,27 @@ Grouping group_robots(const Points& starts, const std::vector<int>& sizes,
   best.objective = std::numeric_limits<double>::infinity();
   Rng rng(options.seed);
   for (int restart = 0; restart < std::max(1, options.restarts); ++restart) {
-    Points centroids = dispersed_start(starts, k, rng);
-    std::vector<int> group;
-    double objective = std::numeric_limits<double>::infinity();
-    int iteration = 0;
-    while (iteration < options.max_iterations) {
-      ++iteration;
-      std::vector<int> next = transport_assign(starts, centroids, sizes);
-      if (next == group) break;  // same groups, so the same centroids: a fixed point
-      Points next_centroids = centroids_of(starts, next, k);
-      const double next_objective = objective_of(starts, next, next_centroids);
-      // Each step can only lower the objective; among ties (points on a grid) it could cycle
-      // through equal-cost groupings, so a step that does not lower it ends the restart.
-      if (!group.empty() && !(next_objective < objective - 1e-12 * objective)) break;
-      group = std::move(next);
-      centroids = std::move(next_centroids);
-      objective = next_objective;
+    Run run = kmeans(starts, dispersed_start(starts, k, rng), sizes, options.max_iterations);
+    // Which cluster gets which size is fixed by the start, and Lloyd steps cannot undo a bad
+    // pairing (a cluster of 11 robots labelled for 10). Swap the centroids of two groups of
+    // different sizes and iterate again while that lowers the objective.
+    for (bool improved = true; improved;) {
+      improved = false;
+      for (int a = 0; a < k; ++a) {
+        for (int b = a + 1; b < k; ++b) {
+          if (sizes[a] == sizes[b]) continue;
+          Points swapped = run.centroids;
+          std::swap(swapped[a], swapped[b]);
+          Run other = kmeans(starts, std::move(swapped), sizes, options.max_iterations);
+          if (other.objective < run.objective - 1e-12 * run.objective) {
+            run = std::move(other);
+            improved = true;
+          }
+        }
+      }
     }
-    if (objective < best.objective) {
-      best = Grouping{group, centroids, objective, iteration, restart};
-    }
+    if (run.objective < best.objective)
+      best = Grouping{run.group, run.centroids, run.objective, run.iterations, restart};
   }
   // Among groups of equal size the labels are interchangeable: order them left to right.
   std::vector<int> relabel(k);

@@ -1,0 +1,153 @@
+#include "swarmform/grouping.hpp"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <limits>
+
+#include "swarmform/assignment.hpp"
+#include "swarmform/rng.hpp"
+
+using namespace swarmform;
+
+namespace {
+
+Points random_points(Rng& rng, int n, double size = 10) {
+  Points p;
+  for (int i = 0; i < n; ++i) p.emplace_back(rng.uniform(0, size), rng.uniform(0, size));
+  return p;
+}
+
+double transport_cost(const Points& p, const Points& c, const std::vector<int>& group) {
+  double sum = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) sum += (p[i] - c[group[i]]).squaredNorm();
+  return sum;
+}
+
+// Every labelling with the right sizes.
+double brute_force_transport(const Points& p, const Points& c, const std::vector<int>& sizes) {
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<int> group(p.size()), load(sizes.size(), 0);
+  std::function<void(std::size_t)> rec = [&](std::size_t i) {
+    if (i == p.size()) {
+      best = std::min(best, transport_cost(p, c, group));
+      return;
+    }
+    for (std::size_t g = 0; g < sizes.size(); ++g) {
+      if (load[g] == sizes[g]) continue;
+      ++load[g];
+      group[i] = static_cast<int>(g);
+      rec(i + 1);
+      --load[g];
+    }
+  };
+  rec(0);
+  return best;
+}
+
+std::vector<int> random_sizes(Rng& rng, int n, int k) {
+  std::vector<int> sizes(k, 1);
+  for (int i = k; i < n; ++i) ++sizes[rng.below(k)];
+  return sizes;
+}
+
+void expect_sizes(const std::vector<int>& group, const std::vector<int>& sizes) {
+  std::vector<int> load(sizes.size(), 0);
+  for (int g : group) {
+    ASSERT_GE(g, 0);
+    ASSERT_LT(g, static_cast<int>(sizes.size()));
+    ++load[g];
+  }
+  EXPECT_EQ(load, sizes);
+}
+
+}  // namespace
+
+TEST(Transport, EqualsBruteForceOnSmallCases) {
+  Rng rng(21);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 2 + static_cast<int>(rng.below(7));
+    const int k = 1 + static_cast<int>(rng.below(std::min(n, 4)));
+    const Points p = random_points(rng, n);
+    const Points c = random_points(rng, k);
+    const auto sizes = random_sizes(rng, n, k);
+    const auto group = transport_assign(p, c, sizes);
+    expect_sizes(group, sizes);
+    EXPECT_NEAR(transport_cost(p, c, group), brute_force_transport(p, c, sizes), 1e-9) << trial;
+  }
+}
+
+TEST(Transport, EqualsAssignmentOnReplicatedCentroids) {
+  // The transportation problem is an assignment problem once each centroid is repeated as many
+  // times as its group has places: an independent exact check at sizes brute force cannot reach.
+  Rng rng(22);
+  for (int trial = 0; trial < 12; ++trial) {
+    const int n = 50 + static_cast<int>(rng.below(250));
+    const int k = 2 + static_cast<int>(rng.below(6));
+    const Points p = random_points(rng, n, 45);
+    const Points c = random_points(rng, k, 45);
+    const auto sizes = random_sizes(rng, n, k);
+    CostMatrix cost(n, n);
+    int col = 0;
+    for (int g = 0; g < k; ++g)
+      for (int s = 0; s < sizes[g]; ++s, ++col)
+        for (int i = 0; i < n; ++i) cost(i, col) = (p[i] - c[g]).squaredNorm();
+    const double expected = solve_assignment(cost).cost;
+    const auto group = transport_assign(p, c, sizes);
+    expect_sizes(group, sizes);
+    EXPECT_NEAR(transport_cost(p, c, group), expected, 1e-9 * expected);
+  }
+}
+
+TEST(Transport, RejectsSizesThatDoNotAddUp) {
+  EXPECT_THROW(transport_assign({{0, 0}, {1, 1}}, {{0, 0}}, {1}), std::invalid_argument);
+}
+
+TEST(Grouping, IsAFixedPointWithConsistentCentroids) {
+  Rng rng(23);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 20 + static_cast<int>(rng.below(200));
+    const int k = 1 + static_cast<int>(rng.below(6));
+    const Points p = random_points(rng, n, 45);
+    const auto sizes = random_sizes(rng, n, k);
+    const Grouping g = group_robots(p, sizes, {static_cast<std::uint64_t>(trial), 4, 200});
+    expect_sizes(g.group_of, sizes);
+    // Centroids are the means of their groups, and the objective is their squared error (2).
+    Points mean(k, Vec2::Zero());
+    for (int i = 0; i < n; ++i) mean[g.group_of[i]] += p[i] / sizes[g.group_of[i]];
+    double objective = 0;
+    for (int i = 0; i < n; ++i) objective += (p[i] - mean[g.group_of[i]]).squaredNorm();
+    for (int j = 0; j < k; ++j) EXPECT_LT((mean[j] - g.centroids[j]).norm(), 1e-9);
+    EXPECT_NEAR(objective, g.objective, 1e-9 * objective);
+    // Fixed point: the exact assignment step against these centroids cannot do better.
+    const auto again = transport_assign(p, g.centroids, sizes);
+    EXPECT_NEAR(transport_cost(p, g.centroids, again), g.objective, 1e-9 * g.objective);
+  }
+}
+
+TEST(Grouping, WellSeparatedClustersAreFound) {
+  Rng rng(24);
+  Points p;
+  const Points centres{{5, 5}, {40, 5}, {22, 40}};
+  const std::vector<int> sizes{11, 11, 10};
+  for (int g = 0; g < 3; ++g)
+    for (int i = 0; i < sizes[g]; ++i)
+      p.push_back(centres[g] + Vec2(rng.uniform(-2, 2), rng.uniform(-2, 2)));
+  const Grouping g = group_robots(p, sizes, {1, 8, 200});
+  // Equal-size groups 0 and 1 read left to right; group 2 (10 robots) is the top cluster.
+  for (int i = 0; i < 11; ++i) EXPECT_EQ(g.group_of[i], 0);
+  for (int i = 11; i < 22; ++i) EXPECT_EQ(g.group_of[i], 1);
+  for (int i = 22; i < 32; ++i) EXPECT_EQ(g.group_of[i], 2);
+}
+
+TEST(Grouping, DeterministicAndRestartsNeverHurt) {
+  Rng rng(25);
+  const Points p = random_points(rng, 300, 45);
+  const std::vector<int> sizes{100, 80, 70, 50};
+  const Grouping a = group_robots(p, sizes, {7, 6, 200});
+  const Grouping b = group_robots(p, sizes, {7, 6, 200});
+  EXPECT_EQ(a.group_of, b.group_of);
+  EXPECT_EQ(a.objective, b.objective);
+  const Grouping one = group_robots(p, sizes, {7, 1, 200});
+  EXPECT_LE(a.objective, one.objective);  // restart 0 is the same in both, so more can only help
+}

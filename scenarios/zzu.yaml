@@ -20,4 +20,4 @@ patterns:                 # one group per pattern, in this order
   - {glyph: U, robots: 10}
 controller: {dt: 0.05, goal_tolerance: 0.05, max_steps: 20000}
 solver:
-  obstacle_sides: 8       # octagon around each obstacle; 4 is the paper's square (16)
+  obstacle_sides: 12      # goals outside a 12-gon around each obstacle; 4 is the paper's square (16)

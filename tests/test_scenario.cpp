@@ -52,7 +52,7 @@ TEST(Scenario, GoodOneLoads) {
   EXPECT_EQ(s.patterns.size(), 2u);
   EXPECT_EQ(s.patterns[0].points.size(), 3u);
   EXPECT_EQ(s.patterns[0].label, "L");
-  EXPECT_EQ(s.solver.obstacle_model.sides, 8);
+  EXPECT_EQ(s.solver.obstacle_model.sides, 12);
   EXPECT_EQ(s.robots.seed, 3u);
 }
 

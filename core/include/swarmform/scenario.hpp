@@ -14,7 +14,7 @@ namespace swarmform {
 // How a goal is kept outside an obstacle: outside a regular polygon with `sides` sides
 // circumscribed about the disk of radius r + r_o. 4 is the paper's axis-aligned square (16).
 struct ObstacleModel {
-  int sides = 8;
+  int sides = 12;
 };
 
 struct PatternSpec {

@@ -1,0 +1,105 @@
+// The `swarmform` program as a user runs it: exit codes, messages and plan.json.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(SWARMFORM_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string scenario(const std::string& name) {
+  return std::string(SWARMFORM_SOURCE_DIR) + "/scenarios/" + name;
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("swarmform_cli_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+}  // namespace
+
+TEST(Cli, PlanWritesPlanJson) {
+  const fs::path out = temp_dir("plan");
+  const Result r = run("plan " + scenario("zzu.yaml") + " --seed 3 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("group 2 -> U"), std::string::npos) << r.output;
+  std::ifstream f(out / "plan.json");
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["scenario"], "zzu");
+  EXPECT_EQ(j["method"], "grouped");
+  EXPECT_EQ(j["seed"], 3);
+  EXPECT_EQ(j["starts"].size(), 32u);
+  ASSERT_EQ(j["groups"].size(), 3u);
+  for (const char* key : {"grouping_time_s", "pattern_time_s"}) EXPECT_GE(j[key].get<double>(), 0);
+  std::size_t robots = 0;
+  for (const auto& g : j["groups"]) {
+    for (const char* key : {"id", "pattern", "robots", "goals", "pattern_points", "alpha", "offset", "cost"})
+      EXPECT_TRUE(g.contains(key)) << key;
+    EXPECT_EQ(g["robots"].size(), g["goals"].size());
+    robots += g["robots"].size();
+  }
+  EXPECT_EQ(robots, 32u);
+  fs::remove_all(out);
+}
+
+TEST(Cli, WholeMethodHasOneGroup) {
+  const fs::path out = temp_dir("whole");
+  const Result r = run("plan " + scenario("zzu.yaml") + " --method whole --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream f(out / "plan.json");
+  const auto j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["method"], "whole");
+  ASSERT_EQ(j["groups"].size(), 1u);
+  EXPECT_EQ(j["groups"][0]["robots"].size(), 32u);
+  fs::remove_all(out);
+}
+
+TEST(Cli, BadInputExitsTwoWithAMessage) {
+  const fs::path dir = temp_dir("bad");
+  fs::create_directories(dir);
+  std::ofstream(dir / "bad.yaml") << "name: bad\nworkspace: {min: [0, 0], max: [10, 10]}\n"
+                                     "robots: {count: 2, radius: -1, start: {random: {}}}\n"
+                                     "patterns: [{glyph: I, robots: 2}]\n";
+  Result r = run("plan " + (dir / "bad.yaml").string() + " --out " + dir.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("bad.yaml: robots.radius: must be greater than 0"), std::string::npos) << r.output;
+
+  r = run("plan " + (dir / "missing.yaml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("cannot open the scenario file"), std::string::npos) << r.output;
+
+  r = run("plan " + scenario("tests/too_big.yaml") + " --out " + dir.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("pattern W cannot fit"), std::string::npos) << r.output;
+
+  r = run("plan " + scenario("zzu.yaml") + " --method sideways");
+  EXPECT_EQ(r.code, 2);
+  r = run("plan");
+  EXPECT_EQ(r.code, 2);
+  r = run("frobnicate");
+  EXPECT_EQ(r.code, 2);
+  r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  fs::remove_all(dir);
+}

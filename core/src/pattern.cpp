@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <future>
 #include <numbers>
 
 #include "swarmform/assignment.hpp"
@@ -54,10 +55,25 @@ GroupModel model_group(const GroupTask& task, const PatternSettings& settings) {
   for (const Vec2& s : task.pattern) g.mean += s;
   g.mean /= static_cast<double>(n);
   for (const Vec2& s : task.pattern) g.centred.push_back(s - g.mean);
+  // The pseudo-cost (12) -p_i.s'_j is solved as |p_i - (m + l s'_j)|^2 with m the robots' mean
+  // and l > 0 matching the two spreads: that is -2 l p_i.s'_j plus terms of i alone and of j
+  // alone, so the optimal matching is the same, but the pattern now lies over the robots and
+  // JV's start-up phases settle most rows at once (on the pseudo-cost itself, a rank-2 matrix,
+  // they settle almost none).
+  Vec2 mean_p(0, 0);
+  for (const Vec2& p : task.starts) mean_p += p;
+  mean_p /= static_cast<double>(n);
+  double spread_p = 0, spread_s = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    spread_p += (task.starts[static_cast<std::size_t>(i)] - mean_p).squaredNorm();
+    spread_s += g.centred[static_cast<std::size_t>(i)].squaredNorm();
+  }
+  const double l = spread_s > 0 && spread_p > 0 ? std::sqrt(spread_p / spread_s) : 1.0;
   CostMatrix cost(n, n);
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j < n; ++j)
-      cost(i, j) = -task.starts[static_cast<std::size_t>(i)].dot(g.centred[static_cast<std::size_t>(j)]);
+      cost(i, j) = (task.starts[static_cast<std::size_t>(i)] - mean_p - l * g.centred[static_cast<std::size_t>(j)])
+                       .squaredNorm();
   g.point_of_robot = solve_assignment(cost).row_to_col;
 
   double correlation = 0, square_sum = 0;
@@ -220,17 +236,68 @@ PlacedPattern optimal_of(const GroupModel& model, const PatternSettings& setting
 
 }  // namespace
 
+// A fixed pattern: goals exactly as given, checked against the same constraints.
+PlacedPattern fixed_pattern(const GroupModel& g, const PatternSettings& settings) {
+  const GroupTask& t = *g.task;
+  PlacedPattern p;
+  if (t.keep_order) {
+    for (std::size_t i = 0; i < t.pattern.size(); ++i) p.point_of_robot.push_back(static_cast<int>(i));
+  } else {
+    p.point_of_robot = g.point_of_robot;
+  }
+  const double r = settings.radius;
+  const Box& ws = settings.workspace;
+  for (std::size_t i = 0; i < t.starts.size(); ++i) {
+    const Vec2 goal = t.pattern[static_cast<std::size_t>(p.point_of_robot[i])];
+    const bool inside = goal.x() >= ws.min.x() + r && goal.x() <= ws.max.x() - r &&
+                        goal.y() >= ws.min.y() + r && goal.y() <= ws.max.y() - r;
+    if (!inside)
+      throw InfeasibleError(fmt::format("fixed pattern {}: point ({}, {}) is not inside the workspace by the robot radius",
+                                        t.label, goal.x(), goal.y()));
+    for (const Disk& o : settings.obstacles)
+      if ((goal - o.center).norm() < r + o.radius)
+        throw InfeasibleError(fmt::format("fixed pattern {}: point ({}, {}) overlaps an obstacle", t.label,
+                                          goal.x(), goal.y()));
+    p.goals.push_back(goal);
+    p.cost += (goal - t.starts[i]).squaredNorm();
+  }
+  if (min_pairwise_distance(t.pattern) < 2 * r)
+    throw InfeasibleError(fmt::format("fixed pattern {}: two points are closer than 2 * radius", t.label));
+  return p;
+}
+
+PlacedPattern place_one(const GroupModel& g, const PatternSettings& settings) {
+  return g.task->fixed ? fixed_pattern(g, settings) : optimal_of(g, settings);
+}
+
 PlacedPattern optimal_pattern(const GroupTask& task, const PatternSettings& settings) {
-  return optimal_of(model_group(task, settings), settings);
+  return place_one(model_group(task, settings), settings);
 }
 
 Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings& settings) {
   std::vector<GroupModel> groups;
   for (const auto& task : tasks) groups.push_back(model_group(task, settings));
   Layout layout;
-  for (const auto& g : groups) layout.groups.push_back(optimal_of(g, settings));
+  // The groups are independent: large ones are solved in parallel threads (for small ones a
+  // thread costs more than the solve).
+  std::size_t robots = 0;
+  for (const auto& t : tasks) robots += t.starts.size();
+  const auto policy = groups.size() > 1 && robots >= 200 ? std::launch::async : std::launch::deferred;
+  std::vector<std::future<PlacedPattern>> solving;
+  for (const auto& g : groups)
+    solving.push_back(std::async(policy, [&settings, &g] { return place_one(g, settings); }));
+  for (auto& f : solving) layout.groups.push_back(f.get());
   layout.cost = total_cost(layout.groups);
   if (tasks.size() < 2) return layout;
+  const bool any_fixed = std::any_of(tasks.begin(), tasks.end(), [](const GroupTask& t) { return t.fixed; });
+  if (any_fixed) {
+    // Fixed goals stay where the user put them; they must keep clear of every other goal.
+    Points all;
+    for (const auto& p : layout.groups) all.insert(all.end(), p.goals.begin(), p.goals.end());
+    if (min_pairwise_distance(all) < 2 * settings.radius - 1e-9)
+      throw InfeasibleError("with fixed patterns, goals of different groups come closer than 2 * radius");
+    return layout;
+  }
 
   const auto n = static_cast<Eigen::Index>(3 * groups.size());
 

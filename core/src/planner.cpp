@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "swarmform/error.hpp"
 #include "swarmform/grouping.hpp"
 
 namespace swarmform {
@@ -81,6 +82,9 @@ Plan make_plan(const Scenario& scenario, std::uint64_t seed, Method method) {
   const PatternSettings settings = PatternSettings::from(scenario);
 
   if (method == Method::kWhole) {
+    for (const auto& p : scenario.patterns)
+      if (p.fixed)
+        throw InputError(scenario.file, "patterns", "--method whole needs every pattern with placement 'optimal'");
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<int> point_pattern;
     GroupTask task{plan.starts, whole_layout(scenario.patterns, &point_pattern), "whole"};
@@ -107,7 +111,8 @@ Plan make_plan(const Scenario& scenario, std::uint64_t seed, Method method) {
     robots[static_cast<std::size_t>(grouping.group_of[i])].push_back(static_cast<int>(i));
   std::vector<GroupTask> tasks;
   for (std::size_t g = 0; g < k; ++g) {
-    GroupTask t{{}, scenario.patterns[g].points, scenario.patterns[g].label};
+    GroupTask t{{}, scenario.patterns[g].points, scenario.patterns[g].label, scenario.patterns[g].fixed,
+                scenario.patterns[g].fixed && !scenario.controller.reassign};
     for (int r : robots[g]) t.starts.push_back(plan.starts[static_cast<std::size_t>(r)]);
     tasks.push_back(std::move(t));
   }

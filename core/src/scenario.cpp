@@ -153,7 +153,7 @@ void check_distinct(const Points& pts, const std::string& file, const std::strin
 }
 
 PatternSpec read_pattern(const Reader& r, const YAML::Node& n, const std::string& field) {
-  r.map(n, field, {"glyph", "points", "file", "column", "value", "robots"});
+  r.map(n, field, {"glyph", "points", "file", "column", "value", "robots", "placement"});
   const int kinds = (n["glyph"] ? 1 : 0) + (n["points"] ? 1 : 0) + (n["file"] ? 1 : 0);
   if (kinds != 1) r.fail(field, n, "needs exactly one of 'glyph', 'points' or 'file'");
   if ((n["column"] || n["value"]) && !n["file"])
@@ -161,6 +161,12 @@ PatternSpec read_pattern(const Reader& r, const YAML::Node& n, const std::string
   std::optional<long long> robots;
   if (n["robots"]) robots = r.integer(n["robots"], field + ".robots", 1, 1000000);
   PatternSpec p;
+  if (n["placement"]) {
+    const std::string placement = r.text(n["placement"], field + ".placement");
+    if (placement != "optimal" && placement != "fixed")
+      r.fail(field + ".placement", n["placement"], "must be 'optimal' or 'fixed'");
+    p.fixed = placement == "fixed";
+  }
   if (n["glyph"]) {
     const std::string g = r.text(n["glyph"], field + ".glyph");
     if (g.size() != 1 || !has_glyph(g[0]))
@@ -257,10 +263,34 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
     s.patterns.push_back(read_pattern(r, pats[i], fmt::format("patterns[{}]", i)));
 
   if (const YAML::Node c = root["controller"]) {
-    r.map(c, "controller", {"dt", "goal_tolerance", "max_steps"});
-    if (c["dt"]) s.controller.dt = r.positive(c["dt"], "controller.dt");
-    if (c["goal_tolerance"]) s.controller.goal_tolerance = r.positive(c["goal_tolerance"], "controller.goal_tolerance");
-    if (c["max_steps"]) s.controller.max_steps = static_cast<int>(r.integer(c["max_steps"], "controller.max_steps", 1, 100000000));
+    r.map(c, "controller", {"dt", "goal_tolerance", "max_steps", "time_horizon", "obstacle_time_horizon",
+                            "neighbor_dist", "max_neighbors", "safety_margin", "gain_distance", "reassign",
+                            "stall_steps"});
+    auto& k = s.controller;
+    auto pos = [&](const char* key, double& out) {
+      if (c[key]) out = r.positive(c[key], std::string("controller.") + key);
+    };
+    pos("dt", k.dt);
+    pos("goal_tolerance", k.goal_tolerance);
+    pos("time_horizon", k.time_horizon);
+    pos("obstacle_time_horizon", k.obstacle_time_horizon);
+    pos("neighbor_dist", k.neighbor_dist);
+    pos("gain_distance", k.gain_distance);
+    if (c["max_steps"]) k.max_steps = static_cast<int>(r.integer(c["max_steps"], "controller.max_steps", 1, 100000000));
+    if (c["max_neighbors"]) k.max_neighbors = static_cast<int>(r.integer(c["max_neighbors"], "controller.max_neighbors", 1, 1000));
+    if (c["stall_steps"]) k.stall_steps = static_cast<int>(r.integer(c["stall_steps"], "controller.stall_steps", 1, 100000000));
+    if (c["safety_margin"]) {
+      k.safety_margin = r.number(c["safety_margin"], "controller.safety_margin");
+      if (k.safety_margin < 0 || k.safety_margin > 1)
+        r.fail("controller.safety_margin", c["safety_margin"], "must be between 0 and 1");
+    }
+    if (c["reassign"]) {
+      try {
+        k.reassign = c["reassign"].as<bool>();
+      } catch (const YAML::Exception&) {
+        r.fail("controller.reassign", c["reassign"], "must be true or false");
+      }
+    }
   }
   if (const YAML::Node sv = root["solver"]) {
     r.map(sv, "solver", {"obstacle_sides", "grouping_restarts", "reading_order_tolerance", "max_nodes", "letter_gap"});

@@ -1,0 +1,42 @@
+// The iterative controller (the paper's Algorithm 2) as pure functions, so that the reference
+// simulator and the distributed agents run the same code: states in, commands or states out.
+#pragma once
+
+#include <vector>
+
+#include "swarmform/assignment.hpp"
+#include "swarmform/orca.hpp"
+#include "swarmform/scenario.hpp"
+
+namespace swarmform {
+
+struct ControllerParams {
+  OrcaParams orca;
+  double robot_radius = 1;   // the true radius (orca.radius adds the safety margin)
+  double gain_distance = 1;  // K_c of eq. (19), >= V_p * tau
+  double goal_tolerance = 0.05;
+  bool reassign = true;      // re-solve the assignment every step (Algorithm 2, line 2)
+
+  static ControllerParams from(const Scenario& scenario);
+};
+
+// One group's step: the assignment of its robots to its goals on the current positions
+// (pseudo-cost -p_i(k-1).q_j, warm-started from `warm`), then the preferred velocities (19).
+struct GroupCommand {
+  std::vector<int> goal_of_robot;  // index into the group's goals, per robot of the group
+  Points preferred;                // per robot of the group
+  Assignment assignment;           // keep for the next step's warm start
+};
+GroupCommand group_step(const Points& positions, const Points& goals, const Assignment* warm,
+                        const ControllerParams& params);
+
+// Eq. (19): V_p min(1, |q - p| / K_c) (q - p) / |q - p|.
+Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const ControllerParams& params);
+
+// One robot's step: its collision-free velocity (23) against its neighbours of any group and
+// the obstacles, and its new position (24).
+MovingDisk robot_step(std::size_t self, const std::vector<MovingDisk>& robots,
+                      const NeighborGrid& grid, const std::vector<Disk>& obstacles,
+                      const Vec2& preferred, const ControllerParams& params);
+
+}  // namespace swarmform

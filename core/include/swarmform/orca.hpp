@@ -1,0 +1,65 @@
+// Optimal reciprocal collision avoidance (van den Berg, Guy, Lin, Manocha 2011), the "RVO" of
+// the paper's eq. (20)-(23), for disk robots and static disk obstacles, with the velocity set
+// of eq. (22): the intersection of the speed disk |v'| <= V_p and the acceleration disk
+// |v' - v| <= a * tau. Both limits hold exactly for every velocity this returns.
+#pragma once
+
+#include <vector>
+
+#include "swarmform/geometry.hpp"
+
+namespace swarmform {
+
+struct OrcaParams {
+  double radius = 1;             // the robots' radius used for avoidance (with any margin)
+  double max_speed = 2;          // V_p
+  double max_accel = 4;          // a
+  double dt = 0.05;              // tau
+  double time_horizon = 2;       // for other robots [s]
+  double obstacle_time_horizon = 2;
+  double neighbor_dist = 10;     // robots farther than this are ignored
+  int max_neighbors = 16;        // the nearest this many, then taken in id order
+};
+
+struct MovingDisk {
+  Vec2 position{0, 0};
+  Vec2 velocity{0, 0};
+};
+
+// The new velocity of robot `self` (an index into `robots`): the velocity of the allowed set
+// closest to `preferred` outside every ORCA half-plane of its neighbours and the obstacles.
+// `neighbors` are indices into `robots` (not `self`), sorted by robot id. If the half-planes
+// leave nothing, the velocity that least violates the robots' half-planes while keeping the
+// obstacles' is taken (RVO2's third program), still inside both disks.
+Vec2 orca_velocity(std::size_t self, const std::vector<MovingDisk>& robots,
+                   const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
+                   const Vec2& preferred, const OrcaParams& params);
+
+// Lens of the allowed velocities: speed disk and acceleration disk. Exposed for tests.
+struct VelocityLens {
+  Vec2 center_a{0, 0};
+  double radius_a = 0;
+  Vec2 center_b{0, 0};
+  double radius_b = 0;
+  bool contains(const Vec2& v, double tol = 1e-12) const;
+  Vec2 project(const Vec2& v) const;  // nearest allowed velocity
+};
+
+// A uniform grid over robot positions for the neighbour search; queries return indices in
+// ascending order of distance, then index, so results never depend on insertion order.
+class NeighborGrid {
+ public:
+  NeighborGrid(const std::vector<MovingDisk>& robots, double cell);
+  // The up to `max_count` nearest robots within `range` of robot `self`, sorted by index.
+  std::vector<int> near(std::size_t self, double range, int max_count) const;
+
+ private:
+  const std::vector<MovingDisk>* robots_;
+  double cell_;
+  Vec2 origin_{0, 0};
+  long nx_ = 1, ny_ = 1;
+  std::vector<int> start_, items_;  // counting-sort buckets: items_[start_[c] .. start_[c+1])
+  long cell_of(const Vec2& p, long* cx, long* cy) const;
+};
+
+}  // namespace swarmform

@@ -1,14 +1,21 @@
 // The `swarmform` front end: thin commands over the core library.
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <thread>
 
 #include "swarmform/error.hpp"
 #include "swarmform/planner.hpp"
 #include "swarmform/scenario.hpp"
+#include "swarmform/sim.hpp"
+#include "swarmform/trials.hpp"
+
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace swarmform;
@@ -67,6 +74,107 @@ int run_plan(const CommonOptions& o) {
   return 0;
 }
 
+struct TrialsOptions {
+  std::string scenario;
+  std::optional<std::uint64_t> seed;
+  int trials = 30;
+  int threads = 0;
+  std::string out;
+};
+
+void add_trials_options(CLI::App* cmd, TrialsOptions& o) {
+  cmd->add_option("scenario", o.scenario, "scenario file (YAML)")->required();
+  cmd->add_option("--trials", o.trials, "number of seeds")->required()->check(CLI::Range(1, 1000000));
+  cmd->add_option("--seed", o.seed, "first seed (default: the scenario's)");
+  cmd->add_option("--threads", o.threads, "trials run at once (default: one per core)")->check(CLI::Range(0, 256));
+  cmd->add_option("--out", o.out, "output folder (default ./out/<scenario name>-trials)");
+}
+
+int run_trials(const TrialsOptions& o) {
+  const Scenario s = load_scenario(o.scenario);
+  const std::uint64_t first = o.seed.value_or(s.robots.seed);
+  CommonOptions dir_opts;
+  dir_opts.out = o.out.empty() ? (fs::path("out") / (s.name + "-trials")).string() : o.out;
+  const fs::path dir = out_dir(dir_opts, s);
+  const bool tty = isatty(STDERR_FILENO);
+  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const auto records = swarmform::run_trials(s, first, o.trials, {Method::kGrouped, Method::kWhole}, threads,
+                                             [&](int done, int total) {
+                                               if (!tty) return;
+                                               const int width = 40, filled = width * done / total;
+                                               fmt::print(stderr, "\r  [{:<{}}] {}/{} runs", std::string(filled, '#'),
+                                                          width, done, total);
+                                             });
+  if (tty) fmt::print(stderr, "\r{:70}\r", "");
+  const nlohmann::json summary = trials_summary(records);
+  write_json(dir / "summary.json", summary);
+  write_trials_csv((dir / "trials.csv").string(), records);
+
+  fmt::print("{}: {} trials (seeds {}..{}), {} robots\n", s.name, o.trials, first, first + o.trials - 1, s.robots.count);
+  fmt::print("  {:<28} {:>22} {:>22}\n", "", "without grouping", "grouping-based");
+  auto row = [&](const char* label, const char* key, double scale) {
+    auto cell = [&](const char* m) -> std::string {
+      if (!summary.contains(m) || summary[m][key]["mean"].is_null()) return "-";
+      return fmt::format("{:.3f} +- {:.3f}", summary[m][key]["mean"].get<double>() * scale,
+                         summary[m][key]["std"].get<double>() * scale);
+    };
+    fmt::print("  {:<28} {:>22} {:>22}\n", label, cell("whole"), cell("grouped"));
+  };
+  row("compute time [ms]", "wall_time_s", 1e3);
+  row("makespan [s]", "sim_time_s", 1);
+  row("total distance L", "total_distance", 1);
+  row("path efficiency", "path_efficiency", 1);
+  fmt::print("  {:<28} {:>22} {:>22}\n", "formed",
+             fmt::format("{}/{}", summary["whole"]["formed"].get<int>(), o.trials),
+             fmt::format("{}/{}", summary["grouped"]["formed"].get<int>(), o.trials));
+  fmt::print("  {:<28} {:>22} {:>22}\n", "violations", summary["whole"]["violations"].get<int>(),
+             summary["grouped"]["violations"].get<int>());
+  fmt::print("  wrote {} and {}\n", (dir / "summary.json").string(), (dir / "trials.csv").string());
+  const bool all = summary["whole"]["formed"] == o.trials && summary["grouped"]["formed"] == o.trials &&
+                   summary["whole"]["violations"] == 0 && summary["grouped"]["violations"] == 0;
+  return all ? 0 : 1;
+}
+
+Method method_of(const CommonOptions& o) { return o.method == "whole" ? Method::kWhole : Method::kGrouped; }
+
+int run_sim(const CommonOptions& o) {
+  const Scenario s = load_scenario(o.scenario);
+  const std::uint64_t seed = o.seed.value_or(s.robots.seed);
+  const Method method = method_of(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Plan plan = make_plan(s, seed, method);
+  const fs::path dir = out_dir(o, s);
+  SimOptions options;
+  const bool tty = isatty(STDERR_FILENO);
+  if (tty) {
+    options.progress = [&](int step, int at_goal) {
+      fmt::print(stderr, "\r  step {:>6}  {:>5}/{} robots at their goals", step, at_goal, s.robots.count);
+    };
+  }
+  const SimResult r = simulate(s, plan, options);
+  if (tty) fmt::print(stderr, "\r{:60}\r", "");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json report = report_json(plan, r);
+  report["wall_time_s"] = wall;
+  write_json(dir / "report.json", report);
+  write_trajectory_csv((dir / "trajectory.csv").string(), r, s.controller.dt);
+
+  fmt::print("{}: {} robots, {} group(s), method {}, seed {}\n", s.name, s.robots.count, plan.groups.size(),
+             to_string(method), seed);
+  fmt::print("  formed {}  steps {}  makespan {:.2f} s  total distance {:.2f}\n", r.formed ? "yes" : "NO",
+             r.steps, r.sim_time_s, r.total_distance);
+  fmt::print("  min robot distance {:.4f} (2r = {:.4f})  min obstacle clearance {}  wall {:.1f} ms\n",
+             r.min_robot_distance, 2 * s.robots.radius,
+             std::isfinite(r.min_obstacle_clearance) ? fmt::format("{:.4f}", r.min_obstacle_clearance) : "-",
+             wall * 1e3);
+  fmt::print("  wrote {} and {}\n", (dir / "report.json").string(), (dir / "trajectory.csv").string());
+  if (!r.formed) {
+    fmt::print(stderr, "not formed: {}\n", r.reason);
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -75,6 +183,12 @@ int main(int argc, char** argv) {
   CommonOptions plan_opts;
   auto* plan = app.add_subcommand("plan", "grouping and optimal patterns only; writes plan.json");
   add_common(plan, plan_opts);
+  CommonOptions sim_opts;
+  auto* sim = app.add_subcommand("sim", "the whole method in one process; writes report.json, trajectory.csv");
+  add_common(sim, sim_opts);
+  TrialsOptions trials_opts;
+  auto* trials = app.add_subcommand("trials", "Monte Carlo over seeds, both methods side by side");
+  add_trials_options(trials, trials_opts);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -83,11 +197,13 @@ int main(int argc, char** argv) {
   }
   try {
     if (*plan) return run_plan(plan_opts);
+    if (*sim) return run_sim(sim_opts);
+    if (*trials) return run_trials(trials_opts);
   } catch (const InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   } catch (const InfeasibleError& e) {
-    fmt::print(stderr, "error: {}: {}\n", plan_opts.scenario, e.what());
+    fmt::print(stderr, "error: {}\n", e.what());
     return 2;
   }
   return 2;

@@ -16,6 +16,7 @@ PatternSettings PatternSettings::from(const Scenario& s) {
   PatternSettings p;
   p.workspace = s.workspace;
   p.radius = s.robots.radius;
+  p.avoid_radius = s.robots.radius * (1 + s.controller.safety_margin);
   p.obstacles = s.obstacles;
   p.obstacle_model = s.solver.obstacle_model;
   p.max_nodes = s.solver.max_nodes;
@@ -96,7 +97,7 @@ GroupModel model_group(const GroupTask& task, const PatternSettings& settings) {
     g.constant = square_sum - g.spread * g.alpha0 * g.alpha0 - static_cast<double>(n) * g.c0.squaredNorm();
   }
   const double closest = min_pairwise_distance(task.pattern);
-  g.alpha_min = std::isfinite(closest) ? 2 * settings.radius / closest : 0;
+  g.alpha_min = std::isfinite(closest) ? 2 * settings.avoid() / closest : 0;
   g.extent = bounding_box(g.centred);
   return g;
 }
@@ -145,7 +146,7 @@ JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings&
     for (const Disk& o : settings.obstacles) {
       // Outside the regular polygon circumscribed about the disk of radius r + r_o: on the far
       // side of at least one edge. sides == 4 is the paper's square (16).
-      const double reach = r + o.radius;
+      const double reach = settings.avoid() + o.radius;
       for (const Vec2& s : g.centred) {
         Disjunction d;
         for (int e = 0; e < sides; ++e) {
@@ -255,14 +256,15 @@ PlacedPattern fixed_pattern(const GroupModel& g, const PatternSettings& settings
       throw InfeasibleError(fmt::format("fixed pattern {}: point ({}, {}) is not inside the workspace by the robot radius",
                                         t.label, goal.x(), goal.y()));
     for (const Disk& o : settings.obstacles)
-      if ((goal - o.center).norm() < r + o.radius)
+      if ((goal - o.center).norm() < settings.avoid() + o.radius)
         throw InfeasibleError(fmt::format("fixed pattern {}: point ({}, {}) overlaps an obstacle", t.label,
                                           goal.x(), goal.y()));
     p.goals.push_back(goal);
     p.cost += (goal - t.starts[i]).squaredNorm();
   }
-  if (min_pairwise_distance(t.pattern) < 2 * r)
-    throw InfeasibleError(fmt::format("fixed pattern {}: two points are closer than 2 * radius", t.label));
+  if (min_pairwise_distance(t.pattern) < 2 * settings.avoid())
+    throw InfeasibleError(fmt::format(
+        "fixed pattern {}: two points are closer than 2 * radius * (1 + controller.safety_margin)", t.label));
   return p;
 }
 
@@ -294,8 +296,9 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
     // Fixed goals stay where the user put them; they must keep clear of every other goal.
     Points all;
     for (const auto& p : layout.groups) all.insert(all.end(), p.goals.begin(), p.goals.end());
-    if (min_pairwise_distance(all) < 2 * settings.radius - 1e-9)
-      throw InfeasibleError("with fixed patterns, goals of different groups come closer than 2 * radius");
+    if (min_pairwise_distance(all) < 2 * settings.avoid() - 1e-9)
+      throw InfeasibleError(
+          "with fixed patterns, goals of different groups come closer than 2 * radius * (1 + controller.safety_margin)");
     return layout;
   }
 

@@ -12,7 +12,11 @@ namespace swarmform {
 
 struct PatternSettings {
   Box workspace;
-  double radius = 1;  // every robot's radius
+  double radius = 1;  // every robot's radius (keeps goals inside the workspace)
+  // The radius the controller avoids with (radius plus its safety margin): goals keep twice
+  // this apart and this plus r_o from obstacles, or robots could not all reach them.
+  double avoid_radius = 0;  // 0: the same as radius
+  double avoid() const { return avoid_radius > 0 ? avoid_radius : radius; }
   std::vector<Disk> obstacles;
   ObstacleModel obstacle_model;
   long max_nodes = 200000;

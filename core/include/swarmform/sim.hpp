@@ -1,0 +1,47 @@
+// The reference simulator: the whole method in one process (grouping, optimal patterns, then
+// Algorithm 2 every step until every pattern is formed), and the metrics of its run.
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "swarmform/controller.hpp"
+#include "swarmform/planner.hpp"
+
+namespace swarmform {
+
+struct SimOptions {
+  bool record_trajectory = true;
+  int threads = 0;  // 0: one per core for large swarms, 1 for small ones
+  // Called every `progress_every` steps with (step, robots at their goals).
+  std::function<void(int, int)> progress;
+  int progress_every = 50;
+};
+
+struct SimResult {
+  bool formed = false;
+  std::string reason;  // why not formed
+  int steps = 0;
+  double sim_time_s = 0, wall_time_s = 0;
+  double total_distance = 0;
+  double min_robot_distance = 0;      // least centre-to-centre distance at any step
+  double min_obstacle_clearance = 0;  // least surface gap to an obstacle at any step
+  double max_speed = 0, max_accel = 0;  // largest |v| and |v(k) - v(k-1)| / tau seen
+  int stalls = 0;                       // times the symmetry-breaking rule was applied
+  std::vector<int> group_of;            // per robot
+  Points goal, final_position;          // per robot: goal held at the end, final position
+  std::vector<double> distance;         // per robot: path length
+  // trajectory[k][i]: robot i after step k (k = 0 is the start), if recorded.
+  std::vector<std::vector<MovingDisk>> trajectory;
+};
+
+SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions& options = {});
+
+// report.json: the plan and the run.
+nlohmann::json report_json(const Plan& plan, const SimResult& result);
+// trajectory.csv: step,time,robot,group,x,y,vx,vy.
+void write_trajectory_csv(const std::string& path, const SimResult& result, double dt);
+
+}  // namespace swarmform

@@ -1,0 +1,181 @@
+#include "swarmform/sim.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <limits>
+#include <numbers>
+
+#include "parallel.hpp"
+#include "swarmform/error.hpp"
+
+namespace swarmform {
+
+namespace {
+
+Vec2 rotate(const Vec2& v, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+double clearance(const Points& positions, const std::vector<Disk>& obstacles, double r) {
+  double least = std::numeric_limits<double>::infinity();
+  for (const Vec2& p : positions)
+    for (const Disk& o : obstacles) least = std::min(least, (p - o.center).norm() - r - o.radius);
+  return least;
+}
+
+}  // namespace
+
+SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const ControllerParams params = ControllerParams::from(scenario);
+  const std::size_t n = plan.starts.size();
+  const double r = scenario.robots.radius, dt = scenario.controller.dt;
+  SimResult res;
+  res.group_of.assign(n, 0);
+  for (const auto& g : plan.groups)
+    for (int id : g.robots) res.group_of[static_cast<std::size_t>(id)] = g.id;
+
+  std::vector<MovingDisk> state(n);
+  for (std::size_t i = 0; i < n; ++i) state[i].position = plan.starts[i];
+  res.distance.assign(n, 0);
+  res.goal = plan.goal_of_robot();
+  res.min_robot_distance = min_pairwise_distance(plan.starts);
+  res.min_obstacle_clearance = clearance(plan.starts, scenario.obstacles, r);
+  if (options.record_trajectory) res.trajectory.push_back(state);
+
+  // Each group starts from the plan's optimal assignment: robots[i] -> goals[i].
+  std::vector<Assignment> warm(plan.groups.size());
+  std::vector<bool> have_warm(plan.groups.size(), !params.reassign);
+  for (std::size_t g = 0; g < plan.groups.size(); ++g)
+    for (std::size_t i = 0; i < plan.groups[g].robots.size(); ++i)
+      warm[g].row_to_col.push_back(static_cast<int>(i));
+
+  const int threads = options.threads > 0 ? options.threads
+                      : n >= 256 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
+                                 : 1;
+  ThreadPool pool(threads);
+  std::vector<Vec2> preferred(n, Vec2::Zero());
+  std::vector<MovingDisk> next(n);
+  double best_remaining = std::numeric_limits<double>::infinity();
+  int last_progress = 0, breaking_until = -1;
+
+  for (int step = 1; step <= scenario.controller.max_steps; ++step) {
+    // Algorithm 2, lines 2-3, per group: re-assign on p(k-1), preferred velocities (19).
+    pool.parallel_for(plan.groups.size(), [&](std::size_t g) {
+      const auto& group = plan.groups[g];
+      Points positions;
+      for (int id : group.robots) positions.push_back(state[static_cast<std::size_t>(id)].position);
+      GroupCommand cmd = group_step(positions, group.goals, have_warm[g] ? &warm[g] : nullptr, params);
+      for (std::size_t i = 0; i < group.robots.size(); ++i) {
+        const auto id = static_cast<std::size_t>(group.robots[i]);
+        res.goal[id] = group.goals[static_cast<std::size_t>(cmd.goal_of_robot[i])];
+        preferred[id] = cmd.preferred[i];
+      }
+      warm[g] = std::move(cmd.assignment);
+      have_warm[g] = true;
+    });
+    if (step <= breaking_until) {
+      // Symmetry breaking after a stall: robots not yet at their goals veer 45 degrees to the
+      // right of their preferred direction for a while, which unties symmetric stand-offs.
+      for (std::size_t i = 0; i < n; ++i)
+        if ((state[i].position - res.goal[i]).norm() > params.goal_tolerance)
+          preferred[i] = rotate(preferred[i], -std::numbers::pi / 4);
+    }
+    // Lines 4-5, per robot: ORCA against neighbours of any group and obstacles, then (24).
+    const NeighborGrid grid(state, params.orca.neighbor_dist);
+    pool.parallel_for(n, [&](std::size_t i) {
+      next[i] = robot_step(i, state, grid, scenario.obstacles, preferred[i], params);
+    });
+
+    Points positions(n);
+    int at_goal = 0;
+    double remaining = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      res.distance[i] += (next[i].position - state[i].position).norm();
+      res.max_speed = std::max(res.max_speed, next[i].velocity.norm());
+      res.max_accel = std::max(res.max_accel, (next[i].velocity - state[i].velocity).norm() / dt);
+      positions[i] = next[i].position;
+      const double off = (next[i].position - res.goal[i]).norm();
+      if (off <= params.goal_tolerance) ++at_goal;
+      remaining += std::max(0.0, off - params.goal_tolerance);
+    }
+    state.swap(next);
+    res.min_robot_distance = std::min(res.min_robot_distance, min_pairwise_distance(positions));
+    res.min_obstacle_clearance = std::min(res.min_obstacle_clearance, clearance(positions, scenario.obstacles, r));
+    if (options.record_trajectory) res.trajectory.push_back(state);
+    res.steps = step;
+    if (options.progress && step % options.progress_every == 0) options.progress(step, at_goal);
+    if (at_goal == static_cast<int>(n)) {
+      res.formed = true;
+      break;
+    }
+    // A stall: the robots' total distance to their goals has not shrunk for stall_steps.
+    if (remaining < best_remaining - 1e-3 * r) {
+      best_remaining = remaining;
+      last_progress = step;
+    } else if (step - last_progress >= scenario.controller.stall_steps && step > breaking_until) {
+      ++res.stalls;
+      breaking_until = step + scenario.controller.stall_steps / 2;
+      last_progress = step;
+    }
+    if (step == scenario.controller.max_steps)
+      res.reason = fmt::format("step limit {} reached with {} of {} robots at their goals ({} stalls)",
+                               scenario.controller.max_steps, at_goal, n, res.stalls);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    res.total_distance += res.distance[i];
+    res.final_position.push_back(state[i].position);
+  }
+  res.sim_time_s = res.steps * dt;
+  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+nlohmann::json report_json(const Plan& plan, const SimResult& res) {
+  nlohmann::json j = to_json(plan);
+  j["formed"] = res.formed;
+  if (!res.formed) j["reason"] = res.reason;
+  j["steps"] = res.steps;
+  j["sim_time_s"] = res.sim_time_s;
+  j["wall_time_s"] = res.wall_time_s;
+  j["total_distance"] = res.total_distance;
+  j["min_robot_distance"] = res.min_robot_distance;
+  j["min_obstacle_clearance"] =
+      std::isfinite(res.min_obstacle_clearance) ? nlohmann::json(res.min_obstacle_clearance) : nlohmann::json();
+  j["max_speed"] = res.max_speed;
+  j["max_accel"] = res.max_accel;
+  j["stalls"] = res.stalls;
+  auto robots = nlohmann::json::array();
+  for (std::size_t i = 0; i < res.goal.size(); ++i) {
+    robots.push_back({{"id", i},
+                      {"group", res.group_of[i]},
+                      {"start", {plan.starts[i].x(), plan.starts[i].y()}},
+                      {"goal", {res.goal[i].x(), res.goal[i].y()}},
+                      {"final", {res.final_position[i].x(), res.final_position[i].y()}},
+                      {"distance", res.distance[i]}});
+  }
+  j["robots"] = std::move(robots);
+  return j;
+}
+
+void write_trajectory_csv(const std::string& path, const SimResult& res, double dt) {
+  std::ofstream f(path);
+  if (!f) throw InputError(path, "--out", "cannot write the file");
+  f << "step,time,robot,group,x,y,vx,vy\n";
+  std::string line;
+  for (std::size_t k = 0; k < res.trajectory.size(); ++k) {
+    for (std::size_t i = 0; i < res.trajectory[k].size(); ++i) {
+      const auto& s = res.trajectory[k][i];
+      line = fmt::format("{},{:.6g},{},{},{:.17g},{:.17g},{:.17g},{:.17g}\n", k, k * dt, i, res.group_of[i],
+                         s.position.x(), s.position.y(), s.velocity.x(), s.velocity.y());
+      f << line;
+    }
+  }
+  if (!f) throw InputError(path, "--out", "cannot write the file");
+}
+
+}  // namespace swarmform

@@ -18,6 +18,12 @@ patterns:                 # one group per pattern, in this order
   - {glyph: Z, robots: 11}
   - {glyph: Z, robots: 11}
   - {glyph: U, robots: 10}
-controller: {dt: 0.05, goal_tolerance: 0.05, max_steps: 20000}
+controller:
+  dt: 0.05                # tau [s]
+  goal_tolerance: 0.05    # a robot is at its goal within this distance
+  max_steps: 20000
+  time_horizon: 1.0       # ORCA horizon for other robots [s] (>= V_p / a, so braking suffices)
+  obstacle_time_horizon: 1.0
+  safety_margin: 0.1      # ORCA avoids with radius r * 1.1; goals are planned that far apart
 solver:
   obstacle_sides: 12      # goals outside a 12-gon around each obstacle; 4 is the paper's square (16)

@@ -9,6 +9,7 @@ ControllerParams ControllerParams::from(const Scenario& s) {
   const auto& k = s.controller;
   c.robot_radius = s.robots.radius;
   c.orca.radius = s.robots.radius * (1 + k.safety_margin);
+  c.orca.contact_radius = s.robots.radius;
   c.orca.max_speed = s.robots.max_speed;
   c.orca.max_accel = s.robots.max_accel;
   c.orca.dt = k.dt;

@@ -139,11 +139,21 @@ void program3(const std::vector<Line>& lines, std::size_t hard, std::size_t begi
 
 // The ORCA half-plane for avoiding `other` (velocity `other_v`) within `horizon`, taking the
 // share `responsibility` of the avoidance (1/2 between robots, 1 against obstacles).
+// `combined_radius` includes the safety margin, `contact_radius` does not. Against obstacles,
+// inside the margin (but not touching) the radius shrinks to the current distance, so the line
+// forbids coming closer instead of demanding a jump back out in one step, which the
+// acceleration limit could not give (a random start may lie inside the margin). Between robots
+// the margin keeps its full push, which keeps crowds apart.
 Line orca_line(const Vec2& pos, const Vec2& vel, const Vec2& other_pos, const Vec2& other_v,
-               double combined_radius, double horizon, double dt, double responsibility) {
+               double combined_radius, double contact_radius, double horizon, double dt,
+               double responsibility, bool shrink_inside_margin) {
   const Vec2 rel_pos = other_pos - pos;
   const Vec2 rel_vel = vel - other_v;
   const double dist_sq = rel_pos.squaredNorm();
+  if (dist_sq <= contact_radius * contact_radius)
+    combined_radius = contact_radius;
+  else if (shrink_inside_margin)
+    combined_radius = std::min(combined_radius, std::sqrt(dist_sq) * (1 - 1e-9));
   const double r_sq = combined_radius * combined_radius;
   Line line;
   Vec2 u;
@@ -204,22 +214,41 @@ Vec2 orca_velocity(std::size_t self, const std::vector<MovingDisk>& robots,
   const VelocityLens lens{Vec2::Zero(), p.max_speed, me.velocity, p.max_accel * p.dt};
   std::vector<Line> lines;
   lines.reserve(obstacles.size() + neighbors.size());
+  const double contact = p.contact_radius > 0 ? p.contact_radius : p.radius;
   for (const Disk& o : obstacles) {
     const double reach = p.radius + o.radius;
     // Only obstacles that could be reached within the horizon matter.
     if ((o.center - me.position).norm() - reach > p.max_speed * p.obstacle_time_horizon) continue;
-    lines.push_back(orca_line(me.position, me.velocity, o.center, Vec2::Zero(), reach,
-                              p.obstacle_time_horizon, p.dt, 1.0));
+    lines.push_back(orca_line(me.position, me.velocity, o.center, Vec2::Zero(), reach, contact + o.radius,
+                              p.obstacle_time_horizon, p.dt, 1.0, true));
+  }
+  const std::size_t obstacle_lines = lines.size();
+  // Two half-planes per neighbour: "no contact within one step" (hard when the program is
+  // infeasible: if both robots keep it they cannot overlap after this step) and ORCA's own
+  // "no contact within the time horizon" (given up gracefully when the lens is too small).
+  for (int j : neighbors) {
+    const MovingDisk& other = robots[static_cast<std::size_t>(j)];
+    lines.push_back(orca_line(me.position, me.velocity, other.position, other.velocity,
+                              2 * contact, 2 * contact, p.dt, p.dt, 0.5, false));
   }
   const std::size_t hard = lines.size();
   for (int j : neighbors) {
     const MovingDisk& other = robots[static_cast<std::size_t>(j)];
     lines.push_back(orca_line(me.position, me.velocity, other.position, other.velocity,
-                              2 * p.radius, p.time_horizon, p.dt, 0.5));
+                              2 * p.radius, 2 * contact, p.time_horizon, p.dt, 0.5, false));
   }
   Vec2 result;
   const std::size_t failed = program2(lines, lens, preferred, false, &result);
-  if (failed < lines.size()) program3(lines, hard, failed, lens, &result);
+  if (failed >= hard && failed < lines.size()) {
+    program3(lines, hard, failed, lens, &result);
+  } else if (failed >= obstacle_lines && failed < hard) {
+    // Even one step ahead the lens cannot keep clear of every neighbour: least violation of
+    // all robot half-planes, obstacles still hard.
+    program3(lines, obstacle_lines, failed, lens, &result);
+  } else if (failed < obstacle_lines) {
+    // The obstacles alone leave nothing (the robot comes too fast): least violation of all.
+    program3(lines, 0, failed, lens, &result);
+  }
   // Rounding can leave the result a hair outside a disk: the limits are exact by contract.
   return lens.project(result);
 }

@@ -10,6 +10,7 @@
 
 #include "parallel.hpp"
 #include "swarmform/error.hpp"
+#include "swarmform/rng.hpp"
 
 namespace swarmform {
 
@@ -79,11 +80,17 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
       have_warm[g] = true;
     });
     if (step <= breaking_until) {
-      // Symmetry breaking after a stall: robots not yet at their goals veer 45 degrees to the
-      // right of their preferred direction for a while, which unties symmetric stand-offs.
-      for (std::size_t i = 0; i < n; ++i)
-        if ((state[i].position - res.goal[i]).norm() > params.goal_tolerance)
-          preferred[i] = rotate(preferred[i], -std::numbers::pi / 4);
+      // Symmetry breaking after a stall: every robot not yet at its goal turns its preferred
+      // velocity by its own angle in [-60, 60] degrees and scales it by its own factor in
+      // [-0.5, 1] (a third of them back off), drawn from (robot id, stall count), for stall_steps / 2
+      // steps. Robots in a
+      // symmetric stand-off (a ring closing on its centre) then no longer mirror each other.
+      for (std::size_t i = 0; i < n; ++i) {
+        if ((state[i].position - res.goal[i]).norm() <= params.goal_tolerance) continue;
+        Rng rng((static_cast<std::uint64_t>(res.stalls) << 32) ^ i);
+        const double angle = rng.uniform(-1, 1) * std::numbers::pi / 3;
+        preferred[i] = rng.uniform(-0.5, 1.0) * rotate(preferred[i], angle);
+      }
     }
     // Lines 4-5, per robot: ORCA against neighbours of any group and obstacles, then (24).
     const NeighborGrid grid(state, params.orca.neighbor_dist);

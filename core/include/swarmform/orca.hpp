@@ -12,6 +12,7 @@ namespace swarmform {
 
 struct OrcaParams {
   double radius = 1;             // the robots' radius used for avoidance (with any margin)
+  double contact_radius = 0;     // the true radius, for the one-step no-contact lines (0: radius)
   double max_speed = 2;          // V_p
   double max_accel = 4;          // a
   double dt = 0.05;              // tau

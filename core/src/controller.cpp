@@ -1,6 +1,10 @@
 #include "swarmform/controller.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "swarmform/rng.hpp"
 
 namespace swarmform {
 
@@ -27,15 +31,52 @@ ControllerParams ControllerParams::from(const Scenario& s) {
   return c;
 }
 
-Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const ControllerParams& params) {
+namespace {
+
+// The unit direction from `p` to `goal`, or past the first obstacle in the way.
+Vec2 heading(const Vec2& p, const Vec2& goal, const std::vector<Disk>& obstacles, double clearance,
+             double lookahead) {
+  const Vec2 to_goal = goal - p;
+  const double length_sq = to_goal.squaredNorm();
+  const Vec2 straight = to_goal / std::sqrt(length_sq);
+  const Disk* first = nullptr;
+  double first_t = 2;
+  for (const Disk& o : obstacles) {
+    const double reach = o.radius + clearance;
+    const double t = std::clamp((o.center - p).dot(to_goal) / length_sq, 0.0, 1.0);
+    if ((p + t * to_goal - o.center).norm() >= reach) continue;
+    if ((o.center - p).norm() - reach > lookahead) continue;  // far yet: the paper's straight line
+    if ((goal - o.center).norm() < reach) continue;  // the goal hugs this obstacle: go straight
+    if (t < first_t) first_t = t, first = &o;
+  }
+  if (!first) return straight;
+  const Vec2 to_center = first->center - p;
+  const double d = to_center.norm();
+  const double reach = first->radius + clearance;
+  const Vec2 u = to_center / d;
+  // Inside the clearance ring: slide along the obstacle; outside: the tangent direction.
+  const double beta = d > reach ? std::asin(reach / d) : std::numbers::pi / 2;
+  auto turned = [&](double angle) {
+    return Vec2(std::cos(angle) * u.x() - std::sin(angle) * u.y(), std::sin(angle) * u.x() + std::cos(angle) * u.y());
+  };
+  const Vec2 left = turned(beta), right = turned(-beta);
+  return left.dot(straight) >= right.dot(straight) ? left : right;
+}
+
+}  // namespace
+
+Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const std::vector<Disk>& obstacles,
+                        const ControllerParams& params) {
   const Vec2 to_goal = goal - position;
   const double dist = to_goal.norm();
   if (dist == 0) return Vec2::Zero();
-  return params.orca.max_speed * std::min(1.0, dist / params.gain_distance) * (to_goal / dist);
+  const double clearance = params.orca.radius;
+  return params.orca.max_speed * std::min(1.0, dist / params.gain_distance) *
+         heading(position, goal, obstacles, clearance, 2 * params.orca.max_speed * params.orca.obstacle_time_horizon);
 }
 
 GroupCommand group_step(const Points& positions, const Points& goals, const Assignment* warm,
-                        const ControllerParams& params) {
+                        const std::vector<Disk>& obstacles, const ControllerParams& params) {
   GroupCommand cmd;
   const auto n = static_cast<Eigen::Index>(positions.size());
   if (params.reassign || !warm) {
@@ -52,16 +93,23 @@ GroupCommand group_step(const Points& positions, const Points& goals, const Assi
   cmd.preferred.reserve(positions.size());
   for (std::size_t i = 0; i < positions.size(); ++i)
     cmd.preferred.push_back(preferred_velocity(
-        positions[i], goals[static_cast<std::size_t>(cmd.goal_of_robot[i])], params));
+        positions[i], goals[static_cast<std::size_t>(cmd.goal_of_robot[i])], obstacles, params));
   return cmd;
 }
 
-MovingDisk robot_step(std::size_t self, const std::vector<MovingDisk>& robots,
+Vec2 nudge(const Vec2& preferred, std::size_t robot, int step, double max_speed) {
+  Rng rng((static_cast<std::uint64_t>(robot) << 32) ^ static_cast<std::uint64_t>(step) ^ 0x5eedULL);
+  const double angle = rng.uniform(0, 2 * std::numbers::pi);
+  return preferred + 1e-4 * max_speed * Vec2(std::cos(angle), std::sin(angle));
+}
+
+MovingDisk robot_step(std::size_t self, int step, const std::vector<MovingDisk>& robots,
                       const NeighborGrid& grid, const std::vector<Disk>& obstacles,
                       const Vec2& preferred, const ControllerParams& params) {
   const auto neighbors = grid.near(self, params.orca.neighbor_dist, params.orca.max_neighbors);
   MovingDisk next;
-  next.velocity = orca_velocity(self, robots, neighbors, obstacles, preferred, params.orca);
+  next.velocity = orca_velocity(self, robots, neighbors, obstacles,
+                                nudge(preferred, self, step, params.orca.max_speed), params.orca);
   next.position = robots[self].position + next.velocity * params.orca.dt;
   return next;
 }

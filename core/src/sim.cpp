@@ -70,7 +70,8 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
       const auto& group = plan.groups[g];
       Points positions;
       for (int id : group.robots) positions.push_back(state[static_cast<std::size_t>(id)].position);
-      GroupCommand cmd = group_step(positions, group.goals, have_warm[g] ? &warm[g] : nullptr, params);
+      GroupCommand cmd = group_step(positions, group.goals, have_warm[g] ? &warm[g] : nullptr,
+                                    scenario.obstacles, params);
       for (std::size_t i = 0; i < group.robots.size(); ++i) {
         const auto id = static_cast<std::size_t>(group.robots[i]);
         res.goal[id] = group.goals[static_cast<std::size_t>(cmd.goal_of_robot[i])];
@@ -95,7 +96,7 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
     // Lines 4-5, per robot: ORCA against neighbours of any group and obstacles, then (24).
     const NeighborGrid grid(state, params.orca.neighbor_dist);
     pool.parallel_for(n, [&](std::size_t i) {
-      next[i] = robot_step(i, state, grid, scenario.obstacles, preferred[i], params);
+      next[i] = robot_step(i, step, state, grid, scenario.obstacles, preferred[i], params);
     });
 
     Points positions(n);
@@ -120,8 +121,10 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
       res.formed = true;
       break;
     }
-    // A stall: the robots' total distance to their goals has not shrunk for stall_steps.
-    if (remaining < best_remaining - 1e-3 * r) {
+    // A stall: within stall_steps the robots' total distance to their goals has shrunk neither
+    // by 5 % nor by a quarter of what one robot covers at full speed (creeping counts as stuck).
+    const double window_gain = 0.25 * scenario.robots.max_speed * dt * scenario.controller.stall_steps;
+    if (remaining < best_remaining * 0.95 || remaining < best_remaining - window_gain) {
       best_remaining = remaining;
       last_progress = step;
     } else if (step - last_progress >= scenario.controller.stall_steps && step > breaking_until) {

@@ -28,14 +28,23 @@ struct GroupCommand {
   Assignment assignment;           // keep for the next step's warm start
 };
 GroupCommand group_step(const Points& positions, const Points& goals, const Assignment* warm,
+                        const std::vector<Disk>& obstacles, const ControllerParams& params);
+
+// Eq. (19): V_p min(1, |q - p| / K_c) u. The paper's u points straight at the goal; when an
+// obstacle blocks that straight line, u is instead the tangent past the first blocking
+// obstacle on the side nearer the goal direction (ORCA alone stops a robot aimed at an
+// obstacle's centre, a local minimum).
+Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const std::vector<Disk>& obstacles,
                         const ControllerParams& params);
 
-// Eq. (19): V_p min(1, |q - p| / K_c) (q - p) / |q - p|.
-Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const ControllerParams& params);
+// A tiny deterministic nudge of the preferred velocity (1e-4 V_p, direction from robot id
+// and step), as RVO2's examples do with random noise: exactly symmetric encounters (two
+// robots head-on, a robot aimed at an obstacle's centre) otherwise end in a stand-off.
+Vec2 nudge(const Vec2& preferred, std::size_t robot, int step, double max_speed);
 
-// One robot's step: its collision-free velocity (23) against its neighbours of any group and
-// the obstacles, and its new position (24).
-MovingDisk robot_step(std::size_t self, const std::vector<MovingDisk>& robots,
+// One robot's step at `step`: its collision-free velocity (23) against its neighbours of any
+// group and the obstacles, and its new position (24).
+MovingDisk robot_step(std::size_t self, int step, const std::vector<MovingDisk>& robots,
                       const NeighborGrid& grid, const std::vector<Disk>& obstacles,
                       const Vec2& preferred, const ControllerParams& params);
 

@@ -103,3 +103,57 @@ TEST(Cli, BadInputExitsTwoWithAMessage) {
   EXPECT_EQ(r.code, 0);
   fs::remove_all(dir);
 }
+
+TEST(Cli, SimWritesReportAndTrajectory) {
+  const fs::path out = temp_dir("sim");
+  const Result r = run("sim " + scenario("tests/tiny.yaml") + " --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("formed yes"), std::string::npos) << r.output;
+  std::ifstream f(out / "report.json");
+  const auto j = nlohmann::json::parse(f);
+  for (const char* key : {"formed", "steps", "sim_time_s", "wall_time_s", "total_distance", "min_robot_distance",
+                          "min_obstacle_clearance", "robots", "groups", "starts"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["formed"].get<bool>());
+  ASSERT_EQ(j["robots"].size(), 8u);
+  for (const char* key : {"id", "group", "start", "goal", "final", "distance"}) EXPECT_TRUE(j["robots"][0].contains(key));
+  std::ifstream csv(out / "trajectory.csv");
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "step,time,robot,group,x,y,vx,vy");
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 8 * (j["steps"].get<int>() + 1));  // every robot at every step, step 0 included
+  fs::remove_all(out);
+}
+
+TEST(Cli, SimThatCannotFinishExitsOne) {
+  const fs::path out = temp_dir("stuck");
+  const Result r = run("sim " + scenario("tests/stuck.yaml") + " --out " + out.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.output.find("not formed: step limit 10 reached"), std::string::npos) << r.output;
+  fs::remove_all(out);
+}
+
+TEST(Cli, TrialsWriteSummaryAndCsv) {
+  const fs::path out = temp_dir("trials");
+  const Result r = run("trials " + scenario("tests/tiny.yaml") + " --trials 3 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("total distance L"), std::string::npos) << r.output;
+  std::ifstream f(out / "summary.json");
+  const auto j = nlohmann::json::parse(f);
+  for (const char* m : {"grouped", "whole"}) {
+    EXPECT_EQ(j[m]["formed"], 3);
+    for (const char* key : {"total_distance", "sim_time_s", "wall_time_s"}) {
+      EXPECT_TRUE(j[m][key].contains("mean"));
+      EXPECT_TRUE(j[m][key].contains("std"));
+    }
+  }
+  std::ifstream csv(out / "trials.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 6);  // 3 seeds x 2 methods
+  EXPECT_EQ(run("trials " + scenario("tests/tiny.yaml")).code, 2);  // --trials is required
+  fs::remove_all(out);
+}

@@ -71,8 +71,11 @@ Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const std::vecto
   const double dist = to_goal.norm();
   if (dist == 0) return Vec2::Zero();
   const double clearance = params.orca.radius;
-  return params.orca.max_speed * std::min(1.0, dist / params.gain_distance) *
-         heading(position, goal, obstacles, clearance, 2 * params.orca.max_speed * params.orca.obstacle_time_horizon);
+  const Vec2 direction =
+      params.steer_around
+          ? heading(position, goal, obstacles, clearance, 2 * params.orca.max_speed * params.orca.obstacle_time_horizon)
+          : Vec2(to_goal / dist);
+  return params.orca.max_speed * std::min(1.0, dist / params.gain_distance) * direction;
 }
 
 GroupCommand group_step(const Points& positions, const Points& goals, const Assignment* warm,

@@ -66,12 +66,14 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
 
   for (int step = 1; step <= scenario.controller.max_steps; ++step) {
     // Algorithm 2, lines 2-3, per group: re-assign on p(k-1), preferred velocities (19).
+    ControllerParams step_params = params;
+    step_params.steer_around = step > breaking_until;  // a stall may come from steering itself
     pool.parallel_for(plan.groups.size(), [&](std::size_t g) {
       const auto& group = plan.groups[g];
       Points positions;
       for (int id : group.robots) positions.push_back(state[static_cast<std::size_t>(id)].position);
       GroupCommand cmd = group_step(positions, group.goals, have_warm[g] ? &warm[g] : nullptr,
-                                    scenario.obstacles, params);
+                                    scenario.obstacles, step_params);
       for (std::size_t i = 0; i < group.robots.size(); ++i) {
         const auto id = static_cast<std::size_t>(group.robots[i]);
         res.goal[id] = group.goals[static_cast<std::size_t>(cmd.goal_of_robot[i])];
@@ -153,7 +155,8 @@ nlohmann::json report_json(const Plan& plan, const SimResult& res) {
   j["sim_time_s"] = res.sim_time_s;
   j["wall_time_s"] = res.wall_time_s;
   j["total_distance"] = res.total_distance;
-  j["min_robot_distance"] = res.min_robot_distance;
+  j["min_robot_distance"] =
+      std::isfinite(res.min_robot_distance) ? nlohmann::json(res.min_robot_distance) : nlohmann::json();
   j["min_obstacle_clearance"] =
       std::isfinite(res.min_obstacle_clearance) ? nlohmann::json(res.min_obstacle_clearance) : nlohmann::json();
   j["max_speed"] = res.max_speed;

@@ -16,6 +16,7 @@ struct ControllerParams {
   double gain_distance = 1;  // K_c of eq. (19), >= V_p * tau
   double goal_tolerance = 0.05;
   bool reassign = true;      // re-solve the assignment every step (Algorithm 2, line 2)
+  bool steer_around = true;  // tangent past blocking obstacles (off while breaking a stall)
 
   static ControllerParams from(const Scenario& scenario);
 };

@@ -1,0 +1,139 @@
+#include "swarmform/sim.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "swarmform/trials.hpp"
+
+using namespace swarmform;
+
+namespace {
+
+Scenario scenario(const std::string& name) {
+  return load_scenario(std::string(SWARMFORM_SOURCE_DIR) + "/scenarios/" + name);
+}
+
+// Every invariant of a run, recomputed from the trajectory by brute force.
+void check_run(const Scenario& s, const SimResult& res) {
+  const double r = s.robots.radius, dt = s.controller.dt, tol = 1e-9;
+  ASSERT_EQ(static_cast<int>(res.trajectory.size()), res.steps + 1);
+  double total = 0, least_gap = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < res.trajectory.size(); ++k) {
+    const auto& now = res.trajectory[k];
+    for (std::size_t i = 0; i < now.size(); ++i) {
+      for (std::size_t j = i + 1; j < now.size(); ++j)
+        least_gap = std::min(least_gap, (now[i].position - now[j].position).norm());
+      for (const Disk& o : s.obstacles)
+        ASSERT_GE((now[i].position - o.center).norm(), r + o.radius - tol) << "robot " << i << " in an obstacle, step " << k;
+      ASSERT_LE(now[i].velocity.norm(), s.robots.max_speed + tol) << "speed, robot " << i << " step " << k;
+      if (k == 0) continue;
+      const auto& before = res.trajectory[k - 1][i];
+      ASSERT_LE((now[i].velocity - before.velocity).norm(), s.robots.max_accel * dt + tol)
+          << "acceleration, robot " << i << " step " << k;
+      ASSERT_LT((now[i].position - (before.position + now[i].velocity * dt)).norm(), 1e-9)
+          << "p(k) = p(k-1) + v(k) tau, robot " << i << " step " << k;
+      total += (now[i].position - before.position).norm();
+    }
+  }
+  EXPECT_GE(least_gap, 2 * r - tol) << "two robots overlapped";
+  if (std::isfinite(least_gap)) {
+    EXPECT_NEAR(least_gap, res.min_robot_distance, 1e-9);
+  }
+  EXPECT_NEAR(total, res.total_distance, 1e-9 * std::max(1.0, total));
+  double by_robot = 0;
+  for (double d : res.distance) by_robot += d;
+  EXPECT_NEAR(by_robot, res.total_distance, 1e-9 * std::max(1.0, total));
+  if (res.formed) {
+    for (std::size_t i = 0; i < res.goal.size(); ++i)
+      EXPECT_LE((res.trajectory.back()[i].position - res.goal[i]).norm(), s.controller.goal_tolerance + tol)
+          << "robot " << i << " reported formed away from its goal";
+  }
+}
+
+SimResult run(const Scenario& s, std::uint64_t seed, Method m, int threads = 0) {
+  SimOptions o;
+  o.threads = threads;
+  return simulate(s, make_plan(s, seed, m), o);
+}
+
+}  // namespace
+
+TEST(Sim, ZzuBothMethodsFormWithEveryInvariant) {
+  const Scenario s = scenario("zzu.yaml");
+  for (std::uint64_t seed : {1, 2, 3}) {
+    for (Method m : {Method::kGrouped, Method::kWhole}) {
+      SCOPED_TRACE(seed);
+      const SimResult res = run(s, seed, m);
+      EXPECT_TRUE(res.formed) << res.reason;
+      check_run(s, res);
+    }
+  }
+}
+
+TEST(Sim, TwoRobotsHeadOn) {
+  const Scenario s = scenario("tests/headon.yaml");
+  const SimResult res = run(s, 1, Method::kGrouped);
+  EXPECT_TRUE(res.formed) << res.reason;
+  check_run(s, res);
+  // Each swaps places: the goal is the other's start.
+  EXPECT_LT((res.final_position[0] - Vec2(18, 5)).norm(), 0.06);
+  EXPECT_LT((res.final_position[1] - Vec2(2, 5)).norm(), 0.06);
+  EXPECT_LT(res.sim_time_s, 16.0);  // 16 units at 2 units/s is 8 s; the dodge costs a little
+}
+
+TEST(Sim, FourWayCrossing) {
+  const Scenario s = scenario("tests/crossing4.yaml");
+  const SimResult res = run(s, 1, Method::kGrouped);
+  EXPECT_TRUE(res.formed) << res.reason;
+  check_run(s, res);
+}
+
+TEST(Sim, GoalStraightBehindAnObstacle) {
+  const Scenario s = scenario("tests/behind_obstacle.yaml");
+  const SimResult res = run(s, 1, Method::kGrouped);
+  EXPECT_TRUE(res.formed) << res.reason;
+  check_run(s, res);
+  EXPECT_LT(res.sim_time_s, 16.0);  // it goes round, and does not wait for a stall
+}
+
+TEST(Sim, AntipodalSwapOfOneHundredRobots) {
+  const Scenario s = scenario("circle100.yaml");
+  const SimResult res = run(s, 1, Method::kGrouped);
+  EXPECT_TRUE(res.formed) << res.reason;
+  check_run(s, res);
+  for (std::size_t i = 0; i < 100; ++i)  // no re-assignment: robot i ends opposite its start
+    EXPECT_LT((res.final_position[i] - (Vec2(86, 86) - res.trajectory[0][i].position)).norm(), 0.06);
+}
+
+TEST(Sim, StepLimitIsReportedNotFormed) {
+  const Scenario s = scenario("tests/stuck.yaml");
+  const SimResult res = run(s, 1, Method::kGrouped);
+  EXPECT_FALSE(res.formed);
+  EXPECT_NE(res.reason.find("step limit 10 reached"), std::string::npos) << res.reason;
+  EXPECT_EQ(res.steps, 10);
+}
+
+TEST(Sim, DeterministicAcrossRunsAndThreadCounts) {
+  const Scenario s = scenario("zzu.yaml");
+  const SimResult a = run(s, 7, Method::kGrouped, 1), b = run(s, 7, Method::kGrouped, 2),
+                  c = run(s, 7, Method::kGrouped, 1);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t k = 0; k < a.trajectory.size(); ++k)
+    for (std::size_t i = 0; i < a.trajectory[k].size(); ++i) {
+      ASSERT_EQ(a.trajectory[k][i].position, b.trajectory[k][i].position);
+      ASSERT_EQ(a.trajectory[k][i].position, c.trajectory[k][i].position);
+    }
+}
+
+TEST(Sim, FiftyZzuTrialsPerMethodFormWithoutViolations) {
+  const Scenario s = scenario("zzu.yaml");
+  const auto records = run_trials(s, 1, 50, {Method::kGrouped, Method::kWhole}, 2);
+  double grouped = 0, whole = 0;
+  for (const auto& t : records) {
+    EXPECT_TRUE(t.formed) << "seed " << t.seed << " " << to_string(t.method) << ": " << t.reason;
+    EXPECT_EQ(t.violations, 0) << "seed " << t.seed << " " << to_string(t.method);
+    (t.method == Method::kGrouped ? grouped : whole) += t.total_distance;
+  }
+  EXPECT_LT(grouped, 0.6 * whole);  // the paper's headline: grouping shortens the paths
+}

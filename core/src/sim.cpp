@@ -83,16 +83,30 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
       have_warm[g] = true;
     });
     if (step <= breaking_until) {
-      // Symmetry breaking after a stall: every robot not yet at its goal turns its preferred
-      // velocity by its own angle in [-60, 60] degrees and scales it by its own factor in
-      // [-0.5, 1] (a third of them back off), drawn from (robot id, stall count), for stall_steps / 2
-      // steps. Robots in a
-      // symmetric stand-off (a ring closing on its centre) then no longer mirror each other.
+      // Symmetry breaking after a stall, for stall_steps / 2 steps, with factors drawn from
+      // (robot id, stall count): every robot not yet at its goal turns its preferred velocity
+      // by its own angle in [-60, 60] degrees and scales it by [-0.5, 1] (a third back off);
+      // robots parked at their goals next to such a robot step aside at up to V_p / 4 in a
+      // direction of their own. Robots in a symmetric stand-off (a ring closing on its centre,
+      // a robot stuck behind a parked one) then no longer mirror or block each other.
+      std::vector<MovingDisk> unfinished;
+      for (std::size_t i = 0; i < n; ++i)
+        if ((state[i].position - res.goal[i]).norm() > params.goal_tolerance) unfinished.push_back(state[i]);
+      const double near = 3 * params.orca.radius * 2;
       for (std::size_t i = 0; i < n; ++i) {
-        if ((state[i].position - res.goal[i]).norm() <= params.goal_tolerance) continue;
         Rng rng((static_cast<std::uint64_t>(res.stalls) << 32) ^ i);
         const double angle = rng.uniform(-1, 1) * std::numbers::pi / 3;
-        preferred[i] = rng.uniform(-0.5, 1.0) * rotate(preferred[i], angle);
+        const double scale = rng.uniform(-0.5, 1.0);
+        if ((state[i].position - res.goal[i]).norm() > params.goal_tolerance) {
+          preferred[i] = scale * rotate(preferred[i], angle);
+          continue;
+        }
+        for (const auto& u : unfinished) {
+          if ((u.position - state[i].position).norm() > near) continue;
+          const double side = rng.uniform(0, 2 * std::numbers::pi);
+          preferred[i] += 0.25 * scenario.robots.max_speed * Vec2(std::cos(side), std::sin(side));
+          break;
+        }
       }
     }
     // Lines 4-5, per robot: ORCA against neighbours of any group and obstacles, then (24).

@@ -6,12 +6,14 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
+#include <cstdlib>
 #include <optional>
 #include <thread>
 
 #include "swarmform/error.hpp"
 #include "swarmform/planner.hpp"
 #include "swarmform/scenario.hpp"
+#include "swarmform/render.hpp"
 #include "swarmform/sim.hpp"
 #include "swarmform/trials.hpp"
 
@@ -109,6 +111,7 @@ int run_trials(const TrialsOptions& o) {
   const nlohmann::json summary = trials_summary(records);
   write_json(dir / "summary.json", summary);
   write_trials_csv((dir / "trials.csv").string(), records);
+  render_trials(summary, dir.string());
 
   fmt::print("{}: {} trials (seeds {}..{}), {} robots\n", s.name, o.trials, first, first + o.trials - 1, s.robots.count);
   fmt::print("  {:<28} {:>22} {:>22}\n", "", "without grouping", "grouping-based");
@@ -135,6 +138,38 @@ int run_trials(const TrialsOptions& o) {
   return all ? 0 : 1;
 }
 
+int run_render(const std::string& dir, bool png) {
+  std::vector<std::string> files;
+  if (fs::exists(fs::path(dir) / "report.json")) {
+    files = render_run(read_run(dir), dir);
+  }
+  if (fs::exists(fs::path(dir) / "summary.json")) {
+    std::ifstream f(fs::path(dir) / "summary.json");
+    nlohmann::json summary;
+    try {
+      summary = nlohmann::json::parse(f);
+    } catch (const std::exception& e) {
+      throw InputError((fs::path(dir) / "summary.json").string(), "", std::string("not valid JSON: ") + e.what());
+    }
+    files.push_back(render_trials(summary, dir));
+  }
+  if (files.empty())
+    throw InputError(dir, "OUT_DIR", "holds neither report.json (from sim or run) nor summary.json (from trials)");
+  if (png) {
+    if (std::system("command -v rsvg-convert >/dev/null 2>&1") != 0)
+      throw InputError("rsvg-convert", "--png", "not found: install Debian's librsvg2-bin");
+    for (const auto& file : std::vector<std::string>(files)) {
+      if (fs::path(file).extension() != ".svg") continue;
+      const std::string png_file = fs::path(file).replace_extension(".png").string();
+      const std::string cmd = "rsvg-convert -b white -o '" + png_file + "' '" + file + "'";
+      if (std::system(cmd.c_str()) != 0) throw InputError(file, "--png", "rsvg-convert failed");
+      files.push_back(png_file);
+    }
+  }
+  for (const auto& f : files) fmt::print("  wrote {}\n", f);
+  return 0;
+}
+
 Method method_of(const CommonOptions& o) { return o.method == "whole" ? Method::kWhole : Method::kGrouped; }
 
 int run_sim(const CommonOptions& o) {
@@ -154,10 +189,11 @@ int run_sim(const CommonOptions& o) {
   const SimResult r = simulate(s, plan, options);
   if (tty) fmt::print(stderr, "\r{:60}\r", "");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json report = report_json(plan, r);
+  nlohmann::json report = report_json(s, plan, r);
   report["wall_time_s"] = wall;
   write_json(dir / "report.json", report);
   write_trajectory_csv((dir / "trajectory.csv").string(), r, s.controller.dt);
+  render_run(read_run(dir.string()), dir.string());
 
   fmt::print("{}: {} robots, {} group(s), method {}, seed {}\n", s.name, s.robots.count, plan.groups.size(),
              to_string(method), seed);
@@ -167,7 +203,8 @@ int run_sim(const CommonOptions& o) {
              r.min_robot_distance, 2 * s.robots.radius,
              std::isfinite(r.min_obstacle_clearance) ? fmt::format("{:.4f}", r.min_obstacle_clearance) : "-",
              wall * 1e3);
-  fmt::print("  wrote {} and {}\n", (dir / "report.json").string(), (dir / "trajectory.csv").string());
+  fmt::print("  wrote {}, {} and pictures\n", (dir / "report.json").string(), (dir / "trajectory.csv").string());
+  fmt::print("  player: {}\n", fs::absolute(dir / "player.html").string());
   if (!r.formed) {
     fmt::print(stderr, "not formed: {}\n", r.reason);
     return 1;
@@ -189,6 +226,11 @@ int main(int argc, char** argv) {
   TrialsOptions trials_opts;
   auto* trials = app.add_subcommand("trials", "Monte Carlo over seeds, both methods side by side");
   add_trials_options(trials, trials_opts);
+  std::string render_dir;
+  bool render_png = false;
+  auto* render = app.add_subcommand("render", "redraw the pictures and the player of an output folder");
+  render->add_option("out_dir", render_dir, "an output folder of sim, run or trials")->required();
+  render->add_flag("--png", render_png, "also export every SVG as PNG (needs rsvg-convert)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -199,6 +241,7 @@ int main(int argc, char** argv) {
     if (*plan) return run_plan(plan_opts);
     if (*sim) return run_sim(sim_opts);
     if (*trials) return run_trials(trials_opts);
+    if (*render) return run_render(render_dir, render_png);
   } catch (const InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;

@@ -161,8 +161,17 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
   return res;
 }
 
-nlohmann::json report_json(const Plan& plan, const SimResult& res) {
+nlohmann::json report_json(const Scenario& scenario, const Plan& plan, const SimResult& res) {
   nlohmann::json j = to_json(plan);
+  j["workspace"] = {{"min", {scenario.workspace.min.x(), scenario.workspace.min.y()}},
+                    {"max", {scenario.workspace.max.x(), scenario.workspace.max.y()}}};
+  j["radius"] = scenario.robots.radius;
+  j["dt"] = scenario.controller.dt;
+  j["goal_tolerance"] = scenario.controller.goal_tolerance;
+  auto obstacles = nlohmann::json::array();
+  for (const auto& o : scenario.obstacles)
+    obstacles.push_back({{"center", {o.center.x(), o.center.y()}}, {"radius", o.radius}});
+  j["obstacles"] = std::move(obstacles);
   j["formed"] = res.formed;
   if (!res.formed) j["reason"] = res.reason;
   j["steps"] = res.steps;

@@ -39,8 +39,9 @@ struct SimResult {
 
 SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions& options = {});
 
-// report.json: the plan and the run.
-nlohmann::json report_json(const Plan& plan, const SimResult& result);
+// report.json: the plan, the run, and the scenario's geometry (workspace, radius, obstacles,
+// dt) so that pictures can be redrawn from the output folder alone.
+nlohmann::json report_json(const Scenario& scenario, const Plan& plan, const SimResult& result);
 // trajectory.csv: step,time,robot,group,x,y,vx,vy.
 void write_trajectory_csv(const std::string& path, const SimResult& result, double dt);
 

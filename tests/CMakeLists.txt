@@ -14,3 +14,9 @@ foreach(src ${SWARMFORM_TESTS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The HTML player in headless Chromium (installed by scripts/setup).
+add_test(NAME Browser.PlayerDrawsAndSlides
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_player_test.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/browser_test)
+set_tests_properties(Browser.PlayerDrawsAndSlides PROPERTIES TIMEOUT 300)

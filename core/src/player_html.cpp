@@ -95,7 +95,12 @@ if (location.hash === "#selftest") {
   const before = [run.frames[0][0], run.frames[0][1]];
   slider.value = frames - 1; slider.oninput(); const sig1 = signature();
   const after = [run.frames[frame][0], run.frames[frame][1]];
+  const t0 = performance.now();
+  for (let k = 0; k < 30; ++k) draw(Math.floor(k * (frames - 1) / 29));
+  const msPerFrame = (performance.now() - t0) / 30;
+  show(frames - 1);
   const result = {pass: ink0 > 1000 && sig0 !== sig1 && frame === frames - 1, frames, stride: run.stride,
+                  ms_per_frame: +msPerFrame.toFixed(2),
                   robots: n, inked: ink0, slider_changes_picture: sig0 !== sig1,
                   robot0_moved: before[0] !== after[0] || before[1] !== after[1]};
   document.getElementById("selftest").textContent = "SELFTEST " + JSON.stringify(result);

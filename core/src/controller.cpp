@@ -117,4 +117,34 @@ MovingDisk robot_step(std::size_t self, int step, const std::vector<MovingDisk>&
   return next;
 }
 
+bool StallMonitor::update(int step, double remaining, int stall_steps, double max_speed, double dt) {
+  const double window_gain = 0.25 * max_speed * dt * stall_steps;
+  if (remaining < best_remaining * 0.95 || remaining < best_remaining - window_gain) {
+    best_remaining = remaining;
+    last_progress = step;
+    return false;
+  }
+  if (step - last_progress >= stall_steps && step > breaking_until) {
+    ++stalls;
+    breaking_until = step + stall_steps / 2;
+    last_progress = step;
+    return true;
+  }
+  return false;
+}
+
+Vec2 break_symmetry(std::size_t robot, const Vec2& preferred, bool at_goal, bool near_unfinished, int stalls,
+                    double max_speed) {
+  Rng rng((static_cast<std::uint64_t>(stalls) << 32) ^ robot);
+  const double angle = rng.uniform(-1, 1) * std::numbers::pi / 3;
+  const double scale = rng.uniform(-0.5, 1.0);
+  if (!at_goal) {
+    const double c = std::cos(angle), s = std::sin(angle);
+    return scale * Vec2(c * preferred.x() - s * preferred.y(), s * preferred.x() + c * preferred.y());
+  }
+  if (!near_unfinished) return preferred;
+  const double side = rng.uniform(0, 2 * std::numbers::pi);
+  return preferred + 0.25 * max_speed * Vec2(std::cos(side), std::sin(side));
+}
+
 }  // namespace swarmform

@@ -16,11 +16,6 @@ namespace swarmform {
 
 namespace {
 
-Vec2 rotate(const Vec2& v, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
-}
-
 double clearance(const Points& positions, const std::vector<Disk>& obstacles, double r) {
   double least = std::numeric_limits<double>::infinity();
   for (const Vec2& p : positions)
@@ -61,13 +56,12 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
   ThreadPool pool(threads);
   std::vector<Vec2> preferred(n, Vec2::Zero());
   std::vector<MovingDisk> next(n);
-  double best_remaining = std::numeric_limits<double>::infinity();
-  int last_progress = 0, breaking_until = -1;
+  StallMonitor stall;
 
   for (int step = 1; step <= scenario.controller.max_steps; ++step) {
     // Algorithm 2, lines 2-3, per group: re-assign on p(k-1), preferred velocities (19).
     ControllerParams step_params = params;
-    step_params.steer_around = step > breaking_until;  // a stall may come from steering itself
+    step_params.steer_around = !stall.breaking(step);  // a stall may come from steering itself
     pool.parallel_for(plan.groups.size(), [&](std::size_t g) {
       const auto& group = plan.groups[g];
       Points positions;
@@ -82,31 +76,17 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
       warm[g] = std::move(cmd.assignment);
       have_warm[g] = true;
     });
-    if (step <= breaking_until) {
-      // Symmetry breaking after a stall, for stall_steps / 2 steps, with factors drawn from
-      // (robot id, stall count): every robot not yet at its goal turns its preferred velocity
-      // by its own angle in [-60, 60] degrees and scales it by [-0.5, 1] (a third back off);
-      // robots parked at their goals next to such a robot step aside at up to V_p / 4 in a
-      // direction of their own. Robots in a symmetric stand-off (a ring closing on its centre,
-      // a robot stuck behind a parked one) then no longer mirror or block each other.
-      std::vector<MovingDisk> unfinished;
-      for (std::size_t i = 0; i < n; ++i)
-        if ((state[i].position - res.goal[i]).norm() > params.goal_tolerance) unfinished.push_back(state[i]);
+    if (stall.breaking(step)) {
+      std::vector<char> at_goal(n);
+      for (std::size_t i = 0; i < n; ++i) at_goal[i] = (state[i].position - res.goal[i]).norm() <= params.goal_tolerance;
       const double near = 3 * params.orca.radius * 2;
+      const NeighborGrid around(state, near);
       for (std::size_t i = 0; i < n; ++i) {
-        Rng rng((static_cast<std::uint64_t>(res.stalls) << 32) ^ i);
-        const double angle = rng.uniform(-1, 1) * std::numbers::pi / 3;
-        const double scale = rng.uniform(-0.5, 1.0);
-        if ((state[i].position - res.goal[i]).norm() > params.goal_tolerance) {
-          preferred[i] = scale * rotate(preferred[i], angle);
-          continue;
-        }
-        for (const auto& u : unfinished) {
-          if ((u.position - state[i].position).norm() > near) continue;
-          const double side = rng.uniform(0, 2 * std::numbers::pi);
-          preferred[i] += 0.25 * scenario.robots.max_speed * Vec2(std::cos(side), std::sin(side));
-          break;
-        }
+        bool near_unfinished = false;
+        if (at_goal[i])
+          for (int j : around.near(i, near, static_cast<int>(n)))
+            near_unfinished = near_unfinished || !at_goal[static_cast<std::size_t>(j)];
+        preferred[i] = break_symmetry(i, preferred[i], at_goal[i], near_unfinished, res.stalls, scenario.robots.max_speed);
       }
     }
     // Lines 4-5, per robot: ORCA against neighbours of any group and obstacles, then (24).
@@ -137,17 +117,7 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
       res.formed = true;
       break;
     }
-    // A stall: within stall_steps the robots' total distance to their goals has shrunk neither
-    // by 5 % nor by a quarter of what one robot covers at full speed (creeping counts as stuck).
-    const double window_gain = 0.25 * scenario.robots.max_speed * dt * scenario.controller.stall_steps;
-    if (remaining < best_remaining * 0.95 || remaining < best_remaining - window_gain) {
-      best_remaining = remaining;
-      last_progress = step;
-    } else if (step - last_progress >= scenario.controller.stall_steps && step > breaking_until) {
-      ++res.stalls;
-      breaking_until = step + scenario.controller.stall_steps / 2;
-      last_progress = step;
-    }
+    if (stall.update(step, remaining, scenario.controller.stall_steps, scenario.robots.max_speed, dt)) res.stalls = stall.stalls;
     if (step == scenario.controller.max_steps)
       res.reason = fmt::format("step limit {} reached with {} of {} robots at their goals ({} stalls)",
                                scenario.controller.max_steps, at_goal, n, res.stalls);

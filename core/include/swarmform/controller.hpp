@@ -2,6 +2,7 @@
 // simulator and the distributed agents run the same code: states in, commands or states out.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "swarmform/assignment.hpp"
@@ -48,5 +49,30 @@ Vec2 nudge(const Vec2& preferred, std::size_t robot, int step, double max_speed)
 MovingDisk robot_step(std::size_t self, int step, const std::vector<MovingDisk>& robots,
                       const NeighborGrid& grid, const std::vector<Disk>& obstacles,
                       const Vec2& preferred, const ControllerParams& params);
+
+// The stall detector of the whole formation (run by the simulator, or by the coordinator of a
+// distributed run). A stall: within `stall_steps` the robots' total remaining distance to
+// their goals has shrunk neither by 5 % nor by a quarter of what one robot covers at full
+// speed in that time (creeping counts as stuck). Symmetry breaking then runs for
+// stall_steps / 2 steps.
+struct StallMonitor {
+  double best_remaining = std::numeric_limits<double>::infinity();
+  int last_progress = 0;
+  int breaking_until = -1;
+  int stalls = 0;
+
+  // After step `step`; returns true if a stall was declared now.
+  bool update(int step, double remaining, int stall_steps, double max_speed, double dt);
+  bool breaking(int step) const { return step <= breaking_until; }
+};
+
+// Symmetry breaking of one robot's preferred velocity during a stall, with factors drawn from
+// (robot id, stall count): a robot not at its goal turns its preferred velocity by its own
+// angle in [-60, 60] degrees and scales it by [-0.5, 1] (a third back off); a robot parked at
+// its goal next to an unfinished one (`near_unfinished`) steps aside at up to V_p / 4 in a
+// direction of its own. Symmetric stand-offs (a ring closing on its centre, a robot stuck
+// behind a parked one) then no longer mirror or block each other.
+Vec2 break_symmetry(std::size_t robot, const Vec2& preferred, bool at_goal, bool near_unfinished, int stalls,
+                    double max_speed);
 
 }  // namespace swarmform

@@ -57,6 +57,7 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
   std::vector<Vec2> preferred(n, Vec2::Zero());
   std::vector<MovingDisk> next(n);
   StallMonitor stall;
+  std::vector<char> at_goal(n, 0);  // after the last step
 
   for (int step = 1; step <= scenario.controller.max_steps; ++step) {
     // Algorithm 2, lines 2-3, per group: re-assign on p(k-1), preferred velocities (19).
@@ -77,8 +78,8 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
       have_warm[g] = true;
     });
     if (stall.breaking(step)) {
-      std::vector<char> at_goal(n);
-      for (std::size_t i = 0; i < n; ++i) at_goal[i] = (state[i].position - res.goal[i]).norm() <= params.goal_tolerance;
+      // Who is at its goal is judged as the last step ended (positions and goals of step k-1):
+      // what a coordinator of a distributed run knows when it announces the next step.
       const double near = 3 * params.orca.radius * 2;
       const NeighborGrid around(state, near);
       for (std::size_t i = 0; i < n; ++i) {
@@ -96,7 +97,7 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
     });
 
     Points positions(n);
-    int at_goal = 0;
+    int at_goal_count = 0;
     double remaining = 0;
     for (std::size_t i = 0; i < n; ++i) {
       res.distance[i] += (next[i].position - state[i].position).norm();
@@ -104,7 +105,8 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
       res.max_accel = std::max(res.max_accel, (next[i].velocity - state[i].velocity).norm() / dt);
       positions[i] = next[i].position;
       const double off = (next[i].position - res.goal[i]).norm();
-      if (off <= params.goal_tolerance) ++at_goal;
+      at_goal[i] = off <= params.goal_tolerance;
+      if (at_goal[i]) ++at_goal_count;
       remaining += std::max(0.0, off - params.goal_tolerance);
     }
     state.swap(next);
@@ -112,15 +114,15 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
     res.min_obstacle_clearance = std::min(res.min_obstacle_clearance, clearance(positions, scenario.obstacles, r));
     if (options.record_trajectory) res.trajectory.push_back(state);
     res.steps = step;
-    if (options.progress && step % options.progress_every == 0) options.progress(step, at_goal);
-    if (at_goal == static_cast<int>(n)) {
+    if (options.progress && step % options.progress_every == 0) options.progress(step, at_goal_count);
+    if (at_goal_count == static_cast<int>(n)) {
       res.formed = true;
       break;
     }
     if (stall.update(step, remaining, scenario.controller.stall_steps, scenario.robots.max_speed, dt)) res.stalls = stall.stalls;
     if (step == scenario.controller.max_steps)
       res.reason = fmt::format("step limit {} reached with {} of {} robots at their goals ({} stalls)",
-                               scenario.controller.max_steps, at_goal, n, res.stalls);
+                               scenario.controller.max_steps, at_goal_count, n, res.stalls);
   }
   for (std::size_t i = 0; i < n; ++i) {
     res.total_distance += res.distance[i];

@@ -73,19 +73,28 @@ PlannedGroup planned(int id, int pattern, std::vector<int> robots, Points patter
 
 }  // namespace
 
-Plan make_plan(const Scenario& scenario, std::uint64_t seed, Method method) {
+std::vector<int> group_starts(const Scenario& scenario, const Points& starts, std::uint64_t seed,
+                              double* objective) {
+  const Grouping grouping =
+      group_robots(starts, scenario.pattern_sizes(), GroupingOptions{seed, scenario.solver.grouping_restarts, 200});
+  if (objective) *objective = grouping.objective;
+  return grouping.group_of;
+}
+
+Plan plan_groups(const Scenario& scenario, const Points& starts, std::uint64_t seed, Method method,
+                 const std::vector<int>& group_of) {
+  const auto t0 = std::chrono::steady_clock::now();
   Plan plan;
   plan.scenario = scenario.name;
   plan.method = method;
   plan.seed = seed;
-  plan.starts = make_starts(scenario, seed);
+  plan.starts = starts;
   const PatternSettings settings = PatternSettings::from(scenario);
 
   if (method == Method::kWhole) {
     for (const auto& p : scenario.patterns)
       if (p.fixed)
         throw InputError(scenario.file, "patterns", "--method whole needs every pattern with placement 'optimal'");
-    const auto t0 = std::chrono::steady_clock::now();
     std::vector<int> point_pattern;
     GroupTask task{plan.starts, whole_layout(scenario.patterns, &point_pattern), "whole"};
     const PlacedPattern placed = optimal_pattern(task, settings);
@@ -97,18 +106,10 @@ Plan make_plan(const Scenario& scenario, std::uint64_t seed, Method method) {
     return plan;
   }
 
-  auto t0 = std::chrono::steady_clock::now();
-  const Grouping grouping = group_robots(
-      plan.starts, scenario.pattern_sizes(),
-      GroupingOptions{seed, scenario.solver.grouping_restarts, 200});
-  plan.grouping_time_s = seconds_since(t0);
-  plan.grouping_objective = grouping.objective;
-
-  t0 = std::chrono::steady_clock::now();
   const std::size_t k = scenario.patterns.size();
   std::vector<std::vector<int>> robots(k);
   for (std::size_t i = 0; i < plan.starts.size(); ++i)
-    robots[static_cast<std::size_t>(grouping.group_of[i])].push_back(static_cast<int>(i));
+    robots[static_cast<std::size_t>(group_of[i])].push_back(static_cast<int>(i));
   std::vector<GroupTask> tasks;
   for (std::size_t g = 0; g < k; ++g) {
     GroupTask t{{}, scenario.patterns[g].points, scenario.patterns[g].label, scenario.patterns[g].fixed,
@@ -122,6 +123,19 @@ Plan make_plan(const Scenario& scenario, std::uint64_t seed, Method method) {
     plan.groups.push_back(planned(static_cast<int>(g), static_cast<int>(g), robots[g],
                                   scenario.patterns[g].points, layout.groups[g]));
   plan.pattern_time_s = seconds_since(t0);
+  return plan;
+}
+
+Plan make_plan(const Scenario& scenario, std::uint64_t seed, Method method) {
+  const Points starts = make_starts(scenario, seed);
+  if (method == Method::kWhole) return plan_groups(scenario, starts, seed, method, {});
+  const auto t0 = std::chrono::steady_clock::now();
+  double objective = 0;
+  const std::vector<int> group_of = group_starts(scenario, starts, seed, &objective);
+  const double grouping_time = seconds_since(t0);
+  Plan plan = plan_groups(scenario, starts, seed, method, group_of);
+  plan.grouping_time_s = grouping_time;
+  plan.grouping_objective = objective;
   return plan;
 }
 

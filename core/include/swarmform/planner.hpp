@@ -49,7 +49,17 @@ struct Plan {
 // pattern index.
 Points whole_layout(const std::vector<PatternSpec>& patterns, std::vector<int>* point_pattern);
 
+// Starts, grouping and every group's pattern: `swarmform plan`.
 Plan make_plan(const Scenario& scenario, std::uint64_t seed, Method method);
+
+// The two halves of make_plan, for the distributed system (the coordinator groups, every group
+// agent plans): the grouping of the given starts (grouped method), and the plan of all groups
+// for a given grouping (ignored for the whole method). Deterministic, so every process that
+// calls plan_groups with the same inputs gets the same plan.
+std::vector<int> group_starts(const Scenario& scenario, const Points& starts, std::uint64_t seed,
+                              double* objective = nullptr);
+Plan plan_groups(const Scenario& scenario, const Points& starts, std::uint64_t seed, Method method,
+                 const std::vector<int>& group_of);
 
 nlohmann::json to_json(const Plan& plan);
 

@@ -28,6 +28,7 @@ find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(agents)
 add_subdirectory(cli)
 
 enable_testing()

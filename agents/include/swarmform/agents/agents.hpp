@@ -1,0 +1,123 @@
+// The three roles of a distributed run as message-driven state machines, with no DDS in them:
+// the executables in coordinator/, group_agent/ and robot_agent/ feed them from the DDS bus,
+// the tests from a MemoryBus. They call the same pure functions as the reference simulator,
+// in the same order, so a lock-step run reproduces `swarmform sim` exactly.
+#pragma once
+
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "swarmform/agents/messages.hpp"
+#include "swarmform/controller.hpp"
+#include "swarmform/planner.hpp"
+#include "swarmform/sim.hpp"
+
+namespace swarmform::agents {
+
+// Every agent: hand it what arrived, collect what it says.
+class Agent {
+ public:
+  virtual ~Agent() = default;
+  virtual std::vector<Message> handle(const Message& m) = 0;
+  virtual std::vector<Message> start() { return {}; }
+  bool done() const { return done_; }
+
+ protected:
+  bool done_ = false;
+};
+
+class Coordinator : public Agent {
+ public:
+  Coordinator(const Scenario& scenario, std::uint64_t seed, Method method, bool record_trajectory = true);
+  std::vector<Message> handle(const Message& m) override;
+  // After done(): the plan and the run, as `swarmform sim` reports them.
+  const Plan& plan() const { return plan_; }
+  const SimResult& result() const { return result_; }
+
+ private:
+  std::vector<Message> finish_step();
+  const Scenario& scenario_;
+  std::uint64_t seed_;
+  Method method_;
+  bool record_;
+  ControllerParams params_;
+  std::size_t n_;
+  Points starts_;
+  std::vector<char> present_;
+  std::size_t present_count_ = 0;
+  bool grouped_ = false;
+  Plan plan_;
+  std::map<int, PlanMsg> plans_;
+  int step_ = 0;  // the step under way
+  std::map<int, std::vector<MovingDisk>> states_;  // by step
+  std::map<int, std::size_t> states_count_;
+  std::map<int, std::size_t> commands_count_;
+  std::vector<MovingDisk> current_;
+  StallMonitor stall_;
+  SimResult result_;
+  std::vector<char> at_goal_;
+};
+
+class GroupAgent : public Agent {
+ public:
+  GroupAgent(const Scenario& scenario, std::uint64_t seed, Method method, int group);
+  std::vector<Message> handle(const Message& m) override;
+
+ private:
+  std::vector<Message> try_step();
+  const Scenario& scenario_;
+  std::uint64_t seed_;
+  Method method_;
+  int group_;
+  ControllerParams params_;
+  std::optional<PlannedGroup> mine_;
+  std::map<int, Points> positions_;            // by step: my robots' positions (robot order)
+  std::map<int, std::size_t> positions_count_;
+  std::map<int, std::size_t> index_of_;        // robot id -> index in my group
+  std::optional<Control> control_;
+  Assignment warm_;
+  bool have_warm_ = false;
+};
+
+class RobotAgent : public Agent {
+ public:
+  RobotAgent(const Scenario& scenario, int agent, std::vector<int> robots, Points starts);
+  std::vector<Message> start() override;
+  std::vector<Message> handle(const Message& m) override;
+
+ private:
+  std::vector<Message> try_step();
+  const Scenario& scenario_;
+  int agent_;
+  std::vector<int> robots_;
+  Points starts_;
+  ControllerParams params_;
+  std::size_t n_;
+  int step_ = 1;  // the next step to compute
+  std::map<int, std::vector<MovingDisk>> states_;  // by step, all robots
+  std::map<int, std::size_t> states_count_;
+  std::map<int, std::vector<Vec2>> preferred_;     // by step, my robots
+  std::map<int, std::size_t> preferred_count_;
+};
+
+// An in-process bus: every message reaches every other endpoint, in publish order.
+class MemoryHub {
+ public:
+  std::unique_ptr<Bus> endpoint();
+
+ private:
+  friend class MemoryEndpoint;
+  std::vector<std::deque<Message>*> inboxes_;
+};
+
+// All roles in one process over a MemoryHub, robots hosted `robots_per_agent` to an agent:
+// the distributed protocol without the network, for tests.
+struct InProcessRun {
+  Plan plan;
+  SimResult result;
+};
+InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method method, int robots_per_agent);
+
+}  // namespace swarmform::agents

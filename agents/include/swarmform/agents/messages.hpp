@@ -1,0 +1,73 @@
+// What the processes of a distributed run say to each other, as plain C++ values. The DDS
+// layer (transport/) maps each to its IDL type in idl/swarm.idl. See docs/distributed.md for
+// the protocol.
+#pragma once
+
+#include <variant>
+#include <vector>
+
+#include "swarmform/geometry.hpp"
+#include "swarmform/orca.hpp"
+
+namespace swarmform::agents {
+
+// Robot agent -> all: the robots it hosts and where they start.
+struct Hello {
+  int agent = 0;
+  std::vector<int> robots;
+  Points starts;
+};
+
+// Coordinator -> all: the group of every robot (by robot id), and every start.
+struct GroupingMsg {
+  std::vector<int> group_of;
+  Points starts;
+};
+
+// Group agent -> coordinator: its group is planned; its goals in the order of its robots.
+struct PlanMsg {
+  int group = 0;
+  std::vector<int> robots;
+  Points goals;
+};
+
+// Coordinator -> all: go ahead with `step`, or stop. During a stall, who is at its goal and who
+// is parked next to an unfinished robot, per robot id (judged after step - 1).
+struct Control {
+  int step = 0;
+  bool stop = false;
+  bool formed = false;
+  bool breaking = false;
+  int stalls = 0;
+  std::vector<char> at_goal, near_unfinished;
+};
+
+// Group agent -> robot agents: preferred velocities of its robots for `step`, and the goals
+// they hold.
+struct Command {
+  int step = 0;
+  int group = 0;
+  std::vector<int> robots;
+  Points preferred, goals;
+};
+
+// Robot agent -> all: the states of its robots after `step` (step 0: the starts).
+struct States {
+  int step = 0;
+  int agent = 0;
+  std::vector<int> robots;
+  std::vector<MovingDisk> states;
+};
+
+using Message = std::variant<Hello, GroupingMsg, PlanMsg, Control, Command, States>;
+
+// Where messages go. A DDS backend, or MemoryBus for one process.
+class Bus {
+ public:
+  virtual ~Bus() = default;
+  virtual void publish(const Message& m) = 0;
+  // Everything that arrived since the last call, in arrival order.
+  virtual std::vector<Message> receive() = 0;
+};
+
+}  // namespace swarmform::agents

@@ -1,0 +1,367 @@
+#include "swarmform/agents/agents.hpp"
+
+#include <chrono>
+#include <fmt/format.h>
+#include <limits>
+#include <stdexcept>
+
+namespace swarmform::agents {
+
+namespace {
+
+double clearance(const std::vector<MovingDisk>& states, const std::vector<Disk>& obstacles, double r) {
+  double least = std::numeric_limits<double>::infinity();
+  for (const auto& s : states)
+    for (const Disk& o : obstacles) least = std::min(least, (s.position - o.center).norm() - r - o.radius);
+  return least;
+}
+
+Points positions_of(const std::vector<MovingDisk>& states) {
+  Points p;
+  p.reserve(states.size());
+  for (const auto& s : states) p.push_back(s.position);
+  return p;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------- coordinator
+
+Coordinator::Coordinator(const Scenario& scenario, std::uint64_t seed, Method method, bool record_trajectory)
+    : scenario_(scenario),
+      seed_(seed),
+      method_(method),
+      record_(record_trajectory),
+      params_(ControllerParams::from(scenario)),
+      n_(static_cast<std::size_t>(scenario.robots.count)),
+      starts_(n_, Vec2::Zero()),
+      present_(n_, 0),
+      at_goal_(n_, 0) {}
+
+std::vector<Message> Coordinator::handle(const Message& m) {
+  if (const auto* hello = std::get_if<Hello>(&m)) {
+    for (std::size_t i = 0; i < hello->robots.size(); ++i) {
+      const auto id = static_cast<std::size_t>(hello->robots[i]);
+      if (id >= n_) throw std::runtime_error(fmt::format("robot agent {} hosts robot {}, but the scenario has {}", hello->agent, id, n_));
+      if (!present_[id]) ++present_count_;
+      present_[id] = 1;
+      starts_[id] = hello->starts[i];
+    }
+    if (present_count_ < n_ || grouped_) return {};
+    // Everyone is here: group (the paper's Section III) and tell everyone.
+    grouped_ = true;
+    const auto t0 = std::chrono::steady_clock::now();
+    double objective = 0;
+    const std::vector<int> group_of = method_ == Method::kGrouped ? group_starts(scenario_, starts_, seed_, &objective)
+                                                                  : std::vector<int>(n_, 0);
+    const double grouping_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    plan_ = plan_groups(scenario_, starts_, seed_, method_, group_of);
+    plan_.grouping_time_s = grouping_time;
+    plan_.grouping_objective = objective;
+    result_.group_of.assign(n_, 0);
+    for (const auto& g : plan_.groups)
+      for (int id : g.robots) result_.group_of[static_cast<std::size_t>(id)] = g.id;
+    result_.goal = plan_.goal_of_robot();
+    result_.distance.assign(n_, 0);
+    current_.assign(n_, MovingDisk{});
+    for (std::size_t i = 0; i < n_; ++i) current_[i].position = starts_[i];
+    result_.min_robot_distance = min_pairwise_distance(starts_);
+    result_.min_obstacle_clearance = clearance(current_, scenario_.obstacles, scenario_.robots.radius);
+    if (record_) result_.trajectory.push_back(current_);
+    return {GroupingMsg{group_of, starts_}};
+  }
+  if (const auto* plan = std::get_if<PlanMsg>(&m)) {
+    const auto& mine = plan_.groups.at(static_cast<std::size_t>(plan->group));
+    if (plan->goals != mine.goals)
+      throw std::runtime_error(fmt::format("group agent {} planned other goals than the coordinator", plan->group));
+    plans_[plan->group] = *plan;
+    if (plans_.size() < plan_.groups.size()) return {};
+    step_ = 1;
+    return {Control{1, false, false, false, 0, {}, {}}};
+  }
+  if (const auto* s = std::get_if<States>(&m)) {
+    if (s->step == 0 || step_ == 0) return {};
+    auto& slot = states_[s->step];
+    if (slot.empty()) slot.assign(n_, MovingDisk{});
+    for (std::size_t i = 0; i < s->robots.size(); ++i) slot[static_cast<std::size_t>(s->robots[i])] = s->states[i];
+    states_count_[s->step] += s->robots.size();
+    return finish_step();
+  }
+  if (const auto* c = std::get_if<Command>(&m)) {
+    for (std::size_t i = 0; i < c->robots.size(); ++i) result_.goal[static_cast<std::size_t>(c->robots[i])] = c->goals[i];
+    commands_count_[c->step] += c->robots.size();
+    return finish_step();
+  }
+  return {};
+}
+
+std::vector<Message> Coordinator::finish_step() {
+  if (done_ || step_ == 0 || states_count_[step_] < n_ || commands_count_[step_] < n_) return {};
+  const std::vector<MovingDisk> next = std::move(states_[step_]);
+  states_.erase(step_);
+  states_count_.erase(step_);
+  commands_count_.erase(step_);
+  const double dt = scenario_.controller.dt;
+  int at_goal_count = 0;
+  double remaining = 0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    result_.distance[i] += (next[i].position - current_[i].position).norm();
+    result_.max_speed = std::max(result_.max_speed, next[i].velocity.norm());
+    result_.max_accel = std::max(result_.max_accel, (next[i].velocity - current_[i].velocity).norm() / dt);
+    const double off = (next[i].position - result_.goal[i]).norm();
+    at_goal_[i] = off <= params_.goal_tolerance;
+    if (at_goal_[i]) ++at_goal_count;
+    remaining += std::max(0.0, off - params_.goal_tolerance);
+  }
+  current_ = next;
+  result_.min_robot_distance = std::min(result_.min_robot_distance, min_pairwise_distance(positions_of(current_)));
+  result_.min_obstacle_clearance =
+      std::min(result_.min_obstacle_clearance, clearance(current_, scenario_.obstacles, scenario_.robots.radius));
+  if (record_) result_.trajectory.push_back(current_);
+  result_.steps = step_;
+  Control next_control;
+  next_control.step = step_ + 1;
+  if (at_goal_count == static_cast<int>(n_)) {
+    result_.formed = true;
+    next_control.stop = next_control.formed = true;
+  } else {
+    if (stall_.update(step_, remaining, scenario_.controller.stall_steps, scenario_.robots.max_speed, dt))
+      result_.stalls = stall_.stalls;
+    if (step_ == scenario_.controller.max_steps) {
+      result_.reason = fmt::format("step limit {} reached with {} of {} robots at their goals ({} stalls)",
+                                   scenario_.controller.max_steps, at_goal_count, n_, result_.stalls);
+      next_control.stop = true;
+    }
+  }
+  if (next_control.stop) {
+    done_ = true;
+    for (std::size_t i = 0; i < n_; ++i) {
+      result_.total_distance += result_.distance[i];
+      result_.final_position.push_back(current_[i].position);
+    }
+    result_.sim_time_s = result_.steps * dt;
+    return {next_control};
+  }
+  next_control.breaking = stall_.breaking(step_ + 1);
+  next_control.stalls = stall_.stalls;
+  if (next_control.breaking) {
+    next_control.at_goal = at_goal_;
+    next_control.near_unfinished.assign(n_, 0);
+    const double near = 3 * params_.orca.radius * 2;
+    const NeighborGrid around(current_, near);
+    for (std::size_t i = 0; i < n_; ++i)
+      if (at_goal_[i])
+        for (int j : around.near(i, near, static_cast<int>(n_)))
+          if (!at_goal_[static_cast<std::size_t>(j)]) next_control.near_unfinished[i] = 1;
+  }
+  ++step_;
+  return {next_control};
+}
+
+// ---------------------------------------------------------------------------- group agent
+
+GroupAgent::GroupAgent(const Scenario& scenario, std::uint64_t seed, Method method, int group)
+    : scenario_(scenario), seed_(seed), method_(method), group_(group), params_(ControllerParams::from(scenario)) {}
+
+std::vector<Message> GroupAgent::handle(const Message& m) {
+  if (const auto* g = std::get_if<GroupingMsg>(&m)) {
+    // Every group agent plans every group (deterministic, so they all agree, and the rule
+    // that keeps letters apart needs them all) and keeps its own.
+    const Plan plan = plan_groups(scenario_, g->starts, seed_, method_, g->group_of);
+    mine_ = plan.groups.at(static_cast<std::size_t>(group_));
+    Points start;
+    for (std::size_t i = 0; i < mine_->robots.size(); ++i) {
+      index_of_[mine_->robots[i]] = i;
+      start.push_back(g->starts[static_cast<std::size_t>(mine_->robots[i])]);
+    }
+    positions_[0] = start;
+    positions_count_[0] = start.size();
+    if (!params_.reassign) {  // keep the plan's assignment: robots[i] -> goals[i]
+      for (std::size_t i = 0; i < mine_->robots.size(); ++i) warm_.row_to_col.push_back(static_cast<int>(i));
+      have_warm_ = true;
+    }
+    return {PlanMsg{group_, mine_->robots, mine_->goals}};
+  }
+  if (const auto* s = std::get_if<States>(&m)) {
+    if (!mine_ || s->step == 0) return {};
+    for (std::size_t i = 0; i < s->robots.size(); ++i) {
+      const auto it = index_of_.find(s->robots[i]);
+      if (it == index_of_.end()) continue;
+      auto& slot = positions_[s->step];
+      if (slot.empty()) slot.assign(mine_->robots.size(), Vec2::Zero());
+      slot[it->second] = s->states[i].position;
+      ++positions_count_[s->step];
+    }
+    return try_step();
+  }
+  if (const auto* c = std::get_if<Control>(&m)) {
+    if (c->stop) {
+      done_ = true;
+      return {};
+    }
+    control_ = *c;
+    return try_step();
+  }
+  return {};
+}
+
+std::vector<Message> GroupAgent::try_step() {
+  if (!control_ || !mine_) return {};
+  const int k = control_->step;
+  if (positions_count_[k - 1] < mine_->robots.size()) return {};
+  ControllerParams p = params_;
+  p.steer_around = !control_->breaking;
+  GroupCommand cmd = group_step(positions_[k - 1], mine_->goals, have_warm_ ? &warm_ : nullptr, scenario_.obstacles, p);
+  warm_ = std::move(cmd.assignment);
+  have_warm_ = true;
+  Command out;
+  out.step = k;
+  out.group = group_;
+  out.robots = mine_->robots;
+  for (std::size_t i = 0; i < mine_->robots.size(); ++i) {
+    const auto id = static_cast<std::size_t>(mine_->robots[i]);
+    Vec2 pref = cmd.preferred[i];
+    if (control_->breaking)
+      pref = break_symmetry(id, pref, control_->at_goal[id], control_->near_unfinished[id], control_->stalls,
+                            scenario_.robots.max_speed);
+    out.preferred.push_back(pref);
+    out.goals.push_back(mine_->goals[static_cast<std::size_t>(cmd.goal_of_robot[i])]);
+  }
+  positions_.erase(k - 1);
+  positions_count_.erase(k - 1);
+  control_.reset();
+  return {out};
+}
+
+// ---------------------------------------------------------------------------- robot agent
+
+RobotAgent::RobotAgent(const Scenario& scenario, int agent, std::vector<int> robots, Points starts)
+    : scenario_(scenario),
+      agent_(agent),
+      robots_(std::move(robots)),
+      starts_(std::move(starts)),
+      params_(ControllerParams::from(scenario)),
+      n_(static_cast<std::size_t>(scenario.robots.count)) {}
+
+std::vector<Message> RobotAgent::start() {
+  States s{0, agent_, robots_, {}};
+  auto& slot = states_[0];
+  slot.assign(n_, MovingDisk{});
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    s.states.push_back(MovingDisk{starts_[i], Vec2::Zero()});
+    slot[static_cast<std::size_t>(robots_[i])] = s.states.back();
+  }
+  states_count_[0] += robots_.size();
+  return {Hello{agent_, robots_, starts_}, s};
+}
+
+std::vector<Message> RobotAgent::handle(const Message& m) {
+  if (const auto* s = std::get_if<States>(&m)) {
+    auto& slot = states_[s->step];
+    if (slot.empty()) slot.assign(n_, MovingDisk{});
+    for (std::size_t i = 0; i < s->robots.size(); ++i) slot[static_cast<std::size_t>(s->robots[i])] = s->states[i];
+    states_count_[s->step] += s->robots.size();
+    return try_step();
+  }
+  if (const auto* c = std::get_if<Command>(&m)) {
+    auto& prefs = preferred_[c->step];
+    if (prefs.empty()) prefs.assign(robots_.size(), Vec2::Zero());
+    for (std::size_t i = 0; i < c->robots.size(); ++i)
+      for (std::size_t j = 0; j < robots_.size(); ++j)
+        if (robots_[j] == c->robots[i]) {
+          prefs[j] = c->preferred[i];
+          ++preferred_count_[c->step];
+        }
+    return try_step();
+  }
+  if (const auto* c = std::get_if<Control>(&m)) {
+    if (c->stop) done_ = true;
+  }
+  return {};
+}
+
+std::vector<Message> RobotAgent::try_step() {
+  std::vector<Message> out;
+  while (!done_ && states_count_[step_ - 1] >= n_ && preferred_count_[step_] >= robots_.size()) {
+    const auto& before = states_[step_ - 1];
+    const NeighborGrid grid(before, params_.orca.neighbor_dist);
+    States s{step_, agent_, robots_, {}};
+    for (std::size_t j = 0; j < robots_.size(); ++j)
+      s.states.push_back(robot_step(static_cast<std::size_t>(robots_[j]), step_, before, grid, scenario_.obstacles,
+                                    preferred_[step_][j], params_));
+    auto& slot = states_[step_];
+    if (slot.empty()) slot.assign(n_, MovingDisk{});
+    for (std::size_t j = 0; j < robots_.size(); ++j) slot[static_cast<std::size_t>(robots_[j])] = s.states[j];
+    states_count_[step_] += robots_.size();
+    states_.erase(step_ - 1);
+    states_count_.erase(step_ - 1);
+    preferred_.erase(step_);
+    preferred_count_.erase(step_);
+    out.push_back(std::move(s));
+    ++step_;
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------- in process
+
+class MemoryEndpoint : public Bus {
+ public:
+  explicit MemoryEndpoint(MemoryHub& hub) : hub_(hub) { hub_.inboxes_.push_back(&inbox_); }
+  ~MemoryEndpoint() override { std::erase(hub_.inboxes_, &inbox_); }
+  void publish(const Message& m) override {
+    for (auto* box : hub_.inboxes_)
+      if (box != &inbox_) box->push_back(m);
+  }
+  std::vector<Message> receive() override {
+    std::vector<Message> out(inbox_.begin(), inbox_.end());
+    inbox_.clear();
+    return out;
+  }
+
+ private:
+  MemoryHub& hub_;
+  std::deque<Message> inbox_;
+};
+
+std::unique_ptr<Bus> MemoryHub::endpoint() { return std::make_unique<MemoryEndpoint>(*this); }
+
+InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method method, int robots_per_agent) {
+  const auto t0 = std::chrono::steady_clock::now();
+  MemoryHub hub;
+  const Points starts = make_starts(scenario, seed);
+  std::vector<std::pair<std::unique_ptr<Agent>, std::unique_ptr<Bus>>> agents;
+  auto coordinator = std::make_unique<Coordinator>(scenario, seed, method);
+  Coordinator* coord = coordinator.get();
+  agents.emplace_back(std::move(coordinator), hub.endpoint());
+  const int groups = method == Method::kWhole ? 1 : static_cast<int>(scenario.patterns.size());
+  for (int g = 0; g < groups; ++g)
+    agents.emplace_back(std::make_unique<GroupAgent>(scenario, seed, method, g), hub.endpoint());
+  const int n = scenario.robots.count;
+  for (int first = 0, agent = 0; first < n; first += robots_per_agent, ++agent) {
+    std::vector<int> ids;
+    Points mine;
+    for (int i = first; i < std::min(n, first + robots_per_agent); ++i) {
+      ids.push_back(i);
+      mine.push_back(starts[static_cast<std::size_t>(i)]);
+    }
+    agents.emplace_back(std::make_unique<RobotAgent>(scenario, agent, ids, mine), hub.endpoint());
+  }
+  for (auto& [agent, bus] : agents)
+    for (const auto& m : agent->start()) bus->publish(m);
+  while (!coord->done()) {
+    bool moved = false;
+    for (auto& [agent, bus] : agents) {
+      for (const auto& m : bus->receive()) {
+        moved = true;
+        for (const auto& out : agent->handle(m)) bus->publish(out);
+      }
+    }
+    if (!moved) throw std::runtime_error("in-process run: no message moved, the protocol is stuck");
+  }
+  InProcessRun run{coord->plan(), coord->result()};
+  run.result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return run;
+}
+
+}  // namespace swarmform::agents

@@ -1,0 +1,58 @@
+// The distributed protocol in one process: coordinator, group agents and robot agents as
+// separate state machines over an in-memory bus must reproduce `swarmform sim` exactly.
+#include "swarmform/agents/agents.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace swarmform;
+
+namespace {
+
+Scenario scenario(const std::string& name) {
+  return load_scenario(std::string(SWARMFORM_SOURCE_DIR) + "/scenarios/" + name);
+}
+
+void expect_same(const SimResult& a, const SimResult& b) {
+  ASSERT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.formed, b.formed);
+  EXPECT_EQ(a.stalls, b.stalls);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t k = 0; k < a.trajectory.size(); ++k)
+    for (std::size_t i = 0; i < a.trajectory[k].size(); ++i) {
+      ASSERT_EQ(a.trajectory[k][i].position, b.trajectory[k][i].position) << "step " << k << " robot " << i;
+      ASSERT_EQ(a.trajectory[k][i].velocity, b.trajectory[k][i].velocity) << "step " << k << " robot " << i;
+    }
+  EXPECT_EQ(a.total_distance, b.total_distance);
+  EXPECT_EQ(a.goal, b.goal);
+}
+
+}  // namespace
+
+TEST(Agents, InProcessProtocolReproducesSimBitForBit) {
+  const Scenario s = scenario("zzu.yaml");
+  for (std::uint64_t seed : {1, 3}) {
+    for (int per_agent : {1, 8, 32}) {
+      SCOPED_TRACE(testing::Message() << "seed " << seed << ", " << per_agent << " robots per agent");
+      const auto run = agents::run_in_process(s, seed, Method::kGrouped, per_agent);
+      const SimResult sim = simulate(s, make_plan(s, seed, Method::kGrouped));
+      expect_same(run.result, sim);
+      EXPECT_TRUE(run.result.formed);
+    }
+  }
+}
+
+TEST(Agents, WholeMethodAndFixedGoalsToo) {
+  const Scenario zzu = scenario("zzu.yaml");
+  expect_same(agents::run_in_process(zzu, 2, Method::kWhole, 4).result, simulate(zzu, make_plan(zzu, 2, Method::kWhole)));
+  const Scenario swap = scenario("tests/crossing4.yaml");
+  expect_same(agents::run_in_process(swap, 1, Method::kGrouped, 1).result,
+              simulate(swap, make_plan(swap, 1, Method::kGrouped)));
+}
+
+TEST(Agents, StepLimitEndsTheRun) {
+  const Scenario s = scenario("tests/stuck.yaml");
+  const auto run = agents::run_in_process(s, 1, Method::kGrouped, 1);
+  EXPECT_FALSE(run.result.formed);
+  EXPECT_EQ(run.result.steps, 10);
+  EXPECT_NE(run.result.reason.find("step limit 10"), std::string::npos);
+}

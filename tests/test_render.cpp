@@ -4,7 +4,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "swarmform/error.hpp"
@@ -26,11 +25,16 @@ struct Circle {
   double cx, cy, r;
 };
 
+// The circles of one class, read by plain string search (attributes in the writer's order).
 std::vector<Circle> circles(const std::string& svg, const std::string& cls) {
   std::vector<Circle> out;
-  const std::regex re("<circle class=\"" + cls + "\" cx=\"([-0-9.]+)\" cy=\"([-0-9.]+)\" r=\"([-0-9.]+)\"");
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), re); it != std::sregex_iterator(); ++it)
-    out.push_back({std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3])});
+  const std::string tag = "<circle class=\"" + cls + "\"";
+  auto attribute = [&](std::size_t from, const char* name) {
+    const std::size_t at = svg.find(std::string(" ") + name + "=\"", from) + std::string(name).size() + 3;
+    return std::stod(svg.substr(at, svg.find('"', at) - at));
+  };
+  for (std::size_t at = svg.find(tag); at != std::string::npos; at = svg.find(tag, at + 1))
+    out.push_back({attribute(at, "cx"), attribute(at, "cy"), attribute(at, "r")});
   return out;
 }
 

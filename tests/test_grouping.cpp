@@ -99,6 +99,27 @@ TEST(Transport, EqualsAssignmentOnReplicatedCentroids) {
   }
 }
 
+TEST(Transport, SeededPricesGiveTheSameOptimum) {
+  // Any starting prices are valid (no residual edge exists yet): the optimum must not change.
+  Rng rng(26);
+  for (int trial = 0; trial < 100; ++trial) {
+    const int n = 2 + static_cast<int>(rng.below(7));
+    const int k = 1 + static_cast<int>(rng.below(std::min(n, 4)));
+    const Points p = random_points(rng, n);
+    const Points c = random_points(rng, k);
+    const auto sizes = random_sizes(rng, n, k);
+    std::vector<double> prices(k);
+    for (auto& x : prices) x = rng.uniform(-50, 50);
+    const auto group = transport_assign(p, c, sizes, &prices);
+    expect_sizes(group, sizes);
+    EXPECT_NEAR(transport_cost(p, c, group), brute_force_transport(p, c, sizes), 1e-9) << trial;
+    // The returned prices certify the result: each point sits in a cheapest group under them.
+    for (int i = 0; i < n; ++i)
+      for (int h = 0; h < k; ++h)
+        EXPECT_LE((p[i] - c[group[i]]).squaredNorm() + prices[group[i]], (p[i] - c[h]).squaredNorm() + prices[h] + 1e-9);
+  }
+}
+
 TEST(Transport, RejectsSizesThatDoNotAddUp) {
   EXPECT_THROW(transport_assign({{0, 0}, {1, 1}}, {{0, 0}}, {1}), std::invalid_argument);
 }

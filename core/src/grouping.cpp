@@ -28,7 +28,7 @@ using MoveHeap = std::priority_queue<Move, std::vector<Move>, std::greater<Move>
 }  // namespace
 
 std::vector<int> transport_assign(const Points& points, const Points& centroids,
-                                  const std::vector<int>& sizes) {
+                                  const std::vector<int>& sizes, std::vector<double>* prices) {
   const int n = static_cast<int>(points.size());
   const int k = static_cast<int>(centroids.size());
   if (static_cast<int>(sizes.size()) != k ||
@@ -41,16 +41,30 @@ std::vector<int> transport_assign(const Points& points, const Points& centroids,
 
   std::vector<int> group(n, -1), load(k, 0);
   std::vector<unsigned> stamp(n, 0);
-  std::vector<double> price(k, 0);  // robot r in g: c(r,g) + price[g] <= c(r,h) + price[h]
+  // Robot r in g: c(r,g) + price[g] <= c(r,h) + price[h]. Before any robot is placed there is
+  // no residual edge, so any prices are valid to start from.
+  std::vector<double> price = prices && static_cast<int>(prices->size()) == k ? *prices : std::vector<double>(k, 0);
   std::vector<MoveHeap> heaps(static_cast<std::size_t>(k) * k);
   auto heap = [&](int from, int to) -> MoveHeap& { return heaps[static_cast<std::size_t>(from) * k + to]; };
+  // The heaps of group g are built only when a search first leaves g (most robots go straight
+  // to a group with room, and then no heap is ever needed), and kept up to date after that.
+  std::vector<char> built(k, 0);
+  auto push_moves = [&](int r, int g) {
+    for (int h = 0; h < k; ++h)
+      if (h != g) heap(g, h).push(Move{c(r, h) - c(r, g), r, stamp[r]});
+  };
+  auto ensure_built = [&](int g) {
+    if (built[g]) return;
+    built[g] = 1;
+    for (int r = 0; r < n; ++r)
+      if (group[r] == g) push_moves(r, g);
+  };
   auto place = [&](int r, int g) {
     if (group[r] >= 0) --load[group[r]];
     group[r] = g;
     ++load[g];
     ++stamp[r];
-    for (int h = 0; h < k; ++h)
-      if (h != g) heap(g, h).push(Move{c(r, h) - c(r, g), r, stamp[r]});
+    if (built[g]) push_moves(r, g);
   };
   auto best_move = [&](int from, int to) -> const Move* {
     MoveHeap& hp = heap(from, to);
@@ -84,6 +98,7 @@ std::vector<int> transport_assign(const Points& points, const Points& centroids,
       }
       settled[g] = 1;
       order.push_back(g);
+      ensure_built(g);
       for (int h = 0; h < k; ++h) {
         if (settled[h]) continue;
         const Move* m = best_move(g, h);
@@ -104,6 +119,7 @@ std::vector<int> transport_assign(const Points& points, const Points& centroids,
       h = from;
     }
   }
+  if (prices) *prices = price;
   return group;
 }
 
@@ -152,9 +168,10 @@ Run kmeans(const Points& starts, Points centroids, const std::vector<int>& sizes
   const int k = static_cast<int>(sizes.size());
   Run run;
   run.centroids = std::move(centroids);
+  std::vector<double> prices;  // carried from one step to the next
   while (run.iterations < max_iterations) {
     ++run.iterations;
-    std::vector<int> next = transport_assign(starts, run.centroids, sizes);
+    std::vector<int> next = transport_assign(starts, run.centroids, sizes, &prices);
     if (next == run.group) break;  // same groups, so the same centroids: a fixed point
     Points next_centroids = centroids_of(starts, next, k);
     const double next_objective = objective_of(starts, next, next_centroids);

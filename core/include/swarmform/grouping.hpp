@@ -11,8 +11,11 @@ namespace swarmform {
 
 // Exact minimum of sum_i |p_i - centroid[group_i]|^2 with exactly sizes[k] points in group k
 // (sum of sizes == points.size()). Returns group of each point. Ties go to the lower index.
+// `prices` (optional, one per group) seeds the group prices of the shortest-path method and
+// returns the final ones: prices from the previous K-means step make most augmenting paths
+// trivial. Any seed gives the same optimal cost.
 std::vector<int> transport_assign(const Points& points, const Points& centroids,
-                                  const std::vector<int>& sizes);
+                                  const std::vector<int>& sizes, std::vector<double>* prices = nullptr);
 
 struct Grouping {
   std::vector<int> group_of;  // per robot

@@ -248,6 +248,9 @@ int main(int argc, char** argv) {
   } catch (const InfeasibleError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return 2;
+  } catch (const std::exception& e) {  // never a crash: say what went wrong
+    fmt::print(stderr, "error: {}\n", e.what());
+    return 1;
   }
   return 2;
 }

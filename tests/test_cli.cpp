@@ -157,3 +157,32 @@ TEST(Cli, TrialsWriteSummaryAndCsv) {
   EXPECT_EQ(run("trials " + scenario("tests/tiny.yaml")).code, 2);  // --trials is required
   fs::remove_all(out);
 }
+
+TEST(Cli, DegenerateInputsGiveCleanErrorsNotNan) {
+  const fs::path dir = temp_dir("degenerate");
+  fs::create_directories(dir);
+  // Two patterns of no width: the whole layout must still keep them apart (finite goals).
+  std::ofstream(dir / "lines.yaml") << "name: lines\nworkspace: {min: [0, 0], max: [30, 30]}\n"
+                                       "robots: {count: 4, radius: 0.5, start: {random: {seed: 2}}}\n"
+                                       "patterns: [{points: [[0, 0], [0, 1]]}, {points: [[0, 0], [0, 1]]}]\n";
+  Result r = run("plan " + (dir / "lines.yaml").string() + " --method whole --out " + dir.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(r.output.find("nan"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("inf"), std::string::npos) << r.output;
+  // A letter gap below what the robots need is bad input.
+  std::ofstream(dir / "gap.yaml") << "name: gap\nworkspace: {min: [0, 0], max: [30, 30]}\n"
+                                     "robots: {count: 4, radius: 0.5, start: {random: {seed: 2}}}\n"
+                                     "patterns: [{glyph: I, robots: 2}, {glyph: I, robots: 2}]\n"
+                                     "solver: {letter_gap: 0.5}\n";
+  r = run("plan " + (dir / "gap.yaml").string() + " --out " + dir.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("solver.letter_gap: must be at least"), std::string::npos) << r.output;
+  // Trials where starts cannot be placed: every run reports it, nothing aborts.
+  std::ofstream(dir / "crowded.yaml") << "name: crowded\nworkspace: {min: [0, 0], max: [9, 9]}\n"
+                                         "robots: {count: 30, radius: 0.8, start: {random: {seed: 1}}}\n"
+                                         "patterns: [{glyph: O, robots: 30}]\n";
+  r = run("trials " + (dir / "crowded.yaml").string() + " --trials 2 --threads 2 --out " + dir.string());
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("0/2"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}

@@ -40,6 +40,7 @@ Coordinator::Coordinator(const Scenario& scenario, std::uint64_t seed, Method me
 
 std::vector<Message> Coordinator::handle(const Message& m) {
   if (const auto* hello = std::get_if<Hello>(&m)) {
+    if (hello->robots.size() != hello->starts.size()) throw std::runtime_error("malformed Hello message");
     for (std::size_t i = 0; i < hello->robots.size(); ++i) {
       const auto id = static_cast<std::size_t>(hello->robots[i]);
       if (id >= n_) throw std::runtime_error(fmt::format("robot agent {} hosts robot {}, but the scenario has {}", hello->agent, id, n_));
@@ -81,6 +82,9 @@ std::vector<Message> Coordinator::handle(const Message& m) {
   }
   if (const auto* s = std::get_if<States>(&m)) {
     if (s->step == 0 || step_ == 0) return {};
+    if (s->robots.size() != s->states.size()) throw std::runtime_error("malformed States message");
+    for (int id : s->robots)
+      if (id < 0 || static_cast<std::size_t>(id) >= n_) throw std::runtime_error(fmt::format("States names robot {}", id));
     auto& slot = states_[s->step];
     if (slot.empty()) slot.assign(n_, MovingDisk{});
     for (std::size_t i = 0; i < s->robots.size(); ++i) slot[static_cast<std::size_t>(s->robots[i])] = s->states[i];
@@ -88,6 +92,9 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     return finish_step();
   }
   if (const auto* c = std::get_if<Command>(&m)) {
+    if (c->robots.size() != c->goals.size()) throw std::runtime_error("malformed Command message");
+    for (int id : c->robots)
+      if (id < 0 || static_cast<std::size_t>(id) >= n_) throw std::runtime_error(fmt::format("Command names robot {}", id));
     for (std::size_t i = 0; i < c->robots.size(); ++i) result_.goal[static_cast<std::size_t>(c->robots[i])] = c->goals[i];
     commands_count_[c->step] += c->robots.size();
     return finish_step();
@@ -257,6 +264,9 @@ std::vector<Message> RobotAgent::start() {
 
 std::vector<Message> RobotAgent::handle(const Message& m) {
   if (const auto* s = std::get_if<States>(&m)) {
+    if (s->robots.size() != s->states.size()) throw std::runtime_error("malformed States message");
+    for (int id : s->robots)
+      if (id < 0 || static_cast<std::size_t>(id) >= n_) throw std::runtime_error(fmt::format("States names robot {}", id));
     auto& slot = states_[s->step];
     if (slot.empty()) slot.assign(n_, MovingDisk{});
     for (std::size_t i = 0; i < s->robots.size(); ++i) slot[static_cast<std::size_t>(s->robots[i])] = s->states[i];

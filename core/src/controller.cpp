@@ -43,6 +43,7 @@ Vec2 heading(const Vec2& p, const Vec2& goal, const std::vector<Disk>& obstacles
   double first_t = 2;
   for (const Disk& o : obstacles) {
     const double reach = o.radius + clearance;
+    if ((o.center - p).dot(to_goal) <= 0) continue;  // behind: moving to the goal moves away from it
     const double t = std::clamp((o.center - p).dot(to_goal) / length_sq, 0.0, 1.0);
     if ((p + t * to_goal - o.center).norm() >= reach) continue;
     if ((o.center - p).norm() - reach > lookahead) continue;  // far yet: the paper's straight line

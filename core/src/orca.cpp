@@ -262,14 +262,13 @@ NeighborGrid::NeighborGrid(const std::vector<MovingDisk>& robots, double cell)
     hi = hi.cwiseMax(r.position);
   }
   origin_ = lo;
-  nx_ = std::max(1L, static_cast<long>((hi.x() - lo.x()) / cell_) + 1);
-  ny_ = std::max(1L, static_cast<long>((hi.y() - lo.y()) / cell_) + 1);
-  // Cap the grid at a few cells per robot so a sparse, wide swarm does not allocate a lot.
-  while (nx_ * ny_ > 4 * static_cast<long>(robots.size()) + 16) {
-    cell_ *= 2;
-    nx_ = std::max(1L, static_cast<long>((hi.x() - lo.x()) / cell_) + 1);
-    ny_ = std::max(1L, static_cast<long>((hi.y() - lo.y()) / cell_) + 1);
-  }
+  // Cap the grid at a few cells per robot so a sparse, wide swarm does not allocate a lot
+  // (counted in double first: a tiny cell over a wide swarm must not overflow a long).
+  const double cap = 4.0 * static_cast<double>(robots.size()) + 16;
+  auto cells = [&](int axis) { return std::floor((hi(axis) - lo(axis)) / cell_) + 1; };
+  while (cells(0) * cells(1) > cap) cell_ *= 2;
+  nx_ = std::max(1L, static_cast<long>(cells(0)));
+  ny_ = std::max(1L, static_cast<long>(cells(1)));
   start_.assign(static_cast<std::size_t>(nx_ * ny_ + 1), 0);
   std::vector<long> cell_index(robots.size());
   for (std::size_t i = 0; i < robots.size(); ++i) {

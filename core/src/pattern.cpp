@@ -97,6 +97,8 @@ GroupModel model_group(const GroupTask& task, const PatternSettings& settings) {
     g.constant = square_sum - g.spread * g.alpha0 * g.alpha0 - static_cast<double>(n) * g.c0.squaredNorm();
   }
   const double closest = min_pairwise_distance(task.pattern);
+  if (!(closest > 0))
+    throw InfeasibleError(fmt::format("pattern {} has two points at the same place", task.label));
   g.alpha_min = std::isfinite(closest) ? 2 * settings.avoid() / closest : 0;
   g.extent = bounding_box(g.centred);
   return g;
@@ -367,7 +369,12 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
   const auto relaxed = solve_qp(ordered.qp);
   if (!relaxed || relaxed->objective > (1 + settings.reading_order_tolerance) * layout.cost)
     return layout;
-  auto placed = solve_joint(groups, std::move(ordered), settings);
+  std::vector<PlacedPattern> placed;
+  try {
+    placed = solve_joint(groups, std::move(ordered), settings);
+  } catch (const InfeasibleError&) {
+    return layout;  // the node limit hit this optional search: keep the valid layout found
+  }
   const double cost = total_cost(placed);
   if (!placed.empty() && cost <= (1 + settings.reading_order_tolerance) * layout.cost) {
     layout.groups = std::move(placed);

@@ -34,7 +34,10 @@ Points whole_layout(const std::vector<PatternSpec>& patterns, std::vector<int>* 
     width_sum += box.size().x() * scale;
     scaled.push_back(std::move(q));
   }
-  const double gap = 0.5 * width_sum / static_cast<double>(patterns.size());
+  // Half the mean width; if every pattern has no width (vertical lines), half the common
+  // height, so they do not land on each other.
+  const double mean_width = width_sum / static_cast<double>(patterns.size());
+  const double gap = mean_width > 0 ? 0.5 * mean_width : 0.5;
   Points all;
   double x = 0;
   for (std::size_t k = 0; k < scaled.size(); ++k) {

@@ -33,6 +33,7 @@ class ConstraintPool {
     const Eigen::VectorXd scaled = (c.a.array() * inv_sqrt_w_).matrix();
     const double norm = scaled.norm();
     const double rhs = c.b - c.a.dot(qp_.target);
+    if (!std::isfinite(rhs) || !std::isfinite(norm)) throw std::invalid_argument("QP constraint is not finite");
     if (norm == 0) return rhs > kFeasibilityTolerance ? kNeverTrue : kAlwaysTrue;
     g_.push_back(scaled / norm);
     h_.push_back(rhs / norm);
@@ -262,7 +263,7 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
   }
   // The tree is exhausted (infeasible unless an incumbent was found), or the node limit was
   // reached: then the best feasible solution seen, if any, is returned unproven.
-  if (std::isfinite(incumbent)) return finish(best, open.empty());
+  if (std::isfinite(incumbent)) return finish(best, open.empty() || !improves(open.top().bound));
   return result;
 }
 

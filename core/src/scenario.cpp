@@ -326,6 +326,12 @@ void validate_scenario(const Scenario& s) {
   const Vec2 lo = s.workspace.min + Vec2(r, r), hi = s.workspace.max - Vec2(r, r);
   if (!(hi.array() >= lo.array()).all())
     throw InputError(f, "robots.radius", "a robot of this radius does not fit in the workspace");
+  const double least_gap = 2 * r * (1 + s.controller.safety_margin);
+  if (s.solver.letter_gap > 0 && s.solver.letter_gap < least_gap)
+    throw InputError(f, "solver.letter_gap",
+                     fmt::format("must be at least 2 * radius * (1 + controller.safety_margin) = {:.4g}, or robots of "
+                                 "different groups could not all reach their goals",
+                                 least_gap));
   if (s.robots.random_start) return;
   const Points& pts = s.robots.start_points;
   const std::string field = "robots.start";
@@ -357,10 +363,10 @@ Points make_starts(const Scenario& s, std::uint64_t seed) {
   const Vec2 lo = s.workspace.min + Vec2(r, r), hi = s.workspace.max - Vec2(r, r);
   // A uniform grid of cells 2r wide: a new start is checked against the 3 x 3 cells around it.
   const double cell = 2 * r;
-  const auto nx = static_cast<long>(std::floor((hi.x() - lo.x()) / cell)) + 1;
-  const auto ny = static_cast<long>(std::floor((hi.y() - lo.y()) / cell)) + 1;
-  if (nx * ny > 50'000'000L)
+  const double cells_x = std::floor((hi.x() - lo.x()) / cell) + 1, cells_y = std::floor((hi.y() - lo.y()) / cell) + 1;
+  if (cells_x * cells_y > 5e7)
     throw InputError(s.file, "robots.radius", "is too small for the workspace (over 5e7 grid cells)");
+  const auto nx = static_cast<long>(cells_x), ny = static_cast<long>(cells_y);
   std::vector<std::vector<int>> grid(static_cast<std::size_t>(nx * ny));
   Rng rng(seed);
   Points pts;

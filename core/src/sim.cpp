@@ -45,7 +45,7 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
 
   // Each group starts from the plan's optimal assignment: robots[i] -> goals[i].
   std::vector<Assignment> warm(plan.groups.size());
-  std::vector<bool> have_warm(plan.groups.size(), !params.reassign);
+  std::vector<char> have_warm(plan.groups.size(), !params.reassign);  // not vector<bool>: written in parallel
   for (std::size_t g = 0; g < plan.groups.size(); ++g)
     for (std::size_t i = 0; i < plan.groups[g].robots.size(); ++i)
       warm[g].row_to_col.push_back(static_cast<int>(i));

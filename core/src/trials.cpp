@@ -46,7 +46,7 @@ TrialRecord one_trial(const Scenario& s, std::uint64_t seed, Method method) {
     t.violations = (r.min_robot_distance < 2 * s.robots.radius - tol) +
                    (r.min_obstacle_clearance < -tol) + (r.max_speed > s.robots.max_speed * (1 + tol)) +
                    (r.max_accel > s.robots.max_accel * (1 + 1e-6));
-  } catch (const InfeasibleError& e) {
+  } catch (const std::exception& e) {  // one bad seed must not end the whole batch
     t.reason = e.what();
   }
   return t;

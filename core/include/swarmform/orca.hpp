@@ -46,8 +46,9 @@ struct VelocityLens {
   Vec2 project(const Vec2& v) const;  // nearest allowed velocity
 };
 
-// A uniform grid over robot positions for the neighbour search; queries return indices in
-// ascending order of distance, then index, so results never depend on insertion order.
+// A uniform grid over robot positions for the neighbour search. A query keeps the nearest
+// robots (ties by index) and returns them sorted by index, so results never depend on
+// insertion order.
 class NeighborGrid {
  public:
   NeighborGrid(const std::vector<MovingDisk>& robots, double cell);

@@ -83,8 +83,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file);
 void validate_scenario(const Scenario& scenario);
 
 // Starts of the robots: the given ones, or uniform random non-overlapping positions derived
-// from `seed` (inside the workspace, clear of obstacles). Throws InfeasibleError when they
-// cannot be placed within a bounded number of tries.
+// from `seed` (inside the workspace, clear of obstacles). Throws InputError (field
+// robots.start.random) when they cannot be placed within a bounded number of tries.
 Points make_starts(const Scenario& scenario, std::uint64_t seed);
 
 }  // namespace swarmform

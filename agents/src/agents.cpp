@@ -9,18 +9,11 @@ namespace swarmform::agents {
 
 namespace {
 
-double clearance(const std::vector<MovingDisk>& states, const std::vector<Disk>& obstacles, double r) {
-  double least = std::numeric_limits<double>::infinity();
-  for (const auto& s : states)
-    for (const Disk& o : obstacles) least = std::min(least, (s.position - o.center).norm() - r - o.radius);
-  return least;
-}
-
-Points positions_of(const std::vector<MovingDisk>& states) {
-  Points p;
-  p.reserve(states.size());
-  for (const auto& s : states) p.push_back(s.position);
-  return p;
+// A sample from another process: sizes agree and every robot id exists.
+void check(const States& s, std::size_t robots) {
+  if (s.robots.size() != s.states.size()) throw std::runtime_error("malformed States message");
+  for (int id : s.robots)
+    if (id < 0 || static_cast<std::size_t>(id) >= robots) throw std::runtime_error(fmt::format("States names robot {}", id));
 }
 
 }  // namespace
@@ -59,16 +52,9 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     plan_ = plan_groups(scenario_, starts_, seed_, method_, group_of);
     plan_.grouping_time_s = grouping_time;
     plan_.grouping_objective = objective;
-    result_.group_of.assign(n_, 0);
-    for (const auto& g : plan_.groups)
-      for (int id : g.robots) result_.group_of[static_cast<std::size_t>(id)] = g.id;
-    result_.goal = plan_.goal_of_robot();
-    result_.distance.assign(n_, 0);
+    begin_run(result_, scenario_, plan_, record_);
     current_.assign(n_, MovingDisk{});
     for (std::size_t i = 0; i < n_; ++i) current_[i].position = starts_[i];
-    result_.min_robot_distance = min_pairwise_distance(starts_);
-    result_.min_obstacle_clearance = clearance(current_, scenario_.obstacles, scenario_.robots.radius);
-    if (record_) result_.trajectory.push_back(current_);
     return {GroupingMsg{group_of, starts_}};
   }
   if (const auto* plan = std::get_if<PlanMsg>(&m)) {
@@ -82,9 +68,7 @@ std::vector<Message> Coordinator::handle(const Message& m) {
   }
   if (const auto* s = std::get_if<States>(&m)) {
     if (s->step == 0 || step_ == 0) return {};
-    if (s->robots.size() != s->states.size()) throw std::runtime_error("malformed States message");
-    for (int id : s->robots)
-      if (id < 0 || static_cast<std::size_t>(id) >= n_) throw std::runtime_error(fmt::format("States names robot {}", id));
+    check(*s, n_);
     auto& slot = states_[s->step];
     if (slot.empty()) slot.assign(n_, MovingDisk{});
     for (std::size_t i = 0; i < s->robots.size(); ++i) slot[static_cast<std::size_t>(s->robots[i])] = s->states[i];
@@ -109,23 +93,10 @@ std::vector<Message> Coordinator::finish_step() {
   states_count_.erase(step_);
   commands_count_.erase(step_);
   const double dt = scenario_.controller.dt;
-  int at_goal_count = 0;
-  double remaining = 0;
-  for (std::size_t i = 0; i < n_; ++i) {
-    result_.distance[i] += (next[i].position - current_[i].position).norm();
-    result_.max_speed = std::max(result_.max_speed, next[i].velocity.norm());
-    result_.max_accel = std::max(result_.max_accel, (next[i].velocity - current_[i].velocity).norm() / dt);
-    const double off = (next[i].position - result_.goal[i]).norm();
-    at_goal_[i] = off <= params_.goal_tolerance;
-    if (at_goal_[i]) ++at_goal_count;
-    remaining += std::max(0.0, off - params_.goal_tolerance);
-  }
+  const StepTally tally = record_step(result_, scenario_, current_, next, at_goal_, step_, record_);
+  const int at_goal_count = tally.at_goal;
+  const double remaining = tally.remaining;
   current_ = next;
-  result_.min_robot_distance = std::min(result_.min_robot_distance, min_pairwise_distance(positions_of(current_)));
-  result_.min_obstacle_clearance =
-      std::min(result_.min_obstacle_clearance, clearance(current_, scenario_.obstacles, scenario_.robots.radius));
-  if (record_) result_.trajectory.push_back(current_);
-  result_.steps = step_;
   Control next_control;
   next_control.step = step_ + 1;
   if (at_goal_count == static_cast<int>(n_)) {
@@ -142,11 +113,7 @@ std::vector<Message> Coordinator::finish_step() {
   }
   if (next_control.stop) {
     done_ = true;
-    for (std::size_t i = 0; i < n_; ++i) {
-      result_.total_distance += result_.distance[i];
-      result_.final_position.push_back(current_[i].position);
-    }
-    result_.sim_time_s = result_.steps * dt;
+    end_run(result_, current_, dt);
     return {next_control};
   }
   next_control.breaking = stall_.breaking(step_ + 1);
@@ -264,9 +231,7 @@ std::vector<Message> RobotAgent::start() {
 
 std::vector<Message> RobotAgent::handle(const Message& m) {
   if (const auto* s = std::get_if<States>(&m)) {
-    if (s->robots.size() != s->states.size()) throw std::runtime_error("malformed States message");
-    for (int id : s->robots)
-      if (id < 0 || static_cast<std::size_t>(id) >= n_) throw std::runtime_error(fmt::format("States names robot {}", id));
+    check(*s, n_);
     auto& slot = states_[s->step];
     if (slot.empty()) slot.assign(n_, MovingDisk{});
     for (std::size_t i = 0; i < s->robots.size(); ++i) slot[static_cast<std::size_t>(s->robots[i])] = s->states[i];

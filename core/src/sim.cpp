@@ -25,23 +25,66 @@ double clearance(const Points& positions, const std::vector<Disk>& obstacles, do
 
 }  // namespace
 
+void begin_run(SimResult& res, const Scenario& scenario, const Plan& plan, bool record_trajectory) {
+  const std::size_t n = plan.starts.size();
+  res.group_of.assign(n, 0);
+  for (const auto& g : plan.groups)
+    for (int id : g.robots) res.group_of[static_cast<std::size_t>(id)] = g.id;
+  res.distance.assign(n, 0);
+  res.goal = plan.goal_of_robot();
+  res.min_robot_distance = min_pairwise_distance(plan.starts);
+  res.min_obstacle_clearance = clearance(plan.starts, scenario.obstacles, scenario.robots.radius);
+  if (record_trajectory) {
+    std::vector<MovingDisk> start(n);
+    for (std::size_t i = 0; i < n; ++i) start[i].position = plan.starts[i];
+    res.trajectory.push_back(std::move(start));
+  }
+}
+
+StepTally record_step(SimResult& res, const Scenario& scenario, const std::vector<MovingDisk>& before,
+                      const std::vector<MovingDisk>& after, std::vector<char>& at_goal, int step,
+                      bool record_trajectory) {
+  const double dt = scenario.controller.dt, tolerance = scenario.controller.goal_tolerance;
+  StepTally tally;
+  Points positions(after.size());
+  at_goal.resize(after.size());
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    res.distance[i] += (after[i].position - before[i].position).norm();
+    res.max_speed = std::max(res.max_speed, after[i].velocity.norm());
+    res.max_accel = std::max(res.max_accel, (after[i].velocity - before[i].velocity).norm() / dt);
+    positions[i] = after[i].position;
+    const double off = (after[i].position - res.goal[i]).norm();
+    at_goal[i] = off <= tolerance;
+    if (at_goal[i]) ++tally.at_goal;
+    tally.remaining += std::max(0.0, off - tolerance);
+  }
+  res.min_robot_distance = std::min(res.min_robot_distance, min_pairwise_distance(positions));
+  res.min_obstacle_clearance =
+      std::min(res.min_obstacle_clearance, clearance(positions, scenario.obstacles, scenario.robots.radius));
+  if (record_trajectory) res.trajectory.push_back(after);
+  res.steps = step;
+  return tally;
+}
+
+void end_run(SimResult& res, const std::vector<MovingDisk>& final_state, double dt) {
+  res.total_distance = 0;
+  res.final_position.clear();
+  for (std::size_t i = 0; i < final_state.size(); ++i) {
+    res.total_distance += res.distance[i];
+    res.final_position.push_back(final_state[i].position);
+  }
+  res.sim_time_s = res.steps * dt;
+}
+
 SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const ControllerParams params = ControllerParams::from(scenario);
   const std::size_t n = plan.starts.size();
-  const double r = scenario.robots.radius, dt = scenario.controller.dt;
+  const double dt = scenario.controller.dt;
   SimResult res;
-  res.group_of.assign(n, 0);
-  for (const auto& g : plan.groups)
-    for (int id : g.robots) res.group_of[static_cast<std::size_t>(id)] = g.id;
-
+  begin_run(res, scenario, plan, options.record_trajectory);
   std::vector<MovingDisk> state(n);
   for (std::size_t i = 0; i < n; ++i) state[i].position = plan.starts[i];
-  res.distance.assign(n, 0);
-  res.goal = plan.goal_of_robot();
-  res.min_robot_distance = min_pairwise_distance(plan.starts);
-  res.min_obstacle_clearance = clearance(plan.starts, scenario.obstacles, r);
-  if (options.record_trajectory) res.trajectory.push_back(state);
 
   // Each group starts from the plan's optimal assignment: robots[i] -> goals[i].
   std::vector<Assignment> warm(plan.groups.size());
@@ -96,24 +139,10 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
       next[i] = robot_step(i, step, state, grid, scenario.obstacles, preferred[i], params);
     });
 
-    Points positions(n);
-    int at_goal_count = 0;
-    double remaining = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      res.distance[i] += (next[i].position - state[i].position).norm();
-      res.max_speed = std::max(res.max_speed, next[i].velocity.norm());
-      res.max_accel = std::max(res.max_accel, (next[i].velocity - state[i].velocity).norm() / dt);
-      positions[i] = next[i].position;
-      const double off = (next[i].position - res.goal[i]).norm();
-      at_goal[i] = off <= params.goal_tolerance;
-      if (at_goal[i]) ++at_goal_count;
-      remaining += std::max(0.0, off - params.goal_tolerance);
-    }
+    const StepTally tally = record_step(res, scenario, state, next, at_goal, step, options.record_trajectory);
     state.swap(next);
-    res.min_robot_distance = std::min(res.min_robot_distance, min_pairwise_distance(positions));
-    res.min_obstacle_clearance = std::min(res.min_obstacle_clearance, clearance(positions, scenario.obstacles, r));
-    if (options.record_trajectory) res.trajectory.push_back(state);
-    res.steps = step;
+    const int at_goal_count = tally.at_goal;
+    const double remaining = tally.remaining;
     if (options.progress && step % options.progress_every == 0) options.progress(step, at_goal_count);
     if (at_goal_count == static_cast<int>(n)) {
       res.formed = true;
@@ -124,11 +153,7 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
       res.reason = fmt::format("step limit {} reached with {} of {} robots at their goals ({} stalls)",
                                scenario.controller.max_steps, at_goal_count, n, res.stalls);
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    res.total_distance += res.distance[i];
-    res.final_position.push_back(state[i].position);
-  }
-  res.sim_time_s = res.steps * dt;
+  end_run(res, state, dt);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

@@ -39,8 +39,9 @@ void add_common(CLI::App* cmd, CommonOptions& o) {
   cmd->add_option("--out", o.out, "output folder (default ./out/<scenario name>)");
 }
 
-fs::path out_dir(const CommonOptions& o, const Scenario& s) {
-  fs::path dir = o.out.empty() ? fs::path("out") / s.name : fs::path(o.out);
+// The --out folder, or ./out/<default_name>; created if missing.
+fs::path out_dir(const std::string& out, const std::string& default_name) {
+  fs::path dir = out.empty() ? fs::path("out") / default_name : fs::path(out);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError(dir.string(), "--out", "cannot create the folder: " + ec.message());
@@ -58,7 +59,7 @@ int run_plan(const CommonOptions& o) {
   const std::uint64_t seed = o.seed.value_or(s.robots.seed);
   const Method method = o.method == "whole" ? Method::kWhole : Method::kGrouped;
   const Plan plan = make_plan(s, seed, method);
-  const fs::path dir = out_dir(o, s);
+  const fs::path dir = out_dir(o.out, s.name);
   write_json(dir / "plan.json", to_json(plan));
 
   fmt::print("{}: {} robots, {} pattern(s), method {}, seed {}\n", s.name, s.robots.count,
@@ -95,9 +96,7 @@ void add_trials_options(CLI::App* cmd, TrialsOptions& o) {
 int run_trials(const TrialsOptions& o) {
   const Scenario s = load_scenario(o.scenario);
   const std::uint64_t first = o.seed.value_or(s.robots.seed);
-  CommonOptions dir_opts;
-  dir_opts.out = o.out.empty() ? (fs::path("out") / (s.name + "-trials")).string() : o.out;
-  const fs::path dir = out_dir(dir_opts, s);
+  const fs::path dir = out_dir(o.out, s.name + "-trials");
   const bool tty = isatty(STDERR_FILENO);
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const auto records = swarmform::run_trials(s, first, o.trials, {Method::kGrouped, Method::kWhole}, threads,
@@ -178,7 +177,7 @@ int run_sim(const CommonOptions& o) {
   const Method method = method_of(o);
   const auto t0 = std::chrono::steady_clock::now();
   const Plan plan = make_plan(s, seed, method);
-  const fs::path dir = out_dir(o, s);
+  const fs::path dir = out_dir(o.out, s.name);
   SimOptions options;
   const bool tty = isatty(STDERR_FILENO);
   if (tty) {

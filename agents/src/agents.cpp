@@ -120,13 +120,7 @@ std::vector<Message> Coordinator::finish_step() {
   next_control.stalls = stall_.stalls;
   if (next_control.breaking) {
     next_control.at_goal = at_goal_;
-    next_control.near_unfinished.assign(n_, 0);
-    const double near = 3 * params_.orca.radius * 2;
-    const NeighborGrid around(current_, near);
-    for (std::size_t i = 0; i < n_; ++i)
-      if (at_goal_[i])
-        for (int j : around.near(i, near, static_cast<int>(n_)))
-          if (!at_goal_[static_cast<std::size_t>(j)]) next_control.near_unfinished[i] = 1;
+    next_control.near_unfinished = parked_near_unfinished(current_, at_goal_, params_);
   }
   ++step_;
   return {next_control};

@@ -148,4 +148,16 @@ Vec2 break_symmetry(std::size_t robot, const Vec2& preferred, bool at_goal, bool
   return preferred + 0.25 * max_speed * Vec2(std::cos(side), std::sin(side));
 }
 
+std::vector<char> parked_near_unfinished(const std::vector<MovingDisk>& states, const std::vector<char>& at_goal,
+                                         const ControllerParams& params) {
+  const double near = 3 * params.orca.radius * 2;
+  const NeighborGrid around(states, near);
+  std::vector<char> flags(states.size(), 0);
+  for (std::size_t i = 0; i < states.size(); ++i)
+    if (at_goal[i])
+      for (int j : around.near(i, near, static_cast<int>(states.size())))
+        if (!at_goal[static_cast<std::size_t>(j)]) flags[i] = 1;
+  return flags;
+}
+
 }  // namespace swarmform

@@ -6,11 +6,9 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <limits>
-#include <numbers>
 
 #include "parallel.hpp"
 #include "swarmform/error.hpp"
-#include "swarmform/rng.hpp"
 
 namespace swarmform {
 
@@ -123,15 +121,10 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
     if (stall.breaking(step)) {
       // Who is at its goal is judged as the last step ended (positions and goals of step k-1):
       // what a coordinator of a distributed run knows when it announces the next step.
-      const double near = 3 * params.orca.radius * 2;
-      const NeighborGrid around(state, near);
-      for (std::size_t i = 0; i < n; ++i) {
-        bool near_unfinished = false;
-        if (at_goal[i])
-          for (int j : around.near(i, near, static_cast<int>(n)))
-            near_unfinished = near_unfinished || !at_goal[static_cast<std::size_t>(j)];
-        preferred[i] = break_symmetry(i, preferred[i], at_goal[i], near_unfinished, res.stalls, scenario.robots.max_speed);
-      }
+      const std::vector<char> near_unfinished = parked_near_unfinished(state, at_goal, params);
+      for (std::size_t i = 0; i < n; ++i)
+        preferred[i] =
+            break_symmetry(i, preferred[i], at_goal[i], near_unfinished[i], res.stalls, scenario.robots.max_speed);
     }
     // Lines 4-5, per robot: ORCA against neighbours of any group and obstacles, then (24).
     const NeighborGrid grid(state, params.orca.neighbor_dist);

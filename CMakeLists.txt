@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(swarmform VERSION 0.1.0 LANGUAGES CXX)
+project(swarmform VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -29,6 +29,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(agents)
+add_subdirectory(transport)
 add_subdirectory(cli)
 
 enable_testing()

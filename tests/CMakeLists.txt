@@ -6,7 +6,7 @@ file(GLOB SWARMFORM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c
 foreach(src ${SWARMFORM_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE swarmform_core swarmform_agents GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE swarmform_core swarmform_agents swarmform_transport GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
   target_compile_definitions(${name} PRIVATE
     SWARMFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

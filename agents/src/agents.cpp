@@ -64,7 +64,9 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     plans_[plan->group] = *plan;
     if (plans_.size() < plan_.groups.size()) return {};
     step_ = 1;
-    return {Control{1, false, false, false, 0, {}, {}}};
+    Control go;
+    go.step = 1;
+    return {go};
   }
   if (const auto* s = std::get_if<States>(&m)) {
     if (s->step == 0 || step_ == 0) return {};

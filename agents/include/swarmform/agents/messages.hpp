@@ -3,6 +3,8 @@
 // the protocol.
 #pragma once
 
+#include <cstdint>
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -10,6 +12,15 @@
 #include "swarmform/orca.hpp"
 
 namespace swarmform::agents {
+
+// Coordinator -> all: what is being run, so that a process started with another scenario,
+// seed or method finds out and stops instead of computing something else.
+struct Config {
+  std::string scenario_name;
+  std::string scenario_yaml;  // the scenario file's text
+  std::uint64_t seed = 0;
+  int method = 0;  // 0 grouped, 1 whole
+};
 
 // Robot agent -> all: the robots it hosts and where they start.
 struct Hello {
@@ -40,6 +51,7 @@ struct Control {
   bool breaking = false;
   int stalls = 0;
   std::vector<char> at_goal, near_unfinished;
+  std::string failure;  // set when the run is stopped because something went wrong
 };
 
 // Group agent -> robot agents: preferred velocities of its robots for `step`, and the goals
@@ -59,7 +71,16 @@ struct States {
   std::vector<MovingDisk> states;
 };
 
-using Message = std::variant<Hello, GroupingMsg, PlanMsg, Control, Command, States>;
+// Every process -> all, several times a second: it is alive. See agents/node.hpp.
+enum class Role { kCoordinator = 0, kGroupAgent = 1, kRobotAgent = 2 };
+struct Heartbeat {
+  Role role = Role::kCoordinator;
+  int id = 0;
+  int step = 0;  // the last step it finished
+  std::uint64_t beat = 0;
+};
+
+using Message = std::variant<Config, Hello, GroupingMsg, PlanMsg, Control, Command, States, Heartbeat>;
 
 // Where messages go. A DDS backend, or MemoryBus for one process.
 class Bus {

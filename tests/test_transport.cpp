@@ -1,0 +1,132 @@
+// The DDS bus carries every message intact, between and across vendors, and never back to
+// its sender. Each test has its own domain id (see tests/domains.hpp) so tests run in parallel.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "domains.hpp"
+#include "swarmform/transport/dds_bus.hpp"
+
+namespace swarmform::transport {
+namespace {
+
+using namespace std::chrono_literals;
+namespace a = agents;
+
+// Every message type with every field set to something recognisable.
+std::vector<a::Message> samples() {
+  a::Control c;
+  c.step = 7;
+  c.stop = true;
+  c.breaking = true;
+  c.stalls = 3;
+  c.at_goal = {1, 0, 1};
+  c.near_unfinished = {0, 1, 0};
+  c.failure = "robot agent 2 lost";
+  return {a::Config{"zzu", "name: zzu\n", 42ull << 33, 1},
+          a::Hello{3, {5, 6}, {{1.5, -2}, {3, 4.25}}},
+          a::GroupingMsg{{0, 1, 1}, {{0, 0}, {1, 1}, {2, 2}}},
+          a::PlanMsg{1, {1, 2}, {{7, 8}, {9, 10}}},
+          c,
+          a::Command{9, 2, {4}, {{0.125, -0.5}}, {{30, 40}}},
+          a::States{11, 3, {5, 6}, {MovingDisk{{1, 2}, {3, 4}}, MovingDisk{{-1, -2}, {1e-300, 0.1}}}},
+          a::Heartbeat{a::Role::kGroupAgent, 2, 17, 123456789012ull}};
+}
+
+bool same(const a::Message& x, const a::Message& y) {
+  if (x.index() != y.index()) return false;
+  return std::visit(
+      [&](const auto& l) {
+        using T = std::decay_t<decltype(l)>;
+        const T& r = std::get<T>(y);
+        if constexpr (std::is_same_v<T, a::Config>)
+          return l.scenario_name == r.scenario_name && l.scenario_yaml == r.scenario_yaml && l.seed == r.seed &&
+                 l.method == r.method;
+        else if constexpr (std::is_same_v<T, a::Hello>)
+          return l.agent == r.agent && l.robots == r.robots && l.starts == r.starts;
+        else if constexpr (std::is_same_v<T, a::GroupingMsg>)
+          return l.group_of == r.group_of && l.starts == r.starts;
+        else if constexpr (std::is_same_v<T, a::PlanMsg>)
+          return l.group == r.group && l.robots == r.robots && l.goals == r.goals;
+        else if constexpr (std::is_same_v<T, a::Control>)
+          return l.step == r.step && l.stop == r.stop && l.formed == r.formed && l.breaking == r.breaking &&
+                 l.stalls == r.stalls && l.at_goal == r.at_goal && l.near_unfinished == r.near_unfinished &&
+                 l.failure == r.failure;
+        else if constexpr (std::is_same_v<T, a::Command>)
+          return l.step == r.step && l.group == r.group && l.robots == r.robots && l.preferred == r.preferred &&
+                 l.goals == r.goals;
+        else if constexpr (std::is_same_v<T, a::States>) {
+          if (l.step != r.step || l.agent != r.agent || l.robots != r.robots || l.states.size() != r.states.size())
+            return false;
+          for (std::size_t i = 0; i < l.states.size(); ++i)
+            if (l.states[i].position != r.states[i].position || l.states[i].velocity != r.states[i].velocity)
+              return false;
+          return true;
+        } else
+          return l.role == r.role && l.id == r.id && l.step == r.step && l.beat == r.beat;
+      },
+      x);
+}
+
+// Sends every sample from `from` to `to`; the heartbeat is volatile, so it is repeated until
+// the reader has matched.
+void expect_carried(Vendor from_vendor, Vendor to_vendor, int domain) {
+  auto from = open_bus({from_vendor, domain, {}, "from"});
+  auto to = open_bus({to_vendor, domain, {}, "to"});
+  const auto sent = samples();
+  for (std::size_t i = 0; i + 1 < sent.size(); ++i) from->publish(sent[i]);
+  std::vector<a::Message> got;
+  bool beat = false;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < deadline && (got.size() < sent.size() - 1 || !beat)) {
+    if (!beat) from->publish(sent.back());
+    to->wait(50ms);
+    for (auto& m : to->receive()) {
+      if (std::holds_alternative<a::Heartbeat>(m)) {
+        EXPECT_TRUE(same(m, sent.back()));
+        beat = true;
+      } else {
+        got.push_back(std::move(m));
+      }
+    }
+  }
+  ASSERT_TRUE(beat) << "no heartbeat arrived";
+  ASSERT_EQ(got.size(), sent.size() - 1);
+  for (const auto& s : std::vector<a::Message>(sent.begin(), sent.end() - 1)) {
+    bool found = false;
+    for (const auto& g : got) found = found || same(s, g);
+    EXPECT_TRUE(found) << "message type " << s.index() << " did not arrive intact";
+  }
+  std::this_thread::sleep_for(200ms);
+  EXPECT_TRUE(from->receive().empty()) << "a bus heard its own messages";
+}
+
+TEST(Transport, FastToFast) { expect_carried(Vendor::kFastDds, Vendor::kFastDds, test_domain::kTransportFastFast); }
+TEST(Transport, CycloneToCyclone) {
+  expect_carried(Vendor::kCycloneDds, Vendor::kCycloneDds, test_domain::kTransportCycCyc);
+}
+TEST(Transport, FastToCyclone) { expect_carried(Vendor::kFastDds, Vendor::kCycloneDds, test_domain::kTransportFastCyc); }
+TEST(Transport, CycloneToFast) { expect_carried(Vendor::kCycloneDds, Vendor::kFastDds, test_domain::kTransportCycFast); }
+
+TEST(Transport, BadOptionsAreRejectedWithTheField) {
+  auto message = [](BusOptions o) {
+    try {
+      validate(o);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message({Vendor::kFastDds, 233, {}, ""}).find("domain 233"), std::string::npos);
+  EXPECT_NE(message({Vendor::kFastDds, -1, {}, ""}).find("domain -1"), std::string::npos);
+  EXPECT_NE(message({Vendor::kFastDds, 1, {"10.0.0.300", {"127.0.0.1"}, 50}, ""}).find("address"), std::string::npos);
+  EXPECT_NE(message({Vendor::kFastDds, 1, {"127.0.0.1", {"host"}, 50}, ""}).find("peers"), std::string::npos);
+  EXPECT_NE(message({Vendor::kFastDds, 1, {"127.0.0.1", {}, 50}, ""}).find("peers"), std::string::npos);
+  EXPECT_EQ(message({Vendor::kCycloneDds, 232, {}, ""}), "");
+  EXPECT_THROW(parse_vendor("opendds"), std::invalid_argument);
+  EXPECT_EQ(parse_vendor("cyclonedds"), Vendor::kCycloneDds);
+}
+
+}  // namespace
+}  // namespace swarmform::transport

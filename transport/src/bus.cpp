@@ -1,0 +1,45 @@
+#include <arpa/inet.h>
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "backends.hpp"
+
+namespace swarmform::transport {
+
+namespace {
+
+bool is_ipv4(const std::string& s) {
+  in_addr a{};
+  return inet_pton(AF_INET, s.c_str(), &a) == 1;
+}
+
+}  // namespace
+
+Vendor parse_vendor(const std::string& name) {
+  if (name == "fastdds") return Vendor::kFastDds;
+  if (name == "cyclonedds") return Vendor::kCycloneDds;
+  throw std::invalid_argument(fmt::format("unknown DDS vendor '{}': use fastdds or cyclonedds", name));
+}
+
+std::string vendor_name(Vendor vendor) { return vendor == Vendor::kFastDds ? "fastdds" : "cyclonedds"; }
+
+void validate(const BusOptions& o) {
+  if (o.domain < 0 || o.domain > 232)
+    throw std::invalid_argument(fmt::format("domain {}: must be 0..232 (the DDS port numbers run out above)", o.domain));
+  if (!is_ipv4(o.network.address))
+    throw std::invalid_argument(fmt::format("address '{}': not an IPv4 address", o.network.address));
+  if (o.network.peers.empty()) throw std::invalid_argument("peers: empty; name at least this host's address");
+  for (const auto& p : o.network.peers)
+    if (!is_ipv4(p)) throw std::invalid_argument(fmt::format("peers: '{}' is not an IPv4 address", p));
+  if (o.network.max_participants_per_host < 1 || o.network.max_participants_per_host > 230)
+    throw std::invalid_argument(
+        fmt::format("max_participants_per_host {}: must be 1..230", o.network.max_participants_per_host));
+}
+
+std::unique_ptr<DdsBus> open_bus(const BusOptions& options) {
+  validate(options);
+  return options.vendor == Vendor::kFastDds ? open_fast_bus(options) : open_cyclone_bus(options);
+}
+
+}  // namespace swarmform::transport

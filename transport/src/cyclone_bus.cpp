@@ -1,0 +1,323 @@
+// The Cyclone DDS 0.10 bus, over its C API. The domain is created in code with an XML text
+// before any participant (so CYCLONEDDS_URI and defaults are never read): one interface,
+// multicast off, unicast peers, automatic participant indices up to a high limit, a 2 s
+// lease, and XCDR1, the only representation Fast DDS 2.9 speaks.
+#include <fmt/format.h>
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <tuple>
+
+#include "backends.hpp"
+#include "dds/dds.h"
+#include "inbox.hpp"
+#include "swarm.h"
+#include "topics.hpp"
+
+namespace swarmform::transport {
+
+namespace {
+
+namespace a = swarmform::agents;
+
+// ------------------------------------------------------------------ plain values <-> wire
+// Writing borrows: the wire struct points into buffers held by a Scratch until dds_write returns.
+
+struct Scratch {
+  std::vector<std::vector<int32_t>> ints;
+  std::vector<std::vector<swarmform_wire_Point>> points;
+  std::vector<std::vector<swarmform_wire_Motion>> motions;
+  std::vector<std::unique_ptr<bool[]>> bools;
+};
+
+template <class Seq, class T>
+void lend(Seq& seq, T* data, std::size_t n) {
+  seq._buffer = n ? data : nullptr;
+  seq._length = seq._maximum = static_cast<uint32_t>(n);
+  seq._release = false;
+}
+void lend(dds_sequence_long& seq, const std::vector<int>& v, Scratch& s) {
+  auto& b = s.ints.emplace_back(v.begin(), v.end());
+  lend(seq, b.data(), b.size());
+}
+void lend(dds_sequence_swarmform_wire_Point& seq, const Points& v, Scratch& s) {
+  auto& b = s.points.emplace_back();
+  for (const auto& p : v) b.push_back({p.x(), p.y()});
+  lend(seq, b.data(), b.size());
+}
+void lend(dds_sequence_bool& seq, const std::vector<char>& v, Scratch& s) {
+  auto& b = s.bools.emplace_back(std::make_unique<bool[]>(v.size() + 1));
+  for (std::size_t i = 0; i < v.size(); ++i) b[i] = v[i] != 0;
+  lend(seq, b.get(), v.size());
+}
+char* lend(const std::string& s) { return const_cast<char*>(s.c_str()); }
+
+std::vector<int> ints(const dds_sequence_long& s) { return {s._buffer, s._buffer + s._length}; }
+Points points(const dds_sequence_swarmform_wire_Point& s) {
+  Points o;
+  for (uint32_t i = 0; i < s._length; ++i) o.emplace_back(s._buffer[i].x, s._buffer[i].y);
+  return o;
+}
+std::vector<char> flags(const dds_sequence_bool& s) { return {s._buffer, s._buffer + s._length}; }
+std::string text(const char* s) { return s ? s : ""; }
+
+void to_wire(const a::Config& m, swarmform_wire_RunConfig& o, Scratch&) {
+  o.run = 0;
+  o.scenario_name = lend(m.scenario_name);
+  o.scenario_yaml = lend(m.scenario_yaml);
+  o.seed = m.seed;
+  o.method = m.method;
+}
+a::Config from_wire(const swarmform_wire_RunConfig& o) {
+  return {text(o.scenario_name), text(o.scenario_yaml), o.seed, o.method};
+}
+
+void to_wire(const a::Hello& m, swarmform_wire_Hello& o, Scratch& s) {
+  o.agent = m.agent;
+  lend(o.robots, m.robots, s);
+  lend(o.starts, m.starts, s);
+}
+a::Hello from_wire(const swarmform_wire_Hello& o) { return {o.agent, ints(o.robots), points(o.starts)}; }
+
+void to_wire(const a::GroupingMsg& m, swarmform_wire_Grouping& o, Scratch& s) {
+  o.run = 0;
+  lend(o.group_of, m.group_of, s);
+  lend(o.starts, m.starts, s);
+}
+a::GroupingMsg from_wire(const swarmform_wire_Grouping& o) { return {ints(o.group_of), points(o.starts)}; }
+
+void to_wire(const a::PlanMsg& m, swarmform_wire_GroupPlan& o, Scratch& s) {
+  o.group = m.group;
+  lend(o.robots, m.robots, s);
+  lend(o.goals, m.goals, s);
+}
+a::PlanMsg from_wire(const swarmform_wire_GroupPlan& o) { return {o.group, ints(o.robots), points(o.goals)}; }
+
+void to_wire(const a::Control& m, swarmform_wire_RunControl& o, Scratch& s) {
+  o.run = 0;
+  o.step = m.step;
+  o.stop = m.stop;
+  o.formed = m.formed;
+  o.breaking = m.breaking;
+  o.stalls = m.stalls;
+  lend(o.at_goal, m.at_goal, s);
+  lend(o.near_unfinished, m.near_unfinished, s);
+  o.failure = lend(m.failure);
+}
+a::Control from_wire(const swarmform_wire_RunControl& o) {
+  a::Control m;
+  m.step = o.step;
+  m.stop = o.stop;
+  m.formed = o.formed;
+  m.breaking = o.breaking;
+  m.stalls = o.stalls;
+  m.at_goal = flags(o.at_goal);
+  m.near_unfinished = flags(o.near_unfinished);
+  m.failure = text(o.failure);
+  return m;
+}
+
+void to_wire(const a::Command& m, swarmform_wire_Command& o, Scratch& s) {
+  o.group = m.group;
+  o.step = m.step;
+  lend(o.robots, m.robots, s);
+  lend(o.preferred, m.preferred, s);
+  lend(o.goals, m.goals, s);
+}
+a::Command from_wire(const swarmform_wire_Command& o) {
+  return {o.step, o.group, ints(o.robots), points(o.preferred), points(o.goals)};
+}
+
+void to_wire(const a::States& m, swarmform_wire_RobotStates& o, Scratch& s) {
+  o.agent = m.agent;
+  o.step = m.step;
+  lend(o.robots, m.robots, s);
+  auto& b = s.motions.emplace_back();
+  for (const auto& d : m.states) b.push_back({d.position.x(), d.position.y(), d.velocity.x(), d.velocity.y()});
+  lend(o.states, b.data(), b.size());
+}
+a::States from_wire(const swarmform_wire_RobotStates& o) {
+  a::States m{o.step, o.agent, ints(o.robots), {}};
+  for (uint32_t i = 0; i < o.states._length; ++i) {
+    const auto& d = o.states._buffer[i];
+    m.states.push_back(MovingDisk{{d.x, d.y}, {d.vx, d.vy}});
+  }
+  return m;
+}
+
+void to_wire(const a::Heartbeat& m, swarmform_wire_Heartbeat& o, Scratch&) {
+  o.role = static_cast<int32_t>(m.role);
+  o.id = m.id;
+  o.step = m.step;
+  o.beat = m.beat;
+}
+a::Heartbeat from_wire(const swarmform_wire_Heartbeat& o) {
+  return {static_cast<a::Role>(o.role), o.id, o.step, o.beat};
+}
+
+// ------------------------------------------------------------------ topics
+
+template <class Msg>
+struct Traits;
+#define SWARMFORM_TOPIC(MSG, WIRE, NAME, QOS)                                       \
+  template <>                                                                       \
+  struct Traits<a::MSG> {                                                           \
+    using Wire = swarmform_wire_##WIRE;                                             \
+    static const dds_topic_descriptor_t* desc() { return &swarmform_wire_##WIRE##_desc; } \
+    static constexpr const char* name = NAME;                                       \
+    static constexpr TopicQos qos = QOS;                                            \
+  };
+SWARMFORM_TOPIC(Config, RunConfig, kConfigTopic, kOnceQos)
+SWARMFORM_TOPIC(Hello, Hello, kHelloTopic, kOnceQos)
+SWARMFORM_TOPIC(GroupingMsg, Grouping, kGroupingTopic, kOnceQos)
+SWARMFORM_TOPIC(PlanMsg, GroupPlan, kPlanTopic, kOnceQos)
+SWARMFORM_TOPIC(Control, RunControl, kControlTopic, kStepQos)
+SWARMFORM_TOPIC(Command, Command, kCommandTopic, kStepQos)
+SWARMFORM_TOPIC(States, RobotStates, kStatesTopic, kStepQos)
+SWARMFORM_TOPIC(Heartbeat, Heartbeat, kHeartbeatTopic, kBeatQos)
+#undef SWARMFORM_TOPIC
+
+void check(dds_return_t rc, const std::string& what) {
+  if (rc < 0) throw std::runtime_error(fmt::format("Cyclone DDS: {}: {}", what, dds_strretcode(rc)));
+}
+
+dds_qos_t* make_qos(TopicQos t) {
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_durability(q, t.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, t.depth);
+  dds_qset_resource_limits(q, kMaxInstances * t.depth, kMaxInstances, t.depth);
+  const dds_data_representation_id_t xcdr1[] = {DDS_DATA_REPRESENTATION_XCDR1};
+  dds_qset_data_representation(q, 1, xcdr1);
+  dds_qset_ignorelocal(q, DDS_IGNORELOCAL_PARTICIPANT);  // never hear ourselves
+  return q;
+}
+
+template <class Msg>
+class CycloneTopic {
+ public:
+  using Wire = typename Traits<Msg>::Wire;
+  CycloneTopic(dds_entity_t participant, Inbox& inbox) : inbox_(inbox) {
+    const std::string name = Traits<Msg>::name;
+    const dds_entity_t topic = dds_create_topic(participant, Traits<Msg>::desc(), name.c_str(), nullptr, nullptr);
+    check(topic, "create topic " + name);
+    dds_qos_t* qos = make_qos(Traits<Msg>::qos);
+    writer_ = dds_create_writer(participant, topic, qos, nullptr);
+    dds_listener_t* listener = dds_create_listener(this);
+    dds_lset_data_available(listener, &CycloneTopic::on_data_available);
+    const dds_entity_t reader = dds_create_reader(participant, topic, qos, listener);  // copies the listener
+    dds_delete_listener(listener);
+    dds_delete_qos(qos);
+    check(writer_, "create writer on " + name);
+    check(reader, "create reader on " + name);
+  }
+  void write(const Msg& m) {
+    Wire out{};
+    Scratch scratch;
+    to_wire(m, out, scratch);
+    check(dds_write(writer_, &out), fmt::format("write on {}", Traits<Msg>::name));
+  }
+
+ private:
+  static void on_data_available(dds_entity_t reader, void* arg) {
+    auto* self = static_cast<CycloneTopic*>(arg);
+    constexpr int kBatch = 32;
+    void* samples[kBatch] = {};
+    dds_sample_info_t infos[kBatch];
+    for (;;) {
+      const int n = dds_take(reader, samples, infos, kBatch, kBatch);  // loaned
+      if (n <= 0) return;
+      for (int i = 0; i < n; ++i)
+        if (infos[i].valid_data) self->inbox_.push(from_wire(*static_cast<const Wire*>(samples[i])));
+      dds_return_loan(reader, samples, n);
+    }
+  }
+  Inbox& inbox_;
+  dds_entity_t writer_ = 0;
+};
+
+// A domain may be created once per process; several buses on one domain (tests) share it.
+struct Domains {
+  std::mutex mutex;
+  std::map<int, std::pair<dds_entity_t, int>> open;  // domain -> handle, users
+};
+Domains& domains() {
+  static Domains d;
+  return d;
+}
+
+std::string config_xml(const Network& n) {
+  std::string peers;
+  for (const auto& p : n.peers) peers += fmt::format("<Peer address=\"{}\"/>", p);
+  return fmt::format(
+      "<CycloneDDS><Domain Id=\"any\">"
+      "<General><Interfaces><NetworkInterface address=\"{}\"/></Interfaces>"
+      "<AllowMulticast>false</AllowMulticast></General>"
+      "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
+      "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
+      "<Peers>{}</Peers><LeaseDuration>2s</LeaseDuration><SPDPInterval>500ms</SPDPInterval></Discovery>"
+      "<Tracing><Verbosity>none</Verbosity></Tracing>"
+      "</Domain></CycloneDDS>",
+      n.address, n.max_participants_per_host, peers);
+}
+
+template <class... Msgs>
+using TopicSet = std::tuple<std::unique_ptr<CycloneTopic<Msgs>>...>;
+
+class CycloneBus : public DdsBus {
+ public:
+  explicit CycloneBus(const BusOptions& o) : domain_(o.domain) {
+    {
+      std::lock_guard lock(domains().mutex);
+      auto& [handle, users] = domains().open[domain_];
+      if (users == 0) {
+        handle = dds_create_domain(static_cast<dds_domainid_t>(domain_), config_xml(o.network).c_str());
+        if (handle < 0) {
+          domains().open.erase(domain_);
+          check(handle, fmt::format("create domain {}", domain_));
+        }
+      }
+      ++users;
+    }
+    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_), nullptr, nullptr);
+    if (participant_ < 0) {
+      release_domain();
+      check(participant_, fmt::format("create participant on domain {}", domain_));
+    }
+    std::apply([&](auto&... t) {
+      ((t = std::make_unique<typename std::decay_t<decltype(t)>::element_type>(participant_, inbox_)), ...);
+    }, topics_);
+  }
+  ~CycloneBus() override {
+    dds_delete(participant_);  // readers and their listeners go first
+    release_domain();
+  }
+  void publish(const a::Message& m) override {
+    std::visit([&](const auto& msg) {
+      std::get<std::unique_ptr<CycloneTopic<std::decay_t<decltype(msg)>>>>(topics_)->write(msg);
+    }, m);
+  }
+  std::vector<a::Message> receive() override { return inbox_.take(); }
+  bool wait(std::chrono::milliseconds timeout) override { return inbox_.wait(timeout); }
+
+ private:
+  void release_domain() {
+    std::lock_guard lock(domains().mutex);
+    auto it = domains().open.find(domain_);
+    if (it == domains().open.end() || --it->second.second > 0) return;
+    dds_delete(it->second.first);
+    domains().open.erase(it);
+  }
+  int domain_;
+  Inbox inbox_;
+  dds_entity_t participant_ = 0;
+  TopicSet<a::Config, a::Hello, a::GroupingMsg, a::PlanMsg, a::Control, a::Command, a::States, a::Heartbeat> topics_;
+};
+
+}  // namespace
+
+std::unique_ptr<DdsBus> open_cyclone_bus(const BusOptions& options) { return std::make_unique<CycloneBus>(options); }
+
+}  // namespace swarmform::transport

@@ -1,0 +1,314 @@
+// The Fast DDS 2.9 bus. Everything is configured in code, no XML: UDPv4 on one interface
+// only (builtin transports, and with them shared memory, are off), unicast discovery with
+// explicit peers, a 2 s participant lease, explicit resource limits and a 100 ms heartbeat.
+// docs/dds-notes.md says why each setting is there.
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <stdexcept>
+#include <tuple>
+
+#include "backends.hpp"
+#include "inbox.hpp"
+#include "swarmPubSubTypes.h"
+#include "topics.hpp"
+
+namespace swarmform::transport {
+
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+namespace w = swarmform::wire;
+namespace a = swarmform::agents;
+using eprosima::fastrtps::Duration_t;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+// ------------------------------------------------------------------ plain values <-> wire
+
+w::Point wire(const Vec2& p) {
+  w::Point o;
+  o.x(p.x());
+  o.y(p.y());
+  return o;
+}
+Vec2 plain(const w::Point& p) { return {p.x(), p.y()}; }
+std::vector<w::Point> wire(const Points& ps) {
+  std::vector<w::Point> o;
+  o.reserve(ps.size());
+  for (const auto& p : ps) o.push_back(wire(p));
+  return o;
+}
+Points plain(const std::vector<w::Point>& ps) {
+  Points o;
+  o.reserve(ps.size());
+  for (const auto& p : ps) o.push_back(plain(p));
+  return o;
+}
+std::vector<bool> wire(const std::vector<char>& v) { return {v.begin(), v.end()}; }
+std::vector<char> plain(const std::vector<bool>& v) { return {v.begin(), v.end()}; }
+
+void to_wire(const a::Config& m, w::RunConfig& o) {
+  o.run(0);
+  o.scenario_name(m.scenario_name);
+  o.scenario_yaml(m.scenario_yaml);
+  o.seed(m.seed);
+  o.method(m.method);
+}
+a::Config from_wire(const w::RunConfig& o) { return {o.scenario_name(), o.scenario_yaml(), o.seed(), o.method()}; }
+
+void to_wire(const a::Hello& m, w::Hello& o) {
+  o.agent(m.agent);
+  o.robots(m.robots);
+  o.starts(wire(m.starts));
+}
+a::Hello from_wire(const w::Hello& o) { return {o.agent(), o.robots(), plain(o.starts())}; }
+
+void to_wire(const a::GroupingMsg& m, w::Grouping& o) {
+  o.run(0);
+  o.group_of(m.group_of);
+  o.starts(wire(m.starts));
+}
+a::GroupingMsg from_wire(const w::Grouping& o) { return {o.group_of(), plain(o.starts())}; }
+
+void to_wire(const a::PlanMsg& m, w::GroupPlan& o) {
+  o.group(m.group);
+  o.robots(m.robots);
+  o.goals(wire(m.goals));
+}
+a::PlanMsg from_wire(const w::GroupPlan& o) { return {o.group(), o.robots(), plain(o.goals())}; }
+
+void to_wire(const a::Control& m, w::RunControl& o) {
+  o.run(0);
+  o.step(m.step);
+  o.stop(m.stop);
+  o.formed(m.formed);
+  o.breaking(m.breaking);
+  o.stalls(m.stalls);
+  o.at_goal(wire(m.at_goal));
+  o.near_unfinished(wire(m.near_unfinished));
+  o.failure(m.failure);
+}
+a::Control from_wire(const w::RunControl& o) {
+  a::Control m;
+  m.step = o.step();
+  m.stop = o.stop();
+  m.formed = o.formed();
+  m.breaking = o.breaking();
+  m.stalls = o.stalls();
+  m.at_goal = plain(o.at_goal());
+  m.near_unfinished = plain(o.near_unfinished());
+  m.failure = o.failure();
+  return m;
+}
+
+void to_wire(const a::Command& m, w::Command& o) {
+  o.group(m.group);
+  o.step(m.step);
+  o.robots(m.robots);
+  o.preferred(wire(m.preferred));
+  o.goals(wire(m.goals));
+}
+a::Command from_wire(const w::Command& o) {
+  return {o.step(), o.group(), o.robots(), plain(o.preferred()), plain(o.goals())};
+}
+
+void to_wire(const a::States& m, w::RobotStates& o) {
+  o.agent(m.agent);
+  o.step(m.step);
+  o.robots(m.robots);
+  std::vector<w::Motion> s(m.states.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s[i].x(m.states[i].position.x());
+    s[i].y(m.states[i].position.y());
+    s[i].vx(m.states[i].velocity.x());
+    s[i].vy(m.states[i].velocity.y());
+  }
+  o.states(std::move(s));
+}
+a::States from_wire(const w::RobotStates& o) {
+  a::States m{o.step(), o.agent(), o.robots(), {}};
+  for (const auto& s : o.states()) m.states.push_back(MovingDisk{{s.x(), s.y()}, {s.vx(), s.vy()}});
+  return m;
+}
+
+void to_wire(const a::Heartbeat& m, w::Heartbeat& o) {
+  o.role(static_cast<int>(m.role));
+  o.id(m.id);
+  o.step(m.step);
+  o.beat(m.beat);
+}
+a::Heartbeat from_wire(const w::Heartbeat& o) { return {static_cast<a::Role>(o.role()), o.id(), o.step(), o.beat()}; }
+
+// ------------------------------------------------------------------ topics
+
+template <class Msg>
+struct Traits;
+#define SWARMFORM_TOPIC(MSG, WIRE, NAME, QOS) \
+  template <>                                 \
+  struct Traits<a::MSG> {                     \
+    using Wire = w::WIRE;                     \
+    using PubSub = w::WIRE##PubSubType;       \
+    static constexpr const char* name = NAME; \
+    static constexpr TopicQos qos = QOS;      \
+  };
+SWARMFORM_TOPIC(Config, RunConfig, kConfigTopic, kOnceQos)
+SWARMFORM_TOPIC(Hello, Hello, kHelloTopic, kOnceQos)
+SWARMFORM_TOPIC(GroupingMsg, Grouping, kGroupingTopic, kOnceQos)
+SWARMFORM_TOPIC(PlanMsg, GroupPlan, kPlanTopic, kOnceQos)
+SWARMFORM_TOPIC(Control, RunControl, kControlTopic, kStepQos)
+SWARMFORM_TOPIC(Command, Command, kCommandTopic, kStepQos)
+SWARMFORM_TOPIC(States, RobotStates, kStatesTopic, kStepQos)
+SWARMFORM_TOPIC(Heartbeat, Heartbeat, kHeartbeatTopic, kBeatQos)
+#undef SWARMFORM_TOPIC
+
+template <class Q>
+void common_qos(Q& q, TopicQos t) {
+  q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  q.durability().kind = t.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = t.depth;
+  q.resource_limits().max_instances = kMaxInstances;
+  q.resource_limits().max_samples_per_instance = t.depth;
+  q.resource_limits().max_samples = kMaxInstances * t.depth;
+  q.resource_limits().allocated_samples = 16;
+  q.data_sharing().off();  // no /dev/shm
+}
+
+class FastBus;
+
+template <class Msg>
+class FastTopic : public dds::DataReaderListener {
+ public:
+  using Wire = typename Traits<Msg>::Wire;
+  FastTopic(dds::DomainParticipant* p, dds::Publisher* pub, dds::Subscriber* sub, Inbox& inbox) : inbox_(inbox) {
+    dds::TypeSupport type(new typename Traits<Msg>::PubSub());
+    if (type.register_type(p) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error(fmt::format("Fast DDS: cannot register type for {}", Traits<Msg>::name));
+    topic_ = p->create_topic(Traits<Msg>::name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!topic_) throw std::runtime_error(fmt::format("Fast DDS: cannot create topic {}", Traits<Msg>::name));
+    dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
+    common_qos(wq, Traits<Msg>::qos);
+    wq.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100'000'000);
+    writer_ = pub->create_datawriter(topic_, wq);
+    dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
+    common_qos(rq, Traits<Msg>::qos);
+    reader_ = sub->create_datareader(topic_, rq, this, dds::StatusMask::data_available());
+    if (!writer_ || !reader_)
+      throw std::runtime_error(fmt::format("Fast DDS: cannot create the endpoints of {}", Traits<Msg>::name));
+    own_ = writer_->get_instance_handle();
+  }
+  void write(const Msg& m) {
+    Wire out;
+    to_wire(m, out);
+    if (writer_->write(&out) != true) throw std::runtime_error(fmt::format("Fast DDS: write on {} failed", Traits<Msg>::name));
+  }
+  void on_data_available(dds::DataReader* reader) override {
+    Wire in;
+    dds::SampleInfo info;
+    while (reader->take_next_sample(&in, &info) == ReturnCode_t::RETCODE_OK)
+      if (info.valid_data && info.publication_handle != own_) inbox_.push(from_wire(in));
+  }
+
+ private:
+  Inbox& inbox_;
+  dds::Topic* topic_ = nullptr;
+  dds::DataWriter* writer_ = nullptr;
+  dds::DataReader* reader_ = nullptr;
+  dds::InstanceHandle_t own_;
+};
+
+// Must run before the factory first loads its profiles: a stray XML file in the working
+// directory, or these variables, would change the transports and discovery.
+void sanitize_environment() {
+  setenv("SKIP_DEFAULT_XML_FILE", "1", 1);
+  for (const char* v : {"FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE", "ROS_DISCOVERY_SERVER",
+                        "ROS_SUPER_CLIENT", "FASTDDS_ENVIRONMENT_FILE"})
+    unsetenv(v);
+}
+
+Locator_t locator(const std::string& address) {
+  Locator_t l;
+  l.kind = LOCATOR_KIND_UDPv4;
+  IPLocator::setIPv4(l, address);
+  l.port = 0;  // 0: the well-known ports of the domain
+  return l;
+}
+
+dds::DomainParticipantQos participant_qos(const BusOptions& o) {
+  dds::DomainParticipantQos q = dds::PARTICIPANT_QOS_DEFAULT;
+  q.name(o.name.empty() ? "swarmform" : o.name);
+  q.transport().use_builtin_transports = false;
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->interfaceWhiteList = {o.network.address};
+  udp->maxInitialPeersRange = static_cast<std::uint32_t>(o.network.max_participants_per_host);  // default 4!
+  q.transport().user_transports.push_back(udp);
+  auto& wire = q.wire_protocol();
+  auto& b = wire.builtin;
+  b.metatrafficUnicastLocatorList.clear();
+  b.metatrafficUnicastLocatorList.push_back(locator(o.network.address));
+  b.metatrafficMulticastLocatorList.clear();
+  b.initialPeersList.clear();
+  for (const auto& p : o.network.peers) b.initialPeersList.push_back(locator(p));
+  b.avoid_builtin_multicast = true;
+  wire.default_unicast_locator_list.clear();
+  wire.default_unicast_locator_list.push_back(locator(o.network.address));
+  wire.default_multicast_locator_list.clear();
+  b.discovery_config.leaseDuration = Duration_t(2, 0);
+  b.discovery_config.leaseDuration_announcementperiod = Duration_t(0, 500'000'000);
+  b.discovery_config.initial_announcements.count = 5;
+  b.discovery_config.initial_announcements.period = Duration_t(0, 100'000'000);
+  return q;
+}
+
+template <class... Msgs>
+using TopicSet = std::tuple<std::unique_ptr<FastTopic<Msgs>>...>;
+
+class FastBus : public DdsBus {
+ public:
+  explicit FastBus(const BusOptions& o) {
+    sanitize_environment();
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), participant_qos(o));
+    if (!participant_) throw std::runtime_error(fmt::format("Fast DDS: cannot create a participant on domain {}", o.domain));
+    auto* pub = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+    auto* sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    if (!pub || !sub) throw std::runtime_error("Fast DDS: cannot create publisher and subscriber");
+    std::apply([&](auto&... t) { ((t = std::make_unique<typename std::decay_t<decltype(t)>::element_type>(
+                                       participant_, pub, sub, inbox_)),
+                                  ...); },
+               topics_);
+  }
+  ~FastBus() override {
+    if (!participant_) return;
+    participant_->delete_contained_entities();  // readers first: no listener call after this
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+  void publish(const a::Message& m) override {
+    std::visit([&](const auto& msg) { std::get<std::unique_ptr<FastTopic<std::decay_t<decltype(msg)>>>>(topics_)->write(msg); }, m);
+  }
+  std::vector<a::Message> receive() override { return inbox_.take(); }
+  bool wait(std::chrono::milliseconds timeout) override { return inbox_.wait(timeout); }
+
+ private:
+  Inbox inbox_;
+  dds::DomainParticipant* participant_ = nullptr;
+  TopicSet<a::Config, a::Hello, a::GroupingMsg, a::PlanMsg, a::Control, a::Command, a::States, a::Heartbeat> topics_;
+};
+
+}  // namespace
+
+std::unique_ptr<DdsBus> open_fast_bus(const BusOptions& options) { return std::make_unique<FastBus>(options); }
+
+}  // namespace swarmform::transport

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "swarmform/error.hpp"
+#include "swarmform/output.hpp"
 #include "swarmform/planner.hpp"
 #include "swarmform/scenario.hpp"
 #include "swarmform/render.hpp"
@@ -37,21 +38,6 @@ void add_common(CLI::App* cmd, CommonOptions& o) {
   cmd->add_option("--method", o.method, "grouped (the paper's method) or whole (the baseline)")
       ->check(CLI::IsMember({"grouped", "whole"}));
   cmd->add_option("--out", o.out, "output folder (default ./out/<scenario name>)");
-}
-
-// The --out folder, or ./out/<default_name>; created if missing.
-fs::path out_dir(const std::string& out, const std::string& default_name) {
-  fs::path dir = out.empty() ? fs::path("out") / default_name : fs::path(out);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw InputError(dir.string(), "--out", "cannot create the folder: " + ec.message());
-  return dir;
-}
-
-void write_json(const fs::path& path, const nlohmann::json& j) {
-  std::ofstream f(path);
-  f << j.dump(1) << "\n";
-  if (!f) throw InputError(path.string(), "--out", "cannot write the file");
 }
 
 int run_plan(const CommonOptions& o) {
@@ -188,27 +174,8 @@ int run_sim(const CommonOptions& o) {
   const SimResult r = simulate(s, plan, options);
   if (tty) fmt::print(stderr, "\r{:60}\r", "");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json report = report_json(s, plan, r);
-  report["wall_time_s"] = wall;
-  write_json(dir / "report.json", report);
-  write_trajectory_csv((dir / "trajectory.csv").string(), r, s.controller.dt);
-  render_run(read_run(dir.string()), dir.string());
-
-  fmt::print("{}: {} robots, {} group(s), method {}, seed {}\n", s.name, s.robots.count, plan.groups.size(),
-             to_string(method), seed);
-  fmt::print("  formed {}  steps {}  makespan {:.2f} s  total distance {:.2f}\n", r.formed ? "yes" : "NO",
-             r.steps, r.sim_time_s, r.total_distance);
-  fmt::print("  min robot distance {:.4f} (2r = {:.4f})  min obstacle clearance {}  wall {:.1f} ms\n",
-             r.min_robot_distance, 2 * s.robots.radius,
-             std::isfinite(r.min_obstacle_clearance) ? fmt::format("{:.4f}", r.min_obstacle_clearance) : "-",
-             wall * 1e3);
-  fmt::print("  wrote {}, {} and pictures\n", (dir / "report.json").string(), (dir / "trajectory.csv").string());
-  fmt::print("  player: {}\n", fs::absolute(dir / "player.html").string());
-  if (!r.formed) {
-    fmt::print(stderr, "not formed: {}\n", r.reason);
-    return 1;
-  }
-  return 0;
+  write_run(dir, s, plan, r, seed, wall);
+  return r.formed ? 0 : 1;
 }
 
 }  // namespace

@@ -69,7 +69,7 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     return {go};
   }
   if (const auto* s = std::get_if<States>(&m)) {
-    if (s->step == 0 || step_ == 0) return {};
+    if (s->step == 0 || step_ == 0 || s->step < step_ || !seen_states_.first(s->step, s->agent)) return {};
     check(*s, n_);
     auto& slot = states_[s->step];
     if (slot.empty()) slot.assign(n_, MovingDisk{});
@@ -78,6 +78,7 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     return finish_step();
   }
   if (const auto* c = std::get_if<Command>(&m)) {
+    if (c->step < step_ || !seen_commands_.first(c->step, c->group)) return {};
     if (c->robots.size() != c->goals.size()) throw std::runtime_error("malformed Command message");
     for (int id : c->robots)
       if (id < 0 || static_cast<std::size_t>(id) >= n_) throw std::runtime_error(fmt::format("Command names robot {}", id));
@@ -88,12 +89,40 @@ std::vector<Message> Coordinator::handle(const Message& m) {
   return {};
 }
 
+int Coordinator::at_goal_count() const {
+  int count = 0;
+  for (char c : at_goal_) count += c != 0;
+  return count;
+}
+
+std::string Coordinator::waiting_for() const {
+  if (!grouped_) {
+    std::string missing;
+    int shown = 0, count = 0;
+    for (std::size_t i = 0; i < n_; ++i)
+      if (!present_[i]) {
+        ++count;
+        if (shown++ < 8) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
+      }
+    return fmt::format("a Hello from {} robot(s): {}{}", count, missing, count > 8 ? ", ..." : "");
+  }
+  if (step_ == 0) {
+    std::string missing;
+    for (std::size_t g = 0; g < plan_.groups.size(); ++g)
+      if (!plans_.count(static_cast<int>(g))) missing += (missing.empty() ? "" : ", ") + std::to_string(g);
+    return "the plans of group agent(s) " + missing;
+  }
+  return fmt::format("the states and commands of step {}", step_);
+}
+
 std::vector<Message> Coordinator::finish_step() {
   if (done_ || step_ == 0 || states_count_[step_] < n_ || commands_count_[step_] < n_) return {};
   const std::vector<MovingDisk> next = std::move(states_[step_]);
   states_.erase(step_);
   states_count_.erase(step_);
   commands_count_.erase(step_);
+  seen_states_.forget_before(step_ + 1);
+  seen_commands_.forget_before(step_ + 1);
   const double dt = scenario_.controller.dt;
   const StepTally tally = record_step(result_, scenario_, current_, next, at_goal_, step_, record_);
   const int at_goal_count = tally.at_goal;
@@ -153,7 +182,7 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
     return {PlanMsg{group_, mine_->robots, mine_->goals}};
   }
   if (const auto* s = std::get_if<States>(&m)) {
-    if (!mine_ || s->step == 0) return {};
+    if (!mine_ || s->step == 0 || s->step < next_ - 1 || !seen_states_.first(s->step, s->agent)) return {};
     for (std::size_t i = 0; i < s->robots.size(); ++i) {
       const auto it = index_of_.find(s->robots[i]);
       if (it == index_of_.end()) continue;
@@ -169,6 +198,7 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
       done_ = true;
       return {};
     }
+    if (c->step < next_) return {};
     control_ = *c;
     return try_step();
   }
@@ -199,6 +229,8 @@ std::vector<Message> GroupAgent::try_step() {
   }
   positions_.erase(k - 1);
   positions_count_.erase(k - 1);
+  seen_states_.forget_before(k);
+  next_ = k + 1;
   control_.reset();
   return {out};
 }
@@ -227,6 +259,7 @@ std::vector<Message> RobotAgent::start() {
 
 std::vector<Message> RobotAgent::handle(const Message& m) {
   if (const auto* s = std::get_if<States>(&m)) {
+    if (s->step < step_ - 1 || !seen_states_.first(s->step, s->agent)) return {};
     check(*s, n_);
     auto& slot = states_[s->step];
     if (slot.empty()) slot.assign(n_, MovingDisk{});
@@ -235,6 +268,7 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
     return try_step();
   }
   if (const auto* c = std::get_if<Command>(&m)) {
+    if (c->step < step_ || !seen_commands_.first(c->step, c->group)) return {};
     auto& prefs = preferred_[c->step];
     if (prefs.empty()) prefs.assign(robots_.size(), Vec2::Zero());
     for (std::size_t i = 0; i < c->robots.size(); ++i)
@@ -268,6 +302,8 @@ std::vector<Message> RobotAgent::try_step() {
     states_count_.erase(step_ - 1);
     preferred_.erase(step_);
     preferred_count_.erase(step_);
+    seen_states_.forget_before(step_);
+    seen_commands_.forget_before(step_ + 1);
     out.push_back(std::move(s));
     ++step_;
   }
@@ -289,6 +325,7 @@ class MemoryEndpoint : public Bus {
     inbox_.clear();
     return out;
   }
+  bool wait(std::chrono::milliseconds) override { return !inbox_.empty(); }
 
  private:
   MemoryHub& hub_;

@@ -4,10 +4,13 @@
 // in the same order, so a lock-step run reproduces `swarmform sim` exactly.
 #pragma once
 
+#include <climits>
 #include <deque>
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
+#include <string>
 
 #include "swarmform/agents/messages.hpp"
 #include "swarmform/controller.hpp"
@@ -15,6 +18,17 @@
 #include "swarmform/sim.hpp"
 
 namespace swarmform::agents {
+
+// Which (step, sender) samples were handled: DDS may deliver a sample twice (a reader that
+// matches late gets the writer's history), and each must count once.
+class SeenOnce {
+ public:
+  bool first(int step, int sender) { return seen_.insert({step, sender}).second; }
+  void forget_before(int step) { seen_.erase(seen_.begin(), seen_.lower_bound({step, INT_MIN})); }
+
+ private:
+  std::set<std::pair<int, int>> seen_;
+};
 
 // Every agent: hand it what arrived, collect what it says.
 class Agent {
@@ -35,6 +49,11 @@ class Coordinator : public Agent {
   // After done(): the plan and the run, as `swarmform sim` reports them.
   const Plan& plan() const { return plan_; }
   const SimResult& result() const { return result_; }
+  int step() const { return step_; }
+  int at_goal_count() const;
+  int groups() const { return grouped_ ? static_cast<int>(plan_.groups.size()) : 0; }
+  // Before the run starts: what it is waiting for, e.g. "Hello from robots 3, 7".
+  std::string waiting_for() const;
 
  private:
   std::vector<Message> finish_step();
@@ -54,6 +73,7 @@ class Coordinator : public Agent {
   std::map<int, std::vector<MovingDisk>> states_;  // by step
   std::map<int, std::size_t> states_count_;
   std::map<int, std::size_t> commands_count_;
+  SeenOnce seen_states_, seen_commands_;
   std::vector<MovingDisk> current_;
   StallMonitor stall_;
   SimResult result_;
@@ -77,6 +97,8 @@ class GroupAgent : public Agent {
   std::map<int, std::size_t> positions_count_;
   std::map<int, std::size_t> index_of_;        // robot id -> index in my group
   std::optional<Control> control_;
+  int next_ = 1;  // the next step to command
+  SeenOnce seen_states_;
   Assignment warm_;
   bool have_warm_ = false;
 };
@@ -100,6 +122,7 @@ class RobotAgent : public Agent {
   std::map<int, std::size_t> states_count_;
   std::map<int, std::vector<Vec2>> preferred_;     // by step, my robots
   std::map<int, std::size_t> preferred_count_;
+  SeenOnce seen_states_, seen_commands_;
 };
 
 // An in-process bus: every message reaches every other endpoint, in publish order.

@@ -3,6 +3,7 @@
 // the protocol.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -89,6 +90,8 @@ class Bus {
   virtual void publish(const Message& m) = 0;
   // Everything that arrived since the last call, in arrival order.
   virtual std::vector<Message> receive() = 0;
+  // Blocks until something can be received or `timeout` passes; true if something can.
+  virtual bool wait(std::chrono::milliseconds timeout) = 0;
 };
 
 }  // namespace swarmform::agents

@@ -1,0 +1,22 @@
+// The output folder of a run, the same whether `swarmform sim` or the coordinator of a
+// distributed run wrote it: report.json, trajectory.csv, the pictures and the player.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "swarmform/planner.hpp"
+#include "swarmform/sim.hpp"
+
+namespace swarmform {
+
+// The --out folder, or ./out/<default_name>; created if missing (InputError if it cannot be).
+std::filesystem::path out_dir(const std::string& out, const std::string& default_name);
+void write_json(const std::filesystem::path& path, const nlohmann::json& j);
+
+// Writes everything and prints the summary lines; `extra` fields go into report.json.
+void write_run(const std::filesystem::path& dir, const Scenario& s, const Plan& plan, const SimResult& r,
+               std::uint64_t seed, double wall_time_s, const nlohmann::json& extra = nlohmann::json::object());
+
+}  // namespace swarmform

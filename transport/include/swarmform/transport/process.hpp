@@ -1,0 +1,51 @@
+// What the three executables (coordinator, group_agent, robot_agent) share: their common
+// options, the scenario they agree on, the bus, signals and exit codes.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "swarmform/agents/node.hpp"
+#include "swarmform/scenario.hpp"
+#include "swarmform/transport/dds_bus.hpp"
+
+namespace swarmform::transport {
+
+struct ProcessOptions {
+  std::string scenario;
+  std::optional<std::uint64_t> seed;
+  std::string method = "grouped";
+  std::string dds = "fastdds";
+  int domain = 0;
+  std::string address = "127.0.0.1";
+  std::vector<std::string> peers;  // default: the address itself
+  int max_participants = 120;
+  double lost_after_s = 2.0;
+  double start_timeout_s = 30.0;
+};
+void add_process_options(CLI::App& app, ProcessOptions& o);
+
+// What the options name, checked: the scenario loaded, the bus options validated. Throws
+// InputError naming the option and the problem.
+struct Process {
+  Scenario scenario;
+  std::string scenario_text;
+  std::uint64_t seed = 0;
+  Method method = Method::kGrouped;
+  BusOptions bus;
+  agents::Config config() const;
+};
+Process resolve(const ProcessOptions& o, const std::string& participant_name);
+
+// Node options with the timing of `o`, a Ctrl-C/SIGTERM flag, and (for group and robot
+// agents) a check that the coordinator runs what this process was started with.
+agents::NodeOptions node_options(const ProcessOptions& o, const Process& p, agents::Role role, int id);
+
+// Parses, runs `body`, and maps what escapes to exit codes: bad input 2, anything else 1.
+int guarded_main(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+}  // namespace swarmform::transport

@@ -10,6 +10,7 @@
 #include <optional>
 #include <thread>
 
+#include "run.hpp"
 #include "swarmform/error.hpp"
 #include "swarmform/output.hpp"
 #include "swarmform/planner.hpp"
@@ -192,6 +193,9 @@ int main(int argc, char** argv) {
   TrialsOptions trials_opts;
   auto* trials = app.add_subcommand("trials", "Monte Carlo over seeds, both methods side by side");
   add_trials_options(trials, trials_opts);
+  cli::RunOptions run_opts;
+  auto* run = app.add_subcommand("run", "the distributed system over DDS on this host: one process per role");
+  cli::add_run_options(run, run_opts);
   std::string render_dir;
   bool render_png = false;
   auto* render = app.add_subcommand("render", "redraw the pictures and the player of an output folder");
@@ -207,6 +211,7 @@ int main(int argc, char** argv) {
     if (*plan) return run_plan(plan_opts);
     if (*sim) return run_sim(sim_opts);
     if (*trials) return run_trials(trials_opts);
+    if (*run) return cli::run_distributed(run_opts);
     if (*render) return run_render(render_dir, render_png);
   } catch (const InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <optional>
 #include <thread>
 
 #include "swarmform/output.hpp"
@@ -17,7 +18,7 @@ int main(int argc, char** argv) {
   std::string out;
   app.add_option("--out", out, "output folder (default ./out/<scenario name>)");
   add_process_options(app, po);
-  return guarded_main(app, argc, argv, [&] {
+  exit_now(guarded_main(app, argc, argv, [&] {
     const auto t0 = std::chrono::steady_clock::now();
     const Process p = resolve(po, "coordinator");
     const auto dir = out_dir(out, p.scenario.name);
@@ -26,17 +27,21 @@ int main(int argc, char** argv) {
     agents::NodeOptions n = node_options(po, p, agents::Role::kCoordinator, 0);
     n.started = [&] { return coordinator.step() > 0; };
     n.waiting_for = [&] { return coordinator.waiting_for(); };
+    n.step = [&] { return coordinator.step(); };
     const bool tty = isatty(STDERR_FILENO);
     auto last = t0;
+    int last_step = 0;
     n.tick = [&] {
       const auto now = std::chrono::steady_clock::now();
       if (now - last < std::chrono::seconds(1)) return;
       last = now;
-      const std::string line =
+      std::string line =
           coordinator.step() == 0
               ? fmt::format("coordinator: waiting for {}", coordinator.waiting_for())
               : fmt::format("coordinator: step {:>6}  {:>5}/{} robots at their goals", coordinator.step(),
                             coordinator.at_goal_count(), p.scenario.robots.count);
+      if (coordinator.step() > 0 && coordinator.step() == last_step) line += "  waiting for " + coordinator.waiting_for();
+      last_step = coordinator.step();
       if (tty)
         fmt::print(stderr, "\r{:70}", line);
       else
@@ -50,9 +55,18 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the stop reaches everyone
       return r.bad_input ? 2 : 1;
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto end = std::chrono::steady_clock::now();
+    const double wall = std::chrono::duration<double>(end - t0).count();
+    // How long until the steps began (discovery, grouping, planning), and the step rate.
+    const double startup = std::chrono::duration<double>(coordinator.started_at().value_or(end) - t0).count();
+    const double stepping = wall - startup;
+    const int steps = coordinator.result().steps;
     write_run(dir, p.scenario, coordinator.plan(), coordinator.result(), p.seed, wall,
-              {{"dds", vendor_name(p.bus.vendor)}, {"domain", p.bus.domain}});
+              {{"dds", vendor_name(p.bus.vendor)},
+               {"domain", p.bus.domain},
+               {"startup_s", startup},
+               {"steps_per_s", stepping > 0 ? steps / stepping : 0.0}});
+    fmt::print("  distributed: startup {:.2f} s, {:.0f} steps/s\n", startup, stepping > 0 ? steps / stepping : 0.0);
     return coordinator.result().formed ? 0 : 1;
-  });
+  }));
 }

@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   int group = 0;
   app.add_option("--group", group, "which group (0-based; one per pattern, or 0 for --method whole)")->required();
   add_process_options(app, po);
-  return guarded_main(app, argc, argv, [&] {
+  exit_now(guarded_main(app, argc, argv, [&] {
     const Process p = resolve(po, fmt::format("group_agent {}", group));
     const int groups = p.method == Method::kWhole ? 1 : static_cast<int>(p.scenario.patterns.size());
     if (group < 0 || group >= groups)
@@ -22,5 +22,5 @@ int main(int argc, char** argv) {
     const agents::NodeResult r = run_node(agent, *bus, node_options(po, p, agents::Role::kGroupAgent, group));
     if (!r.ok) fmt::print(stderr, "group_agent {}: {}\n", group, r.failure);
     return r.ok ? 0 : r.bad_input ? 2 : 1;
-  });
+  }));
 }

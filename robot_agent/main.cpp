@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   app.add_option("--robots", robots, "the robots it hosts: 0-31, 4 or 0-3,8")->required();
   app.add_option("--agent", agent_id, "its id among the robot agents (default: its first robot)");
   add_process_options(app, po);
-  return guarded_main(app, argc, argv, [&] {
+  exit_now(guarded_main(app, argc, argv, [&] {
     Process p = resolve(po, "robot_agent " + robots);
     const std::vector<int> ids = parse_robots(robots, p.scenario.robots.count);
     const int id = agent_id.value_or(ids.front());
@@ -62,5 +62,5 @@ int main(int argc, char** argv) {
     const agents::NodeResult r = run_node(agent, *bus, node_options(po, p, agents::Role::kRobotAgent, id));
     if (!r.ok) fmt::print(stderr, "robot_agent {}: {}\n", id, r.failure);
     return r.ok ? 0 : r.bad_input ? 2 : 1;
-  });
+  }));
 }

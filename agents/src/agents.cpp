@@ -34,6 +34,7 @@ Coordinator::Coordinator(const Scenario& scenario, std::uint64_t seed, Method me
 std::vector<Message> Coordinator::handle(const Message& m) {
   if (const auto* hello = std::get_if<Hello>(&m)) {
     if (hello->robots.size() != hello->starts.size()) throw std::runtime_error("malformed Hello message");
+    agents_[hello->agent] = hello->robots;
     for (std::size_t i = 0; i < hello->robots.size(); ++i) {
       const auto id = static_cast<std::size_t>(hello->robots[i]);
       if (id >= n_) throw std::runtime_error(fmt::format("robot agent {} hosts robot {}, but the scenario has {}", hello->agent, id, n_));
@@ -64,6 +65,7 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     plans_[plan->group] = *plan;
     if (plans_.size() < plan_.groups.size()) return {};
     step_ = 1;
+    started_at_ = std::chrono::steady_clock::now();
     Control go;
     go.step = 1;
     return {go};
@@ -112,7 +114,13 @@ std::string Coordinator::waiting_for() const {
       if (!plans_.count(static_cast<int>(g))) missing += (missing.empty() ? "" : ", ") + std::to_string(g);
     return "the plans of group agent(s) " + missing;
   }
-  return fmt::format("the states and commands of step {}", step_);
+  std::string missing;
+  for (const auto& [agent, robots] : agents_)
+    if (!seen_states_.has(step_, agent)) missing += fmt::format("{}robot agent {}", missing.empty() ? "" : ", ", agent);
+  for (std::size_t g = 0; g < plan_.groups.size(); ++g)
+    if (!seen_commands_.has(step_, static_cast<int>(g)))
+      missing += fmt::format("{}group agent {}", missing.empty() ? "" : ", ", g);
+  return fmt::format("step {}: {}", step_, missing.empty() ? "nothing" : missing);
 }
 
 std::vector<Message> Coordinator::finish_step() {
@@ -283,6 +291,15 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
     if (c->stop) done_ = true;
   }
   return {};
+}
+
+std::string RobotAgent::waiting_for() const {
+  auto count = [](const auto& m, int k) {
+    const auto it = m.find(k);
+    return it == m.end() ? std::size_t{0} : it->second;
+  };
+  return fmt::format("step {}: states of step {} for {} of {} robots, commands for {} of {} robots", step_, step_ - 1,
+                     count(states_count_, step_ - 1), n_, count(preferred_count_, step_), robots_.size());
 }
 
 std::vector<Message> RobotAgent::try_step() {

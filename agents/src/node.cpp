@@ -32,6 +32,8 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
   std::uint64_t beats = 0;
   int last_step = 0;
   auto next_beat = t0;
+  int watched_step = -1;
+  auto step_since = t0;
   NodeResult result;
 
   auto fail = [&](std::string why) {
@@ -62,6 +64,15 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
         if (coordinator && o.started && !o.started() && now - t0 > o.start_timeout)
           return fail(fmt::format("the run did not start within {:.0f} s: still waiting for {}", seconds(o.start_timeout),
                                   o.waiting_for ? o.waiting_for() : "its peers"));
+        if (o.step) {
+          if (const int k = o.step(); k != watched_step) {
+            watched_step = k;
+            step_since = now;
+          } else if (k > 0 && now - step_since > o.stuck_after) {
+            return fail(fmt::format("stuck: no progress for {:.0f} s, still waiting for {}", seconds(now - step_since),
+                                    o.waiting_for ? o.waiting_for() : "its peers"));
+          }
+        }
         if (!coordinator && !heard_coordinator && now - t0 > o.start_timeout)
           return fail(fmt::format("{} {}: no coordinator within {:.0f} s", role_name(o.role), o.id,
                                   seconds(o.start_timeout)));
@@ -88,8 +99,9 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
         if (const auto* c = std::get_if<Control>(&m)) {
           heard_coordinator = true;
           if (c->stop && !c->failure.empty()) {
+            const std::string mine = agent.waiting_for();
             agent.handle(m);
-            result.failure = c->failure;
+            result.failure = c->failure + (mine.empty() ? "" : " (this process was waiting for " + mine + ")");
             return result;
           }
           last_step = c->step - 1;

@@ -188,6 +188,9 @@ dds_qos_t* make_qos(TopicQos t) {
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_durability(q, t.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, t.depth);
+  // Cyclone keeps historical data (for readers matched late) by this setting, not by the
+  // history above; its default of one sample per key loses step 0 once step 1 is written.
+  dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, t.depth, kMaxInstances * t.depth, kMaxInstances, t.depth);
   dds_qset_resource_limits(q, kMaxInstances * t.depth, kMaxInstances, t.depth);
   const dds_data_representation_id_t xcdr1[] = {DDS_DATA_REPRESENTATION_XCDR1};
   dds_qset_data_representation(q, 1, xcdr1);
@@ -227,7 +230,8 @@ class CycloneTopic {
     void* samples[kBatch] = {};
     dds_sample_info_t infos[kBatch];
     for (;;) {
-      const int n = dds_take(reader, samples, infos, kBatch, kBatch);  // loaned
+      samples[0] = nullptr;  // loan
+      const int n = dds_take(reader, samples, infos, kBatch, kBatch);
       if (n <= 0) return;
       for (int i = 0; i < n; ++i)
         if (infos[i].valid_data) self->inbox_.push(from_wire(*static_cast<const Wire*>(samples[i])));

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -85,6 +87,11 @@ agents::NodeOptions node_options(const ProcessOptions& o, const Process& p, agen
     return "";
   };
   return n;
+}
+
+void exit_now(int code) {
+  std::fflush(nullptr);
+  std::_Exit(code);
 }
 
 int guarded_main(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {

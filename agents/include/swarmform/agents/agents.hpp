@@ -4,6 +4,7 @@
 // in the same order, so a lock-step run reproduces `swarmform sim` exactly.
 #pragma once
 
+#include <chrono>
 #include <climits>
 #include <deque>
 #include <map>
@@ -24,6 +25,7 @@ namespace swarmform::agents {
 class SeenOnce {
  public:
   bool first(int step, int sender) { return seen_.insert({step, sender}).second; }
+  bool has(int step, int sender) const { return seen_.count({step, sender}) > 0; }
   void forget_before(int step) { seen_.erase(seen_.begin(), seen_.lower_bound({step, INT_MIN})); }
 
  private:
@@ -36,6 +38,8 @@ class Agent {
   virtual ~Agent() = default;
   virtual std::vector<Message> handle(const Message& m) = 0;
   virtual std::vector<Message> start() { return {}; }
+  // What it waits for now, for messages about a stuck run.
+  virtual std::string waiting_for() const { return ""; }
   bool done() const { return done_; }
 
  protected:
@@ -50,10 +54,12 @@ class Coordinator : public Agent {
   const Plan& plan() const { return plan_; }
   const SimResult& result() const { return result_; }
   int step() const { return step_; }
+  // When step 1 was started: everything before is discovery, grouping and planning.
+  std::optional<std::chrono::steady_clock::time_point> started_at() const { return started_at_; }
   int at_goal_count() const;
   int groups() const { return grouped_ ? static_cast<int>(plan_.groups.size()) : 0; }
   // Before the run starts: what it is waiting for, e.g. "Hello from robots 3, 7".
-  std::string waiting_for() const;
+  std::string waiting_for() const override;
 
  private:
   std::vector<Message> finish_step();
@@ -65,11 +71,13 @@ class Coordinator : public Agent {
   std::size_t n_;
   Points starts_;
   std::vector<char> present_;
+  std::map<int, std::vector<int>> agents_;  // robot agent -> its robots
   std::size_t present_count_ = 0;
   bool grouped_ = false;
   Plan plan_;
   std::map<int, PlanMsg> plans_;
   int step_ = 0;  // the step under way
+  std::optional<std::chrono::steady_clock::time_point> started_at_;
   std::map<int, std::vector<MovingDisk>> states_;  // by step
   std::map<int, std::size_t> states_count_;
   std::map<int, std::size_t> commands_count_;
@@ -108,6 +116,7 @@ class RobotAgent : public Agent {
   RobotAgent(const Scenario& scenario, int agent, std::vector<int> robots, Points starts);
   std::vector<Message> start() override;
   std::vector<Message> handle(const Message& m) override;
+  std::string waiting_for() const override;
 
  private:
   std::vector<Message> try_step();

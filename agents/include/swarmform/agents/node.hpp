@@ -25,6 +25,10 @@ struct NodeOptions {
   // The coordinator's: what the run still waits for, and whether it has started.
   std::function<std::string()> waiting_for;
   std::function<bool()> started;
+  // The coordinator's step under way; a run whose step stays the same this long is stuck
+  // (a lost sample, a peer that only pretends to be alive) and fails.
+  std::function<int()> step;
+  std::chrono::milliseconds stuck_after{15000};
   // Group and robot agents: "" if the coordinator's Config is what this process runs, else
   // why not (the run then fails with bad_input).
   std::function<std::string(const Config&)> check_config;

@@ -48,4 +48,9 @@ agents::NodeOptions node_options(const ProcessOptions& o, const Process& p, agen
 // Parses, runs `body`, and maps what escapes to exit codes: bad input 2, anything else 1.
 int guarded_main(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
+// Ends the process at once, without tearing DDS down: Fast DDS 2.9.1 (Debian's build keeps
+// its assertions) can abort in PDP.cpp:1140 when many participants leave together. The
+// peers see this participant's lease run out instead, and none of them needs it any more.
+[[noreturn]] void exit_now(int code);
+
 }  // namespace swarmform::transport

@@ -36,7 +36,7 @@ int run_distributed(const RunOptions& o) {
   if (o.clock != "lockstep")
     throw InputError("command line", "--clock", fmt::format("'{}': only lockstep is built so far", o.clock));
   try {
-    transport::validate({transport::Vendor::kFastDds, o.domain, {}, ""});
+    transport::validate({transport::Vendor::kFastDds, o.domain, {}, "", {}});
   } catch (const std::invalid_argument& e) {
     throw InputError("command line", "--domain", e.what());
   }

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   add_process_options(app, po);
   exit_now(guarded_main(app, argc, argv, [&] {
     const auto t0 = std::chrono::steady_clock::now();
-    const Process p = resolve(po, "coordinator");
+    const Process p = resolve(po, "coordinator", agents::Role::kCoordinator);
     const auto dir = out_dir(out, p.scenario.name);
     auto bus = open_bus(p.bus);
     agents::Coordinator coordinator(p.scenario, p.seed, p.method);

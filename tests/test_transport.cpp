@@ -72,8 +72,8 @@ bool same(const a::Message& x, const a::Message& y) {
 // Sends every sample from `from` to `to`; the heartbeat is volatile, so it is repeated until
 // the reader has matched.
 void expect_carried(Vendor from_vendor, Vendor to_vendor, int domain) {
-  auto from = open_bus({from_vendor, domain, {}, "from"});
-  auto to = open_bus({to_vendor, domain, {}, "to"});
+  auto from = open_bus({from_vendor, domain, {}, "from", {}});
+  auto to = open_bus({to_vendor, domain, {}, "to", {}});
   const auto sent = samples();
   for (std::size_t i = 0; i + 1 < sent.size(); ++i) from->publish(sent[i]);
   std::vector<a::Message> got;
@@ -118,12 +118,12 @@ TEST(Transport, BadOptionsAreRejectedWithTheField) {
     }
     return std::string();
   };
-  EXPECT_NE(message({Vendor::kFastDds, 233, {}, ""}).find("domain 233"), std::string::npos);
-  EXPECT_NE(message({Vendor::kFastDds, -1, {}, ""}).find("domain -1"), std::string::npos);
-  EXPECT_NE(message({Vendor::kFastDds, 1, {"10.0.0.300", {"127.0.0.1"}, 50}, ""}).find("address"), std::string::npos);
-  EXPECT_NE(message({Vendor::kFastDds, 1, {"127.0.0.1", {"host"}, 50}, ""}).find("peers"), std::string::npos);
-  EXPECT_NE(message({Vendor::kFastDds, 1, {"127.0.0.1", {}, 50}, ""}).find("peers"), std::string::npos);
-  EXPECT_EQ(message({Vendor::kCycloneDds, 232, {}, ""}), "");
+  EXPECT_NE(message({Vendor::kFastDds, 233, {}, "", {}}).find("domain 233"), std::string::npos);
+  EXPECT_NE(message({Vendor::kFastDds, -1, {}, "", {}}).find("domain -1"), std::string::npos);
+  EXPECT_NE(message({Vendor::kFastDds, 1, {"10.0.0.300", {"127.0.0.1"}, 50}, "", {}}).find("address"), std::string::npos);
+  EXPECT_NE(message({Vendor::kFastDds, 1, {"127.0.0.1", {"host"}, 50}, "", {}}).find("peers"), std::string::npos);
+  EXPECT_NE(message({Vendor::kFastDds, 1, {"127.0.0.1", {}, 50}, "", {}}).find("peers"), std::string::npos);
+  EXPECT_EQ(message({Vendor::kCycloneDds, 232, {}, "", {}}), "");
   EXPECT_THROW(parse_vendor("opendds"), std::invalid_argument);
   EXPECT_EQ(parse_vendor("cyclonedds"), Vendor::kCycloneDds);
 }

@@ -68,6 +68,7 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     started_at_ = std::chrono::steady_clock::now();
     Control go;
     go.step = 1;
+    go.states = current_;
     return {go};
   }
   if (const auto* s = std::get_if<States>(&m)) {
@@ -161,6 +162,7 @@ std::vector<Message> Coordinator::finish_step() {
     next_control.at_goal = at_goal_;
     next_control.near_unfinished = parked_near_unfinished(current_, at_goal_, params_);
   }
+  next_control.states = current_;
   ++step_;
   return {next_control};
 }
@@ -172,34 +174,21 @@ GroupAgent::GroupAgent(const Scenario& scenario, std::uint64_t seed, Method meth
 
 std::vector<Message> GroupAgent::handle(const Message& m) {
   if (const auto* g = std::get_if<GroupingMsg>(&m)) {
+    if (mine_) return {};
     // Every group agent plans every group (deterministic, so they all agree, and the rule
     // that keeps letters apart needs them all) and keeps its own.
     const Plan plan = plan_groups(scenario_, g->starts, seed_, method_, g->group_of);
     mine_ = plan.groups.at(static_cast<std::size_t>(group_));
-    Points start;
-    for (std::size_t i = 0; i < mine_->robots.size(); ++i) {
-      index_of_[mine_->robots[i]] = i;
-      start.push_back(g->starts[static_cast<std::size_t>(mine_->robots[i])]);
-    }
-    positions_[0] = start;
-    positions_count_[0] = start.size();
     if (!params_.reassign) {  // keep the plan's assignment: robots[i] -> goals[i]
       for (std::size_t i = 0; i < mine_->robots.size(); ++i) warm_.row_to_col.push_back(static_cast<int>(i));
       have_warm_ = true;
     }
-    return {PlanMsg{group_, mine_->robots, mine_->goals}};
-  }
-  if (const auto* s = std::get_if<States>(&m)) {
-    if (!mine_ || s->step == 0 || s->step < next_ - 1 || !seen_states_.first(s->step, s->agent)) return {};
-    for (std::size_t i = 0; i < s->robots.size(); ++i) {
-      const auto it = index_of_.find(s->robots[i]);
-      if (it == index_of_.end()) continue;
-      auto& slot = positions_[s->step];
-      if (slot.empty()) slot.assign(mine_->robots.size(), Vec2::Zero());
-      slot[it->second] = s->states[i].position;
-      ++positions_count_[s->step];
+    std::vector<Message> out{PlanMsg{group_, mine_->robots, mine_->goals}};
+    if (control_) {  // the first step was called before the grouping arrived
+      auto more = try_step();
+      out.insert(out.end(), more.begin(), more.end());
     }
-    return try_step();
+    return out;
   }
   if (const auto* c = std::get_if<Control>(&m)) {
     if (c->stop) {
@@ -216,10 +205,14 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
 std::vector<Message> GroupAgent::try_step() {
   if (!control_ || !mine_) return {};
   const int k = control_->step;
-  if (positions_count_[k - 1] < mine_->robots.size()) return {};
+  if (control_->states.size() != static_cast<std::size_t>(scenario_.robots.count))
+    throw std::runtime_error(fmt::format("Control of step {} carries {} states, not {}", k, control_->states.size(),
+                                         scenario_.robots.count));
+  Points positions;
+  for (int id : mine_->robots) positions.push_back(control_->states[static_cast<std::size_t>(id)].position);
   ControllerParams p = params_;
   p.steer_around = !control_->breaking;
-  GroupCommand cmd = group_step(positions_[k - 1], mine_->goals, have_warm_ ? &warm_ : nullptr, scenario_.obstacles, p);
+  GroupCommand cmd = group_step(positions, mine_->goals, have_warm_ ? &warm_ : nullptr, scenario_.obstacles, p);
   warm_ = std::move(cmd.assignment);
   have_warm_ = true;
   Command out;
@@ -235,9 +228,6 @@ std::vector<Message> GroupAgent::try_step() {
     out.preferred.push_back(pref);
     out.goals.push_back(mine_->goals[static_cast<std::size_t>(cmd.goal_of_robot[i])]);
   }
-  positions_.erase(k - 1);
-  positions_count_.erase(k - 1);
-  seen_states_.forget_before(k);
   next_ = k + 1;
   control_.reset();
   return {out};
@@ -253,28 +243,9 @@ RobotAgent::RobotAgent(const Scenario& scenario, int agent, std::vector<int> rob
       params_(ControllerParams::from(scenario)),
       n_(static_cast<std::size_t>(scenario.robots.count)) {}
 
-std::vector<Message> RobotAgent::start() {
-  States s{0, agent_, robots_, {}};
-  auto& slot = states_[0];
-  slot.assign(n_, MovingDisk{});
-  for (std::size_t i = 0; i < robots_.size(); ++i) {
-    s.states.push_back(MovingDisk{starts_[i], Vec2::Zero()});
-    slot[static_cast<std::size_t>(robots_[i])] = s.states.back();
-  }
-  states_count_[0] += robots_.size();
-  return {Hello{agent_, robots_, starts_}, s};
-}
+std::vector<Message> RobotAgent::start() { return {Hello{agent_, robots_, starts_}}; }
 
 std::vector<Message> RobotAgent::handle(const Message& m) {
-  if (const auto* s = std::get_if<States>(&m)) {
-    if (s->step < step_ - 1 || !seen_states_.first(s->step, s->agent)) return {};
-    check(*s, n_);
-    auto& slot = states_[s->step];
-    if (slot.empty()) slot.assign(n_, MovingDisk{});
-    for (std::size_t i = 0; i < s->robots.size(); ++i) slot[static_cast<std::size_t>(s->robots[i])] = s->states[i];
-    states_count_[s->step] += s->robots.size();
-    return try_step();
-  }
   if (const auto* c = std::get_if<Command>(&m)) {
     if (c->step < step_ || !seen_commands_.first(c->step, c->group)) return {};
     auto& prefs = preferred_[c->step];
@@ -288,38 +259,38 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
     return try_step();
   }
   if (const auto* c = std::get_if<Control>(&m)) {
-    if (c->stop) done_ = true;
+    if (c->stop) {
+      done_ = true;
+      return {};
+    }
+    if (c->step < step_) return {};
+    if (c->states.size() != n_)
+      throw std::runtime_error(fmt::format("Control of step {} carries {} states, not {}", c->step, c->states.size(), n_));
+    before_[c->step] = c->states;
+    return try_step();
   }
   return {};
 }
 
 std::string RobotAgent::waiting_for() const {
-  auto count = [](const auto& m, int k) {
-    const auto it = m.find(k);
-    return it == m.end() ? std::size_t{0} : it->second;
-  };
-  return fmt::format("step {}: states of step {} for {} of {} robots, commands for {} of {} robots", step_, step_ - 1,
-                     count(states_count_, step_ - 1), n_, count(preferred_count_, step_), robots_.size());
+  const auto it = preferred_count_.find(step_);
+  return fmt::format("step {}: {} the coordinator's go, commands for {} of {} robots", step_,
+                     before_.count(step_) ? "has" : "no", it == preferred_count_.end() ? 0 : it->second,
+                     robots_.size());
 }
 
 std::vector<Message> RobotAgent::try_step() {
   std::vector<Message> out;
-  while (!done_ && states_count_[step_ - 1] >= n_ && preferred_count_[step_] >= robots_.size()) {
-    const auto& before = states_[step_ - 1];
+  while (!done_ && before_.count(step_) && preferred_count_[step_] >= robots_.size()) {
+    const auto& before = before_[step_];
     const NeighborGrid grid(before, params_.orca.neighbor_dist);
     States s{step_, agent_, robots_, {}};
     for (std::size_t j = 0; j < robots_.size(); ++j)
       s.states.push_back(robot_step(static_cast<std::size_t>(robots_[j]), step_, before, grid, scenario_.obstacles,
                                     preferred_[step_][j], params_));
-    auto& slot = states_[step_];
-    if (slot.empty()) slot.assign(n_, MovingDisk{});
-    for (std::size_t j = 0; j < robots_.size(); ++j) slot[static_cast<std::size_t>(robots_[j])] = s.states[j];
-    states_count_[step_] += robots_.size();
-    states_.erase(step_ - 1);
-    states_count_.erase(step_ - 1);
+    before_.erase(step_);
     preferred_.erase(step_);
     preferred_count_.erase(step_);
-    seen_states_.forget_before(step_);
     seen_commands_.forget_before(step_ + 1);
     out.push_back(std::move(s));
     ++step_;

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <tuple>
 
@@ -51,6 +52,20 @@ void lend(dds_sequence_bool& seq, const std::vector<char>& v, Scratch& s) {
   auto& b = s.bools.emplace_back(std::make_unique<bool[]>(v.size() + 1));
   for (std::size_t i = 0; i < v.size(); ++i) b[i] = v[i] != 0;
   lend(seq, b.get(), v.size());
+}
+void lend(dds_sequence_swarmform_wire_Motion& seq, const std::vector<MovingDisk>& v, Scratch& s) {
+  auto& b = s.motions.emplace_back();
+  for (const auto& d : v) b.push_back({d.position.x(), d.position.y(), d.velocity.x(), d.velocity.y()});
+  lend(seq, b.data(), b.size());
+}
+std::vector<MovingDisk> motions(const dds_sequence_swarmform_wire_Motion& s) {
+  std::vector<MovingDisk> o;
+  o.reserve(s._length);
+  for (uint32_t i = 0; i < s._length; ++i) {
+    const auto& d = s._buffer[i];
+    o.push_back(MovingDisk{{d.x, d.y}, {d.vx, d.vy}});
+  }
+  return o;
 }
 char* lend(const std::string& s) { return const_cast<char*>(s.c_str()); }
 
@@ -104,6 +119,7 @@ void to_wire(const a::Control& m, swarmform_wire_RunControl& o, Scratch& s) {
   o.stalls = m.stalls;
   lend(o.at_goal, m.at_goal, s);
   lend(o.near_unfinished, m.near_unfinished, s);
+  lend(o.states, m.states, s);
   o.failure = lend(m.failure);
 }
 a::Control from_wire(const swarmform_wire_RunControl& o) {
@@ -115,6 +131,7 @@ a::Control from_wire(const swarmform_wire_RunControl& o) {
   m.stalls = o.stalls;
   m.at_goal = flags(o.at_goal);
   m.near_unfinished = flags(o.near_unfinished);
+  m.states = motions(o.states);
   m.failure = text(o.failure);
   return m;
 }
@@ -134,18 +151,9 @@ void to_wire(const a::States& m, swarmform_wire_RobotStates& o, Scratch& s) {
   o.agent = m.agent;
   o.step = m.step;
   lend(o.robots, m.robots, s);
-  auto& b = s.motions.emplace_back();
-  for (const auto& d : m.states) b.push_back({d.position.x(), d.position.y(), d.velocity.x(), d.velocity.y()});
-  lend(o.states, b.data(), b.size());
+  lend(o.states, m.states, s);
 }
-a::States from_wire(const swarmform_wire_RobotStates& o) {
-  a::States m{o.step, o.agent, ints(o.robots), {}};
-  for (uint32_t i = 0; i < o.states._length; ++i) {
-    const auto& d = o.states._buffer[i];
-    m.states.push_back(MovingDisk{{d.x, d.y}, {d.vx, d.vy}});
-  }
-  return m;
-}
+a::States from_wire(const swarmform_wire_RobotStates& o) { return {o.step, o.agent, ints(o.robots), motions(o.states)}; }
 
 void to_wire(const a::Heartbeat& m, swarmform_wire_Heartbeat& o, Scratch&) {
   o.role = static_cast<int32_t>(m.role);
@@ -161,22 +169,23 @@ a::Heartbeat from_wire(const swarmform_wire_Heartbeat& o) {
 
 template <class Msg>
 struct Traits;
-#define SWARMFORM_TOPIC(MSG, WIRE, NAME, QOS)                                       \
+#define SWARMFORM_TOPIC(MSG, WIRE, NAME, QOS, TOPIC)                                       \
   template <>                                                                       \
   struct Traits<a::MSG> {                                                           \
     using Wire = swarmform_wire_##WIRE;                                             \
     static const dds_topic_descriptor_t* desc() { return &swarmform_wire_##WIRE##_desc; } \
     static constexpr const char* name = NAME;                                       \
+    static constexpr Topic topic = Topic::TOPIC;                                   \
     static constexpr TopicQos qos = QOS;                                            \
   };
-SWARMFORM_TOPIC(Config, RunConfig, kConfigTopic, kOnceQos)
-SWARMFORM_TOPIC(Hello, Hello, kHelloTopic, kOnceQos)
-SWARMFORM_TOPIC(GroupingMsg, Grouping, kGroupingTopic, kOnceQos)
-SWARMFORM_TOPIC(PlanMsg, GroupPlan, kPlanTopic, kOnceQos)
-SWARMFORM_TOPIC(Control, RunControl, kControlTopic, kStepQos)
-SWARMFORM_TOPIC(Command, Command, kCommandTopic, kStepQos)
-SWARMFORM_TOPIC(States, RobotStates, kStatesTopic, kStepQos)
-SWARMFORM_TOPIC(Heartbeat, Heartbeat, kHeartbeatTopic, kBeatQos)
+SWARMFORM_TOPIC(Config, RunConfig, kConfigTopic, kOnceQos, kConfig)
+SWARMFORM_TOPIC(Hello, Hello, kHelloTopic, kOnceQos, kHello)
+SWARMFORM_TOPIC(GroupingMsg, Grouping, kGroupingTopic, kOnceQos, kGrouping)
+SWARMFORM_TOPIC(PlanMsg, GroupPlan, kPlanTopic, kOnceQos, kPlan)
+SWARMFORM_TOPIC(Control, RunControl, kControlTopic, kStepQos, kControl)
+SWARMFORM_TOPIC(Command, Command, kCommandTopic, kStepQos, kCommand)
+SWARMFORM_TOPIC(States, RobotStates, kStatesTopic, kStepQos, kStates)
+SWARMFORM_TOPIC(Heartbeat, Heartbeat, kHeartbeatTopic, kBeatQos, kHeartbeat)
 #undef SWARMFORM_TOPIC
 
 void check(dds_return_t rc, const std::string& what) {
@@ -198,29 +207,35 @@ dds_qos_t* make_qos(TopicQos t) {
   return q;
 }
 
+// One topic's writer and reader, each only if the role uses it.
 template <class Msg>
 class CycloneTopic {
  public:
   using Wire = typename Traits<Msg>::Wire;
-  CycloneTopic(dds_entity_t participant, Inbox& inbox) : inbox_(inbox) {
-    const std::string name = Traits<Msg>::name;
-    const dds_entity_t topic = dds_create_topic(participant, Traits<Msg>::desc(), name.c_str(), nullptr, nullptr);
-    check(topic, "create topic " + name);
+  CycloneTopic(dds_entity_t participant, const std::optional<a::Role>& role, Inbox& inbox,
+               const char* name = Traits<Msg>::name, Topic which = Traits<Msg>::topic)
+      : inbox_(inbox), name_(name) {
+    const dds_entity_t topic = dds_create_topic(participant, Traits<Msg>::desc(), name, nullptr, nullptr);
+    check(topic, fmt::format("create topic {}", name));
     dds_qos_t* qos = make_qos(Traits<Msg>::qos);
-    writer_ = dds_create_writer(participant, topic, qos, nullptr);
-    dds_listener_t* listener = dds_create_listener(this);
-    dds_lset_data_available(listener, &CycloneTopic::on_data_available);
-    const dds_entity_t reader = dds_create_reader(participant, topic, qos, listener);  // copies the listener
-    dds_delete_listener(listener);
+    if (writes(role, which)) writer_ = dds_create_writer(participant, topic, qos, nullptr);
+    dds_entity_t reader = 0;
+    if (reads(role, which)) {
+      dds_listener_t* listener = dds_create_listener(this);
+      dds_lset_data_available(listener, &CycloneTopic::on_data_available);
+      reader = dds_create_reader(participant, topic, qos, listener);  // copies the listener
+      dds_delete_listener(listener);
+    }
     dds_delete_qos(qos);
-    check(writer_, "create writer on " + name);
-    check(reader, "create reader on " + name);
+    check(writer_, fmt::format("create writer on {}", name));
+    check(reader, fmt::format("create reader on {}", name));
   }
   void write(const Msg& m) {
+    if (writer_ <= 0) throw std::logic_error(fmt::format("this process's role does not write {}", name_));
     Wire out{};
     Scratch scratch;
     to_wire(m, out, scratch);
-    check(dds_write(writer_, &out), fmt::format("write on {}", Traits<Msg>::name));
+    check(dds_write(writer_, &out), fmt::format("write on {}", name_));
   }
 
  private:
@@ -239,6 +254,7 @@ class CycloneTopic {
     }
   }
   Inbox& inbox_;
+  const char* name_;
   dds_entity_t writer_ = 0;
 };
 
@@ -291,14 +307,16 @@ class CycloneBus : public DdsBus {
       check(participant_, fmt::format("create participant on domain {}", domain_));
     }
     std::apply([&](auto&... t) {
-      ((t = std::make_unique<typename std::decay_t<decltype(t)>::element_type>(participant_, inbox_)), ...);
+      ((t = std::make_unique<typename std::decay_t<decltype(t)>::element_type>(participant_, o.role, inbox_)), ...);
     }, topics_);
+    pulse_ = std::make_unique<CycloneTopic<a::Heartbeat>>(participant_, o.role, inbox_, kPulseTopic, Topic::kPulse);
   }
   ~CycloneBus() override {
     dds_delete(participant_);  // readers and their listeners go first
     release_domain();
   }
   void publish(const a::Message& m) override {
+    if (const auto* h = std::get_if<a::Heartbeat>(&m); h && h->role == a::Role::kCoordinator) return pulse_->write(*h);
     std::visit([&](const auto& msg) {
       std::get<std::unique_ptr<CycloneTopic<std::decay_t<decltype(msg)>>>>(topics_)->write(msg);
     }, m);
@@ -318,6 +336,7 @@ class CycloneBus : public DdsBus {
   Inbox inbox_;
   dds_entity_t participant_ = 0;
   TopicSet<a::Config, a::Hello, a::GroupingMsg, a::PlanMsg, a::Control, a::Command, a::States, a::Heartbeat> topics_;
+  std::unique_ptr<CycloneTopic<a::Heartbeat>> pulse_;
 };
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <optional>
 #include <stdexcept>
 #include <tuple>
 
@@ -89,6 +90,23 @@ void to_wire(const a::PlanMsg& m, w::GroupPlan& o) {
 }
 a::PlanMsg from_wire(const w::GroupPlan& o) { return {o.group(), o.robots(), plain(o.goals())}; }
 
+std::vector<w::Motion> wire(const std::vector<MovingDisk>& v) {
+  std::vector<w::Motion> s(v.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s[i].x(v[i].position.x());
+    s[i].y(v[i].position.y());
+    s[i].vx(v[i].velocity.x());
+    s[i].vy(v[i].velocity.y());
+  }
+  return s;
+}
+std::vector<MovingDisk> plain(const std::vector<w::Motion>& v) {
+  std::vector<MovingDisk> o;
+  o.reserve(v.size());
+  for (const auto& s : v) o.push_back(MovingDisk{{s.x(), s.y()}, {s.vx(), s.vy()}});
+  return o;
+}
+
 void to_wire(const a::Control& m, w::RunControl& o) {
   o.run(0);
   o.step(m.step);
@@ -98,6 +116,7 @@ void to_wire(const a::Control& m, w::RunControl& o) {
   o.stalls(m.stalls);
   o.at_goal(wire(m.at_goal));
   o.near_unfinished(wire(m.near_unfinished));
+  o.states(wire(m.states));
   o.failure(m.failure);
 }
 a::Control from_wire(const w::RunControl& o) {
@@ -109,6 +128,7 @@ a::Control from_wire(const w::RunControl& o) {
   m.stalls = o.stalls();
   m.at_goal = plain(o.at_goal());
   m.near_unfinished = plain(o.near_unfinished());
+  m.states = plain(o.states());
   m.failure = o.failure();
   return m;
 }
@@ -128,20 +148,9 @@ void to_wire(const a::States& m, w::RobotStates& o) {
   o.agent(m.agent);
   o.step(m.step);
   o.robots(m.robots);
-  std::vector<w::Motion> s(m.states.size());
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    s[i].x(m.states[i].position.x());
-    s[i].y(m.states[i].position.y());
-    s[i].vx(m.states[i].velocity.x());
-    s[i].vy(m.states[i].velocity.y());
-  }
-  o.states(std::move(s));
+  o.states(wire(m.states));
 }
-a::States from_wire(const w::RobotStates& o) {
-  a::States m{o.step(), o.agent(), o.robots(), {}};
-  for (const auto& s : o.states()) m.states.push_back(MovingDisk{{s.x(), s.y()}, {s.vx(), s.vy()}});
-  return m;
-}
+a::States from_wire(const w::RobotStates& o) { return {o.step(), o.agent(), o.robots(), plain(o.states())}; }
 
 void to_wire(const a::Heartbeat& m, w::Heartbeat& o) {
   o.role(static_cast<int>(m.role));
@@ -155,22 +164,23 @@ a::Heartbeat from_wire(const w::Heartbeat& o) { return {static_cast<a::Role>(o.r
 
 template <class Msg>
 struct Traits;
-#define SWARMFORM_TOPIC(MSG, WIRE, NAME, QOS) \
+#define SWARMFORM_TOPIC(MSG, WIRE, NAME, QOS, TOPIC) \
   template <>                                 \
   struct Traits<a::MSG> {                     \
     using Wire = w::WIRE;                     \
     using PubSub = w::WIRE##PubSubType;       \
     static constexpr const char* name = NAME; \
+    static constexpr Topic topic = Topic::TOPIC; \
     static constexpr TopicQos qos = QOS;      \
   };
-SWARMFORM_TOPIC(Config, RunConfig, kConfigTopic, kOnceQos)
-SWARMFORM_TOPIC(Hello, Hello, kHelloTopic, kOnceQos)
-SWARMFORM_TOPIC(GroupingMsg, Grouping, kGroupingTopic, kOnceQos)
-SWARMFORM_TOPIC(PlanMsg, GroupPlan, kPlanTopic, kOnceQos)
-SWARMFORM_TOPIC(Control, RunControl, kControlTopic, kStepQos)
-SWARMFORM_TOPIC(Command, Command, kCommandTopic, kStepQos)
-SWARMFORM_TOPIC(States, RobotStates, kStatesTopic, kStepQos)
-SWARMFORM_TOPIC(Heartbeat, Heartbeat, kHeartbeatTopic, kBeatQos)
+SWARMFORM_TOPIC(Config, RunConfig, kConfigTopic, kOnceQos, kConfig)
+SWARMFORM_TOPIC(Hello, Hello, kHelloTopic, kOnceQos, kHello)
+SWARMFORM_TOPIC(GroupingMsg, Grouping, kGroupingTopic, kOnceQos, kGrouping)
+SWARMFORM_TOPIC(PlanMsg, GroupPlan, kPlanTopic, kOnceQos, kPlan)
+SWARMFORM_TOPIC(Control, RunControl, kControlTopic, kStepQos, kControl)
+SWARMFORM_TOPIC(Command, Command, kCommandTopic, kStepQos, kCommand)
+SWARMFORM_TOPIC(States, RobotStates, kStatesTopic, kStepQos, kStates)
+SWARMFORM_TOPIC(Heartbeat, Heartbeat, kHeartbeatTopic, kBeatQos, kHeartbeat)
 #undef SWARMFORM_TOPIC
 
 template <class Q>
@@ -188,41 +198,50 @@ void common_qos(Q& q, TopicQos t) {
 
 class FastBus;
 
+// One topic's writer and reader, each only if the role uses it. Fast DDS delivers a writer's
+// samples to the readers of its own participant too; those are dropped here.
 template <class Msg>
 class FastTopic : public dds::DataReaderListener {
  public:
   using Wire = typename Traits<Msg>::Wire;
-  FastTopic(dds::DomainParticipant* p, dds::Publisher* pub, dds::Subscriber* sub, Inbox& inbox) : inbox_(inbox) {
+  FastTopic(dds::DomainParticipant* p, dds::Publisher* pub, dds::Subscriber* sub, const std::optional<a::Role>& role,
+            Inbox& inbox, const char* name = Traits<Msg>::name, Topic which = Traits<Msg>::topic)
+      : inbox_(inbox), name_(name) {
     dds::TypeSupport type(new typename Traits<Msg>::PubSub());
-    if (type.register_type(p) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error(fmt::format("Fast DDS: cannot register type for {}", Traits<Msg>::name));
-    topic_ = p->create_topic(Traits<Msg>::name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-    if (!topic_) throw std::runtime_error(fmt::format("Fast DDS: cannot create topic {}", Traits<Msg>::name));
-    dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
-    common_qos(wq, Traits<Msg>::qos);
-    wq.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100'000'000);
-    writer_ = pub->create_datawriter(topic_, wq);
-    dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
-    common_qos(rq, Traits<Msg>::qos);
-    reader_ = sub->create_datareader(topic_, rq, this, dds::StatusMask::data_available());
-    if (!writer_ || !reader_)
-      throw std::runtime_error(fmt::format("Fast DDS: cannot create the endpoints of {}", Traits<Msg>::name));
-    own_ = writer_->get_instance_handle();
+    type.register_type(p);  // once per participant; a second call for the pulse topic is a no-op
+    topic_ = p->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!topic_) throw std::runtime_error(fmt::format("Fast DDS: cannot create topic {}", name));
+    if (writes(role, which)) {
+      dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
+      common_qos(wq, Traits<Msg>::qos);
+      wq.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100'000'000);
+      writer_ = pub->create_datawriter(topic_, wq);
+      if (!writer_) throw std::runtime_error(fmt::format("Fast DDS: cannot create a writer on {}", name));
+      own_ = writer_->get_instance_handle();
+    }
+    if (reads(role, which)) {
+      dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
+      common_qos(rq, Traits<Msg>::qos);
+      reader_ = sub->create_datareader(topic_, rq, this, dds::StatusMask::data_available());
+      if (!reader_) throw std::runtime_error(fmt::format("Fast DDS: cannot create a reader on {}", name));
+    }
   }
   void write(const Msg& m) {
+    if (!writer_) throw std::logic_error(fmt::format("this process's role does not write {}", name_));
     Wire out;
     to_wire(m, out);
-    if (writer_->write(&out) != true) throw std::runtime_error(fmt::format("Fast DDS: write on {} failed", Traits<Msg>::name));
+    if (writer_->write(&out) != true) throw std::runtime_error(fmt::format("Fast DDS: write on {} failed", name_));
   }
   void on_data_available(dds::DataReader* reader) override {
     Wire in;
     dds::SampleInfo info;
     while (reader->take_next_sample(&in, &info) == ReturnCode_t::RETCODE_OK)
-      if (info.valid_data && info.publication_handle != own_) inbox_.push(from_wire(in));
+      if (info.valid_data && (!writer_ || info.publication_handle != own_)) inbox_.push(from_wire(in));
   }
 
  private:
   Inbox& inbox_;
+  const char* name_;
   dds::Topic* topic_ = nullptr;
   dds::DataWriter* writer_ = nullptr;
   dds::DataReader* reader_ = nullptr;
@@ -285,10 +304,11 @@ class FastBus : public DdsBus {
     auto* pub = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     auto* sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (!pub || !sub) throw std::runtime_error("Fast DDS: cannot create publisher and subscriber");
-    std::apply([&](auto&... t) { ((t = std::make_unique<typename std::decay_t<decltype(t)>::element_type>(
-                                       participant_, pub, sub, inbox_)),
-                                  ...); },
-               topics_);
+    std::apply([&](auto&... t) {
+      ((t = std::make_unique<typename std::decay_t<decltype(t)>::element_type>(participant_, pub, sub, o.role, inbox_)),
+       ...);
+    }, topics_);
+    pulse_ = std::make_unique<FastTopic<a::Heartbeat>>(participant_, pub, sub, o.role, inbox_, kPulseTopic, Topic::kPulse);
   }
   ~FastBus() override {
     if (!participant_) return;
@@ -296,6 +316,7 @@ class FastBus : public DdsBus {
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
   void publish(const a::Message& m) override {
+    if (const auto* h = std::get_if<a::Heartbeat>(&m); h && h->role == a::Role::kCoordinator) return pulse_->write(*h);
     std::visit([&](const auto& msg) { std::get<std::unique_ptr<FastTopic<std::decay_t<decltype(msg)>>>>(topics_)->write(msg); }, m);
   }
   std::vector<a::Message> receive() override { return inbox_.take(); }
@@ -305,6 +326,7 @@ class FastBus : public DdsBus {
   Inbox inbox_;
   dds::DomainParticipant* participant_ = nullptr;
   TopicSet<a::Config, a::Hello, a::GroupingMsg, a::PlanMsg, a::Control, a::Command, a::States, a::Heartbeat> topics_;
+  std::unique_ptr<FastTopic<a::Heartbeat>> pulse_;
 };
 
 }  // namespace

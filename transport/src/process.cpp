@@ -36,7 +36,7 @@ agents::Config Process::config() const {
   return {scenario.name, scenario_text, seed, method == Method::kWhole ? 1 : 0};
 }
 
-Process resolve(const ProcessOptions& o, const std::string& participant_name) {
+Process resolve(const ProcessOptions& o, const std::string& participant_name, agents::Role role) {
   Process p;
   p.scenario = load_scenario(o.scenario);
   std::ifstream f(o.scenario);
@@ -55,6 +55,7 @@ Process resolve(const ProcessOptions& o, const std::string& participant_name) {
   p.bus.network.peers = o.peers.empty() ? std::vector<std::string>{o.address} : o.peers;
   p.bus.network.max_participants_per_host = o.max_participants;
   p.bus.name = participant_name;
+  p.bus.role = role;
   try {
     validate(p.bus);
   } catch (const std::invalid_argument& e) {

@@ -1,6 +1,10 @@
 // Topic names and QoS, the same for both vendors (idl/README.md is the table).
 #pragma once
 
+#include <optional>
+
+#include "swarmform/agents/messages.hpp"
+
 namespace swarmform::transport {
 
 inline constexpr const char* kConfigTopic = "swarmform_config";
@@ -11,6 +15,7 @@ inline constexpr const char* kControlTopic = "swarmform_control";
 inline constexpr const char* kCommandTopic = "swarmform_command";
 inline constexpr const char* kStatesTopic = "swarmform_states";
 inline constexpr const char* kHeartbeatTopic = "swarmform_heartbeat";
+inline constexpr const char* kPulseTopic = "swarmform_pulse";  // the coordinator's heartbeat
 
 // Every topic is reliable. All but the heartbeat are transient-local, so a reader matched
 // after a write (discovery is not instant) still gets it; a lock-step writer is never more
@@ -23,5 +28,34 @@ inline constexpr TopicQos kOnceQos{true, 1};     // config, hello, grouping, pla
 inline constexpr TopicQos kStepQos{true, 64};    // control, command, states
 inline constexpr TopicQos kBeatQos{false, 1};    // heartbeat
 inline constexpr int kMaxInstances = 4096;       // Fast DDS's default of 10 drops the 11th key
+
+// Who reads and writes what. A process has endpoints only for these: every reader costs
+// discovery, and every sample a CPU wake-up in every process that reads it.
+enum class Topic { kConfig, kHello, kGrouping, kPlan, kControl, kCommand, kStates, kHeartbeat, kPulse };
+inline bool reads(const std::optional<agents::Role>& role, Topic t) {
+  using agents::Role;
+  if (!role) return true;
+  switch (*role) {
+    case Role::kCoordinator:
+      return t == Topic::kHello || t == Topic::kPlan || t == Topic::kCommand || t == Topic::kStates ||
+             t == Topic::kHeartbeat;
+    case Role::kGroupAgent:
+      return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kControl || t == Topic::kPulse;
+    case Role::kRobotAgent:
+      return t == Topic::kConfig || t == Topic::kControl || t == Topic::kCommand || t == Topic::kPulse;
+  }
+  return true;
+}
+inline bool writes(const std::optional<agents::Role>& role, Topic t) {
+  using agents::Role;
+  if (!role) return true;
+  switch (*role) {
+    case Role::kCoordinator:
+      return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kControl || t == Topic::kPulse;
+    case Role::kGroupAgent: return t == Topic::kPlan || t == Topic::kCommand || t == Topic::kHeartbeat;
+    case Role::kRobotAgent: return t == Topic::kHello || t == Topic::kStates || t == Topic::kHeartbeat;
+  }
+  return true;
+}
 
 }  // namespace swarmform::transport

@@ -101,12 +101,8 @@ class GroupAgent : public Agent {
   int group_;
   ControllerParams params_;
   std::optional<PlannedGroup> mine_;
-  std::map<int, Points> positions_;            // by step: my robots' positions (robot order)
-  std::map<int, std::size_t> positions_count_;
-  std::map<int, std::size_t> index_of_;        // robot id -> index in my group
   std::optional<Control> control_;
   int next_ = 1;  // the next step to command
-  SeenOnce seen_states_;
   Assignment warm_;
   bool have_warm_ = false;
 };
@@ -127,11 +123,10 @@ class RobotAgent : public Agent {
   ControllerParams params_;
   std::size_t n_;
   int step_ = 1;  // the next step to compute
-  std::map<int, std::vector<MovingDisk>> states_;  // by step, all robots
-  std::map<int, std::size_t> states_count_;
+  std::map<int, std::vector<MovingDisk>> before_;  // by step k: every robot after step k-1
   std::map<int, std::vector<Vec2>> preferred_;     // by step, my robots
   std::map<int, std::size_t> preferred_count_;
-  SeenOnce seen_states_, seen_commands_;
+  SeenOnce seen_commands_;
 };
 
 // An in-process bus: every message reaches every other endpoint, in publish order.

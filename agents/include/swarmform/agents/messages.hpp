@@ -43,8 +43,10 @@ struct PlanMsg {
   Points goals;
 };
 
-// Coordinator -> all: go ahead with `step`, or stop. During a stall, who is at its goal and who
-// is parked next to an unfinished robot, per robot id (judged after step - 1).
+// Coordinator -> all: go ahead with `step`, or stop. It carries every robot's state after
+// step - 1, gathered from the States of every robot agent: so each process reads one sample a
+// step instead of one per robot agent. During a stall, who is at its goal and who is parked
+// next to an unfinished robot, per robot id (judged after step - 1).
 struct Control {
   int step = 0;
   bool stop = false;
@@ -52,6 +54,7 @@ struct Control {
   bool breaking = false;
   int stalls = 0;
   std::vector<char> at_goal, near_unfinished;
+  std::vector<MovingDisk> states;  // by robot id
   std::string failure;  // set when the run is stopped because something went wrong
 };
 
@@ -64,7 +67,7 @@ struct Command {
   Points preferred, goals;
 };
 
-// Robot agent -> all: the states of its robots after `step` (step 0: the starts).
+// Robot agent -> coordinator: the states of its robots after `step`.
 struct States {
   int step = 0;
   int agent = 0;

@@ -17,7 +17,7 @@ std::string role_name(Role role);
 struct NodeOptions {
   Role role = Role::kCoordinator;
   int id = 0;
-  std::chrono::milliseconds heartbeat_period{250};
+  std::chrono::milliseconds heartbeat_period{500};
   // A peer heard before and silent this long is lost: killed, stopped or cut off.
   std::chrono::milliseconds lost_after{2000};
   // The run must have started (every robot present, every group planned) by then.

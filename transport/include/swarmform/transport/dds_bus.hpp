@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,9 @@ struct BusOptions {
   int domain = 0;  // 0..232: the DDS port formula runs out above that
   Network network;
   std::string name;  // the participant's name, for tools that list them
+  // Which role it plays: it then reads and writes only that role's topics (idl/README.md).
+  // None: every topic (tests, tools).
+  std::optional<agents::Role> role;
 };
 
 // Checks what DDS would otherwise reject later or silently get wrong; throws

@@ -39,7 +39,7 @@ struct Process {
   BusOptions bus;
   agents::Config config() const;
 };
-Process resolve(const ProcessOptions& o, const std::string& participant_name);
+Process resolve(const ProcessOptions& o, const std::string& participant_name, agents::Role role);
 
 // Node options with the timing of `o`, a Ctrl-C/SIGTERM flag, and (for group and robot
 // agents) a check that the coordinator runs what this process was started with.

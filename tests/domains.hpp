@@ -6,4 +6,14 @@ inline constexpr int kTransportFastFast = 101;
 inline constexpr int kTransportCycCyc = 102;
 inline constexpr int kTransportFastCyc = 103;
 inline constexpr int kTransportCycFast = 104;
+inline constexpr int kRunFast = 110;
+inline constexpr int kRunCyclone = 111;
+inline constexpr int kRunMixed = 112;
+inline constexpr int kRunOnePerRobot = 113;
+inline constexpr int kKillRobotAgent = 114;
+inline constexpr int kStopGroupAgent = 115;
+inline constexpr int kConfigMismatch = 116;
+inline constexpr int kWhole = 117;
+inline constexpr int kNoLeak = 120;  // tests/no_leak_test.sh
+inline constexpr int kNamespaces = 121;  // deploy/test_namespaces.sh
 }  // namespace swarmform::test_domain

@@ -59,7 +59,11 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     return {GroupingMsg{group_of, starts_}};
   }
   if (const auto* plan = std::get_if<PlanMsg>(&m)) {
-    const auto& mine = plan_.groups.at(static_cast<std::size_t>(plan->group));
+    if (!grouped_) return {};  // not from this run: nobody can plan before the grouping
+    if (plan->group < 0 || static_cast<std::size_t>(plan->group) >= plan_.groups.size())
+      throw std::runtime_error(fmt::format("a plan from group agent {}, but this run has {} group(s)", plan->group,
+                                           plan_.groups.size()));
+    const auto& mine = plan_.groups[static_cast<std::size_t>(plan->group)];
     if (plan->goals != mine.goals)
       throw std::runtime_error(fmt::format("group agent {} planned other goals than the coordinator", plan->group));
     plans_[plan->group] = *plan;

@@ -32,9 +32,11 @@ void validate(const BusOptions& o) {
   if (o.network.peers.empty()) throw std::invalid_argument("peers: empty; name at least this host's address");
   for (const auto& p : o.network.peers)
     if (!is_ipv4(p)) throw std::invalid_argument(fmt::format("peers: '{}' is not an IPv4 address", p));
-  if (o.network.max_participants_per_host < 1 || o.network.max_participants_per_host > 230)
+  // Participant i of domain d listens on 7410 + 250 d + 2 i (+1): above 119 the ports run
+  // into the next domain's, and two runs on neighbouring domains would hear each other.
+  if (o.network.max_participants_per_host < 1 || o.network.max_participants_per_host > 119)
     throw std::invalid_argument(
-        fmt::format("max_participants_per_host {}: must be 1..230", o.network.max_participants_per_host));
+        fmt::format("max_participants_per_host {}: must be 1..119", o.network.max_participants_per_host));
 }
 
 std::unique_ptr<DdsBus> open_bus(const BusOptions& options) {

@@ -27,7 +27,7 @@ void add_process_options(CLI::App& app, ProcessOptions& o) {
   app.add_option("--domain", o.domain, "DDS domain id, 0..232");
   app.add_option("--address", o.address, "this host's address on the swarm network (default 127.0.0.1)");
   app.add_option("--peers", o.peers, "addresses of the hosts to discover (default: --address)")->delimiter(',');
-  app.add_option("--max-participants", o.max_participants, "DDS participants per host to probe (default 120)");
+  app.add_option("--max-participants", o.max_participants, "DDS participants per host to probe, 1..119 (default 100)");
   app.add_option("--lost-after", o.lost_after_s, "seconds of silence after which a peer is lost (default 2)");
   app.add_option("--start-timeout", o.start_timeout_s, "seconds for everyone to show up (default 30)");
 }

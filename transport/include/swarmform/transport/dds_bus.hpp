@@ -24,7 +24,7 @@ std::string vendor_name(Vendor vendor);
 struct Network {
   std::string address = "127.0.0.1";               // the only interface DDS uses
   std::vector<std::string> peers = {"127.0.0.1"};  // unicast discovery; no multicast ever
-  int max_participants_per_host = 120;             // participant indices probed per peer
+  int max_participants_per_host = 100;             // participant indices probed per peer
 };
 
 struct BusOptions {

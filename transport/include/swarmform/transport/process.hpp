@@ -23,7 +23,7 @@ struct ProcessOptions {
   int domain = 0;
   std::string address = "127.0.0.1";
   std::vector<std::string> peers;  // default: the address itself
-  int max_participants = 120;
+  int max_participants = 100;
   double lost_after_s = 2.0;
   double start_timeout_s = 30.0;
 };

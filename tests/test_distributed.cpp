@@ -1,0 +1,214 @@
+// The distributed system as a user runs it: separate processes over DDS give exactly what
+// `swarmform sim` gives, with either vendor and with both at once; a killed or stopped agent
+// is noticed within 3 s and every process ends; bad configuration is exit code 2.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "domains.hpp"
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+namespace td = swarmform::test_domain;
+
+namespace {
+
+struct Result {
+  int code;
+  std::string output;  // stdout and stderr
+};
+
+Result shell(const std::string& cmd) {
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string cli() { return SWARMFORM_CLI; }
+std::string bin(const std::string& program) { return fs::path(SWARMFORM_CLI).parent_path() / program; }
+std::string scenario(const std::string& name) { return std::string(SWARMFORM_SOURCE_DIR) + "/scenarios/" + name; }
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("swarmform_dist_" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+int processes_on_domain(int domain) {
+  // The bracket keeps pgrep from matching the shell that runs it.
+  return std::stoi(shell("pgrep -fc -- '--domai[n] " + std::to_string(domain) + " ' || true").output);
+}
+
+// The reference: `swarmform sim` of the same scenario and seed.
+std::string sim_trajectory(const std::string& scen, const std::string& extra = "") {
+  const fs::path dir = temp_dir("sim_" + fs::path(scen).stem().string() + (extra.empty() ? "" : "_whole"));
+  const Result r = shell(cli() + " sim " + scenario(scen) + " --out " + dir.string() + " " + extra);
+  EXPECT_EQ(r.code, 0) << r.output;
+  return read(dir / "trajectory.csv");
+}
+
+void expect_same_as_sim(const std::string& dds, int domain, const std::string& extra) {
+  const fs::path dir = temp_dir("run_" + dds + std::to_string(domain));
+  const Result r = shell(cli() + " run " + scenario("zzu.yaml") + " --dds " + dds + " --domain " +
+                         std::to_string(domain) + " --out " + dir.string() + " " + extra);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("formed yes"), std::string::npos) << r.output;
+  const std::string got = read(dir / "trajectory.csv");
+  const std::string want = sim_trajectory("zzu.yaml", extra.find("whole") != std::string::npos ? "--method whole" : "");
+  ASSERT_FALSE(want.empty());
+  EXPECT_TRUE(got == want) << "the distributed trajectory differs from swarmform sim's";
+  EXPECT_TRUE(fs::exists(dir / "player.html"));
+  EXPECT_EQ(processes_on_domain(domain), 0) << "processes left behind";
+}
+
+TEST(Distributed, FastDdsRunIsBitIdenticalToSim) { expect_same_as_sim("fastdds", td::kRunFast, "--robots-per-agent 8"); }
+TEST(Distributed, CycloneDdsRunIsBitIdenticalToSim) {
+  expect_same_as_sim("cyclonedds", td::kRunCyclone, "--robots-per-agent 8");
+}
+TEST(Distributed, MixedVendorsRunIsBitIdenticalToSim) {
+  expect_same_as_sim("mixed", td::kRunMixed, "--robots-per-agent 4");
+}
+TEST(Distributed, OneProcessPerRobotIsBitIdenticalToSim) {
+  expect_same_as_sim("mixed", td::kRunOnePerRobot, "");  // 36 processes, the default for ZZU
+}
+TEST(Distributed, WholeMethodIsBitIdenticalToSim) {
+  expect_same_as_sim("cyclonedds", td::kWhole, "--robots-per-agent 8 --method whole");
+}
+
+// Starts a long run (UNCC-600, which does not complete within the test) in the background;
+// its output goes to a file the test watches.
+struct Background {
+  pid_t pid = 0;
+  fs::path log;
+  Background(const std::string& args, const fs::path& dir) : log(dir / "run.log") {
+    fs::create_directories(dir);
+    pid = fork();
+    if (pid == 0) {
+      const std::string cmd = cli() + " " + args + " > " + log.string() + " 2>&1";
+      execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), nullptr);
+      _exit(127);
+    }
+  }
+  bool says(const std::string& text) const { return read(log).find(text) != std::string::npos; }
+  // Waits for the run to end; its exit code, or -1 after `limit`.
+  int wait_exit(std::chrono::seconds limit) {
+    const auto end = std::chrono::steady_clock::now() + limit;
+    while (std::chrono::steady_clock::now() < end) {
+      int status = 0;
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        pid = 0;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+    return -1;
+  }
+  ~Background() {
+    if (pid > 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+  }
+};
+
+// Kills (SIGKILL) or stops (SIGSTOP) one process of a running formation and checks that it is
+// noticed within 3 s, named with its role and id, and that everything ends with exit code 1.
+void expect_noticed(int domain, const std::string& victim_pattern, int sig, const std::string& lost) {
+  const std::string shm_before = shell("ls /dev/shm").output;
+  const fs::path dir = temp_dir("fail" + std::to_string(domain));
+  Background run("run " + scenario("uncc600.yaml") + " --robots-per-agent 150 --dds cyclonedds --domain " +
+                     std::to_string(domain) + " --out " + dir.string(),
+                 dir);
+  const auto start = std::chrono::steady_clock::now();
+  while (!run.says("robots at their goals") && std::chrono::steady_clock::now() - start < 60s)
+    std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(run.says("robots at their goals")) << read(run.log);
+  std::this_thread::sleep_for(1s);  // well into the steps
+  const std::string pattern = victim_pattern + ".*--domai[n] " + std::to_string(domain) + " .*" +
+                              (victim_pattern == "robot_agent" ? "--agent 2$" : "--group 1$");
+  ASSERT_EQ(shell("pkill -" + std::to_string(sig) + " -f -- '" + pattern + "'").code, 0) << "no such process";
+  const auto killed = std::chrono::steady_clock::now();
+  while (!run.says(lost) && std::chrono::steady_clock::now() - killed < 10s) std::this_thread::sleep_for(20ms);
+  const double noticed = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  EXPECT_TRUE(run.says(lost)) << read(run.log);
+  EXPECT_LE(noticed, 3.0) << "noticed only after " << noticed << " s";
+  EXPECT_EQ(run.wait_exit(30s), 1) << read(run.log);
+  std::this_thread::sleep_for(200ms);
+  EXPECT_EQ(processes_on_domain(domain), 0) << "processes left behind";
+  EXPECT_EQ(shell("ls /dev/shm").output, shm_before) << "shared memory left behind";
+}
+
+TEST(Distributed, KilledRobotAgentIsNoticedAndEverythingEnds) {
+  expect_noticed(td::kKillRobotAgent, "robot_agent", SIGKILL, "robot agent 2 lost");
+}
+TEST(Distributed, StoppedGroupAgentIsNoticedAndEverythingEnds) {
+  expect_noticed(td::kStopGroupAgent, "group_agent", SIGSTOP, "group agent 1 lost");
+}
+
+TEST(Distributed, ProcessStartedWithAnotherSeedStopsWithExitCode2) {
+  const std::string common = " --scenario " + scenario("zzu.yaml") + " --dds cyclonedds --domain " +
+                             std::to_string(td::kConfigMismatch) + " --start-timeout 10";
+  const fs::path dir = temp_dir("mismatch");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", ("exec " + bin("coordinator") + common + " --out " + dir.string() + " >/dev/null 2>&1").c_str(),
+          nullptr);
+    _exit(127);
+  }
+  const Result r = shell(bin("robot_agent") + common + " --robots 0-31 --seed 2");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("seed 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("seed 2"), std::string::npos) << r.output;
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_EQ(processes_on_domain(td::kConfigMismatch), 0);
+}
+
+TEST(Distributed, BadConfigurationIsExitCode2WithTheField) {
+  const std::string zzu = scenario("zzu.yaml");
+  struct Case {
+    std::string cmd, expect;
+  };
+  const std::vector<Case> cases = {
+      {cli() + " run " + zzu + " --dds opendds", "--dds"},
+      {cli() + " run " + zzu + " --domain 300", "domain 300"},
+      {cli() + " run " + zzu + " --robots-per-agent 0", "--robots-per-agent"},
+      {cli() + " run " + zzu + " --clock sometimes", "--clock"},
+      {cli() + " run " + scenario("missing.yaml"), "missing.yaml"},
+      {bin("coordinator") + " --scenario " + zzu + " --address 10.0.0.300", "address"},
+      {bin("coordinator") + " --scenario " + zzu + " --peers 127.0.0.1,nohost", "peers"},
+      {bin("coordinator") + " --scenario " + zzu + " --dds rti", "--dds"},
+      {bin("group_agent") + " --scenario " + zzu + " --group 3", "--group"},
+      {bin("robot_agent") + " --scenario " + zzu + " --robots 30-40", "--robots"},
+      {bin("robot_agent") + " --scenario " + zzu + " --robots 5,5", "twice"},
+      {bin("robot_agent") + " --scenario " + zzu + " --robots x", "--robots"},
+      {bin("robot_agent") + " --scenario " + zzu + " --robots 1 --lost-after 0.1", "--lost-after"},
+  };
+  for (const auto& c : cases) {
+    const Result r = shell(c.cmd);
+    EXPECT_EQ(r.code, 2) << c.cmd << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.expect), std::string::npos) << c.cmd << "\n" << r.output;
+  }
+}
+
+}  // namespace

@@ -20,3 +20,9 @@ add_test(NAME Browser.PlayerDrawsAndSlides
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_player_test.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/browser_test)
 set_tests_properties(Browser.PlayerDrawsAndSlides PROPERTIES TIMEOUT 300)
+
+# No DDS packet leaves loopback during a mixed-vendor run (needs root and tcpdump).
+add_test(NAME Network.NothingLeavesLoopback
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_leak_test.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/no_leak_test 120)
+set_tests_properties(Network.NothingLeavesLoopback PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)

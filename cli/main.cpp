@@ -196,6 +196,9 @@ int main(int argc, char** argv) {
   cli::RunOptions run_opts;
   auto* run = app.add_subcommand("run", "the distributed system over DDS on this host: one process per role");
   cli::add_run_options(run, run_opts);
+  cli::LaunchOptions launch_opts;
+  auto* launch = app.add_subcommand("launch", "the processes of a launch plan (deploy/), on one host or all");
+  cli::add_launch_options(launch, launch_opts);
   std::string render_dir;
   bool render_png = false;
   auto* render = app.add_subcommand("render", "redraw the pictures and the player of an output folder");
@@ -212,6 +215,7 @@ int main(int argc, char** argv) {
     if (*sim) return run_sim(sim_opts);
     if (*trials) return run_trials(trials_opts);
     if (*run) return cli::run_distributed(run_opts);
+    if (*launch) return cli::run_launch_plan(launch_opts);
     if (*render) return run_render(render_dir, render_png);
   } catch (const InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());

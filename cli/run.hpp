@@ -22,4 +22,15 @@ struct RunOptions {
 void add_run_options(CLI::App* cmd, RunOptions& o);
 int run_distributed(const RunOptions& o);
 
+// `swarmform launch PLAN`: the processes of a launch plan (deploy/README.md), all of them or
+// those of one host.
+struct LaunchOptions {
+  std::string plan;
+  std::string host;  // empty: every host, each in its netns if it names one
+  std::string out;
+  bool verbose = false;
+};
+void add_launch_options(CLI::App* cmd, LaunchOptions& o);
+int run_launch_plan(const LaunchOptions& o);
+
 }  // namespace swarmform::cli

@@ -26,3 +26,9 @@ add_test(NAME Network.NothingLeavesLoopback
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_leak_test.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/no_leak_test 120)
 set_tests_properties(Network.NothingLeavesLoopback PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# The multi-host test: three network namespaces on a private /24 (needs root and iproute2).
+add_test(NAME Deploy.ThreeNamespacesMatchSim
+         COMMAND ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/namespaces_test 121 mixed)
+set_tests_properties(Deploy.ThreeNamespacesMatchSim PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)

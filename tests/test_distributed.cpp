@@ -211,4 +211,33 @@ TEST(Distributed, BadConfigurationIsExitCode2WithTheField) {
   }
 }
 
+TEST(Distributed, BadLaunchPlanIsExitCode2WithTheField) {
+  const fs::path dir = temp_dir("plans");
+  fs::create_directories(dir);
+  const std::string head = "scenario: " + scenario("zzu.yaml") + "\nhosts:\n";
+  const std::string ok_a = "  - {name: a, address: 10.1.0.1, coordinator: true, groups: 0-2}\n";
+  struct Case {
+    std::string text, expect;
+  };
+  const std::vector<Case> cases = {
+      {head + ok_a + "  - {name: b, address: 10.1.0.2, robots: 0-31, colour: red}\n", "hosts[1].colour"},
+      {head + ok_a + "  - {name: b, address: 10.1.0.2, robots: 0-30}\n", "robot 31 runs nowhere"},
+      {head + ok_a + "  - {name: b, address: 10.1.0.2, robots: [0-31, 5]}\n", "robot 5 is placed twice"},
+      {head + ok_a + "  - {name: b, address: 10.1.0.1, robots: 0-31}\n", "hosts[1].address"},
+      {head + ok_a + "  - {name: b, address: 10.1.0.256, robots: 0-31}\n", "not an IPv4 address"},
+      {head + ok_a + "  - {name: b, address: 10.1.0.2, robots: 0-32}\n", "hosts[1].robots"},
+      {head + "  - {name: a, address: 10.1.0.1, groups: 0-2, robots: 0-31}\n", "coordinator"},
+      {"scenario: nothere.yaml\nhosts: []\n", "nothere.yaml"},
+      {head + ok_a + "  - {name: b, address: 10.1.0.2, robots: 0-31, robots_per_agent: 0}\n", "robots_per_agent"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const fs::path plan = dir / ("plan" + std::to_string(i) + ".yaml");
+    std::ofstream(plan) << cases[i].text;
+    const Result r = shell(cli() + " launch " + plan.string());
+    EXPECT_EQ(r.code, 2) << cases[i].text << r.output;
+    EXPECT_NE(r.output.find(cases[i].expect), std::string::npos) << cases[i].text << r.output;
+    EXPECT_NE(r.output.find(plan.string()), std::string::npos) << "the message names the file: " << r.output;
+  }
+}
+
 }  // namespace

@@ -120,9 +120,12 @@ LaunchResult run_processes(const std::vector<ProcessSpec>& processes, const Laun
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  bool has_coordinator = false;
+  for (const auto& p : processes) has_coordinator = has_coordinator || p.coordinator;
+  if (!has_coordinator && !failed) result.exit_code = 0;  // a host without the coordinator
   if (interrupted) result.exit_code = 130;
   else if (failed && result.exit_code == 0) result.exit_code = 1;
-  else if (!coordinator_done) result.exit_code = 1;
+  else if (has_coordinator && !coordinator_done) result.exit_code = 1;
   signal(SIGINT, SIG_DFL);
   signal(SIGTERM, SIG_DFL);
   return result;

@@ -20,7 +20,7 @@ namespace {
 
 // The command line of one process of a run.
 struct Invocation {
-  std::string scenario, method;
+  std::string scenario, method, clock;
   std::uint64_t seed = 0;
   int domain = 0;
   std::string address, peers;  // empty: loopback
@@ -28,7 +28,7 @@ struct Invocation {
 std::vector<std::string> process_args(const std::string& program, const Invocation& run, const std::string& vendor) {
   std::vector<std::string> a{launch::own_folder() + "/" + program, "--scenario", run.scenario, "--seed",
                              std::to_string(run.seed), "--method", run.method, "--domain", std::to_string(run.domain),
-                             "--dds", vendor};
+                             "--dds", vendor, "--clock", run.clock};
   if (!run.address.empty()) a.insert(a.end(), {"--address", run.address, "--peers", run.peers});
   return a;
 }
@@ -53,7 +53,9 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
   cmd->add_option("--dds", o.dds, "fastdds, cyclonedds, or mixed (processes alternate between the two)");
   cmd->add_option("--robots-per-agent", o.robots_per_agent,
                   "robots hosted by one robot agent (default: 1 up to 64 robots, else 8 agents)");
-  cmd->add_option("--clock", o.clock, "lockstep: every step waits for its inputs (same result as sim)");
+  cmd->add_option("--clock", o.clock,
+                  "lockstep: every step waits for its inputs (the result of sim); realtime: robots move every dt "
+                  "of wall time with the latest data, as real robots would");
   cmd->add_option("--domain", o.domain, "DDS domain id, 0..232 (default 0); one per concurrent run");
   cmd->add_option("--out", o.out, "output folder (default ./out/<scenario name>)");
   cmd->add_flag("--verbose", o.verbose, "say when each process ends");
@@ -63,8 +65,8 @@ int run_distributed(const RunOptions& o) {
   const Scenario s = load_scenario(o.scenario);  // bad input stops here, before any process
   if (o.dds != "fastdds" && o.dds != "cyclonedds" && o.dds != "mixed")
     throw InputError("command line", "--dds", fmt::format("'{}': use fastdds, cyclonedds or mixed", o.dds));
-  if (o.clock != "lockstep")
-    throw InputError("command line", "--clock", fmt::format("'{}': only lockstep is built so far", o.clock));
+  if (o.clock != "lockstep" && o.clock != "realtime")
+    throw InputError("command line", "--clock", fmt::format("'{}': use lockstep or realtime", o.clock));
   try {
     transport::validate({transport::Vendor::kFastDds, o.domain, {}, "", {}});
   } catch (const std::invalid_argument& e) {
@@ -79,7 +81,7 @@ int run_distributed(const RunOptions& o) {
   const fs::path logs = dir / "logs";
   fs::create_directories(logs);
 
-  const Invocation run{o.scenario, o.method, seed, o.domain, "", ""};
+  const Invocation run{o.scenario, o.method, o.clock, seed, o.domain, "", ""};
   int index = 0;  // mixed: processes alternate vendors
   auto vendor = [&] { return o.dds != "mixed" ? o.dds : (index++ % 2 ? "cyclonedds" : "fastdds"); };
   std::vector<launch::ProcessSpec> procs;
@@ -131,7 +133,8 @@ int run_launch_plan(const LaunchOptions& o) {
   auto vendor = [&] { return plan.dds != "mixed" ? plan.dds : (index++ % 2 ? "cyclonedds" : "fastdds"); };
   std::vector<launch::ProcessSpec> procs;
   for (const auto& h : plan.hosts) {
-    const Invocation run{plan.scenario, plan.method, plan.seed.value_or(s.robots.seed), plan.domain, h.address, peers};
+    const Invocation run{plan.scenario, plan.method, plan.clock, plan.seed.value_or(s.robots.seed), plan.domain,
+                         h.address, peers};
     const bool here = o.host.empty() || o.host == h.name;
     auto add = [&](const std::string& name, std::vector<std::string> args, bool coordinator, const std::string& log) {
       if (!here) return;

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
     const Process p = resolve(po, "coordinator", agents::Role::kCoordinator);
     const auto dir = out_dir(out, p.scenario.name);
     auto bus = open_bus(p.bus);
-    agents::Coordinator coordinator(p.scenario, p.seed, p.method);
+    agents::Coordinator coordinator(p.scenario, p.seed, p.method, true, p.clock);
     agents::NodeOptions n = node_options(po, p, agents::Role::kCoordinator, 0);
     n.started = [&] { return coordinator.step() > 0; };
     n.waiting_for = [&] { return coordinator.waiting_for(); };
@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
     write_run(dir, p.scenario, coordinator.plan(), coordinator.result(), p.seed, wall,
               {{"dds", vendor_name(p.bus.vendor)},
                {"domain", p.bus.domain},
+               {"clock", p.clock == agents::Clock::kRealtime ? "realtime" : "lockstep"},
                {"startup_s", startup},
                {"steps_per_s", stepping > 0 ? steps / stepping : 0.0}});
     fmt::print("  distributed: startup {:.2f} s, {:.0f} steps/s\n", startup, stepping > 0 ? steps / stepping : 0.0);

@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
     Points starts;
     for (int i : ids) starts.push_back(all[static_cast<std::size_t>(i)]);
     auto bus = open_bus(p.bus);
-    agents::RobotAgent agent(p.scenario, id, ids, starts);
+    agents::RobotAgent agent(p.scenario, id, ids, starts, p.clock);
     const agents::NodeResult r = run_node(agent, *bus, node_options(po, p, agents::Role::kRobotAgent, id));
     if (!r.ok) fmt::print(stderr, "robot_agent {}: {}\n", id, r.failure);
     return r.ok ? 0 : r.bad_input ? 2 : 1;

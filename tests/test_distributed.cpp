@@ -94,6 +94,23 @@ TEST(Distributed, WholeMethodIsBitIdenticalToSim) {
   expect_same_as_sim("cyclonedds", td::kWhole, "--robots-per-agent 8 --method whole");
 }
 
+// The realtime clock: robots move every dt of wall time on the latest data they have. The
+// formation must still complete, and no two robots may ever overlap.
+TEST(Distributed, RealtimeClockFormsZzuWithoutOverlaps) {
+  const fs::path dir = temp_dir("realtime");
+  const Result r = shell(cli() + " run " + scenario("zzu.yaml") + " --clock realtime --dds mixed --robots-per-agent 4" +
+                         " --domain " + std::to_string(td::kRealtime) + " --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string report = read(dir / "report.json");
+  EXPECT_NE(report.find("\"formed\": true"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"clock\": \"realtime\""), std::string::npos);
+  const auto at = report.find("\"min_robot_distance\": ");
+  ASSERT_NE(at, std::string::npos);
+  const double min_distance = std::stod(report.substr(at + 22));
+  EXPECT_GE(min_distance, 2.0) << "two robots of radius 1 overlapped";  // ZZU: radius 1
+  EXPECT_EQ(processes_on_domain(td::kRealtime), 0);
+}
+
 // Starts a long run (UNCC-600, which does not complete within the test) in the background;
 // its output goes to a file the test watches.
 struct Background {

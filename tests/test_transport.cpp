@@ -24,7 +24,7 @@ std::vector<a::Message> samples() {
   c.at_goal = {1, 0, 1};
   c.near_unfinished = {0, 1, 0};
   c.failure = "robot agent 2 lost";
-  return {a::Config{"zzu", "name: zzu\n", 42ull << 33, 1},
+  return {a::Config{"zzu", "name: zzu\n", 42ull << 33, 1, 1},
           a::Hello{3, {5, 6}, {{1.5, -2}, {3, 4.25}}},
           a::GroupingMsg{{0, 1, 1}, {{0, 0}, {1, 1}, {2, 2}}},
           a::PlanMsg{1, {1, 2}, {{7, 8}, {9, 10}}},
@@ -42,7 +42,7 @@ bool same(const a::Message& x, const a::Message& y) {
         const T& r = std::get<T>(y);
         if constexpr (std::is_same_v<T, a::Config>)
           return l.scenario_name == r.scenario_name && l.scenario_yaml == r.scenario_yaml && l.seed == r.seed &&
-                 l.method == r.method;
+                 l.method == r.method && l.clock == r.clock;
         else if constexpr (std::is_same_v<T, a::Hello>)
           return l.agent == r.agent && l.robots == r.robots && l.starts == r.starts;
         else if constexpr (std::is_same_v<T, a::GroupingMsg>)

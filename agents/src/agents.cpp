@@ -20,8 +20,10 @@ void check(const States& s, std::size_t robots) {
 
 // ---------------------------------------------------------------------------- coordinator
 
-Coordinator::Coordinator(const Scenario& scenario, std::uint64_t seed, Method method, bool record_trajectory)
+Coordinator::Coordinator(const Scenario& scenario, std::uint64_t seed, Method method, bool record_trajectory,
+                         Clock clock)
     : scenario_(scenario),
+      clock_(clock),
       seed_(seed),
       method_(method),
       record_(record_trajectory),
@@ -73,7 +75,15 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     Control go;
     go.step = 1;
     go.states = current_;
+    latest_ = current_;
     return {go};
+  }
+  if (const auto* s = std::get_if<States>(&m); s && clock_ == Clock::kRealtime) {
+    if (step_ == 0 || s->step <= latest_step_[s->agent]) return {};
+    check(*s, n_);
+    latest_step_[s->agent] = s->step;
+    for (std::size_t i = 0; i < s->robots.size(); ++i) latest_[static_cast<std::size_t>(s->robots[i])] = s->states[i];
+    return {};
   }
   if (const auto* s = std::get_if<States>(&m)) {
     if (s->step == 0 || step_ == 0 || s->step < step_ || !seen_states_.first(s->step, s->agent)) return {};
@@ -85,11 +95,12 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     return finish_step();
   }
   if (const auto* c = std::get_if<Command>(&m)) {
-    if (c->step < step_ || !seen_commands_.first(c->step, c->group)) return {};
+    if (clock_ == Clock::kLockstep && (c->step < step_ || !seen_commands_.first(c->step, c->group))) return {};
     if (c->robots.size() != c->goals.size()) throw std::runtime_error("malformed Command message");
     for (int id : c->robots)
       if (id < 0 || static_cast<std::size_t>(id) >= n_) throw std::runtime_error(fmt::format("Command names robot {}", id));
     for (std::size_t i = 0; i < c->robots.size(); ++i) result_.goal[static_cast<std::size_t>(c->robots[i])] = c->goals[i];
+    if (clock_ == Clock::kRealtime) return {};
     commands_count_[c->step] += c->robots.size();
     return finish_step();
   }
@@ -136,6 +147,21 @@ std::vector<Message> Coordinator::finish_step() {
   commands_count_.erase(step_);
   seen_states_.forget_before(step_ + 1);
   seen_commands_.forget_before(step_ + 1);
+  return judge(next);
+}
+
+std::chrono::microseconds Coordinator::tick_period() const {
+  if (clock_ != Clock::kRealtime) return std::chrono::microseconds(0);
+  return std::chrono::microseconds(static_cast<long>(scenario_.controller.dt * 1e6));
+}
+
+// Realtime: every dt, the latest state of every robot is the swarm after step_.
+std::vector<Message> Coordinator::tick() {
+  if (done_ || step_ == 0) return {};
+  return judge(latest_);
+}
+
+std::vector<Message> Coordinator::judge(const std::vector<MovingDisk>& next) {
   const double dt = scenario_.controller.dt;
   const StepTally tally = record_step(result_, scenario_, current_, next, at_goal_, step_, record_);
   const int at_goal_count = tally.at_goal;
@@ -239,17 +265,56 @@ std::vector<Message> GroupAgent::try_step() {
 
 // ---------------------------------------------------------------------------- robot agent
 
-RobotAgent::RobotAgent(const Scenario& scenario, int agent, std::vector<int> robots, Points starts)
+RobotAgent::RobotAgent(const Scenario& scenario, int agent, std::vector<int> robots, Points starts, Clock clock)
     : scenario_(scenario),
       agent_(agent),
       robots_(std::move(robots)),
       starts_(std::move(starts)),
       params_(ControllerParams::from(scenario)),
-      n_(static_cast<std::size_t>(scenario.robots.count)) {}
+      n_(static_cast<std::size_t>(scenario.robots.count)),
+      clock_(clock) {
+  for (const auto& p : starts_) mine_.push_back(MovingDisk{p, Vec2::Zero()});
+  latest_preferred_.assign(robots_.size(), Vec2::Zero());
+}
+
+std::chrono::microseconds RobotAgent::tick_period() const {
+  if (clock_ != Clock::kRealtime) return std::chrono::microseconds(0);
+  return std::chrono::microseconds(static_cast<long>(scenario_.controller.dt * 1e6));
+}
+
+// Realtime: one step of my robots with what I know now; my own robots' states are exact, the
+// others' are the coordinator's latest view.
+std::vector<Message> RobotAgent::tick() {
+  if (done_ || !latest_) return {};
+  std::vector<MovingDisk> before = *latest_;
+  for (std::size_t j = 0; j < robots_.size(); ++j) before[static_cast<std::size_t>(robots_[j])] = mine_[j];
+  const NeighborGrid grid(before, params_.orca.neighbor_dist);
+  States s{step_, agent_, robots_, {}};
+  for (std::size_t j = 0; j < robots_.size(); ++j)
+    s.states.push_back(robot_step(static_cast<std::size_t>(robots_[j]), step_, before, grid, scenario_.obstacles,
+                                  latest_preferred_[j], params_));
+  mine_ = s.states;
+  ++step_;
+  return {s};
+}
 
 std::vector<Message> RobotAgent::start() { return {Hello{agent_, robots_, starts_}}; }
 
 std::vector<Message> RobotAgent::handle(const Message& m) {
+  if (clock_ == Clock::kRealtime) {
+    if (const auto* c = std::get_if<Command>(&m)) {
+      auto& last = command_step_[c->group];
+      if (c->step <= last) return {};
+      last = c->step;
+      for (std::size_t i = 0; i < c->robots.size(); ++i)
+        for (std::size_t j = 0; j < robots_.size(); ++j)
+          if (robots_[j] == c->robots[i]) latest_preferred_[j] = c->preferred[i];
+    } else if (const auto* c = std::get_if<Control>(&m)) {
+      if (c->stop) done_ = true;
+      else if (c->states.size() == n_) latest_ = c->states;
+    }
+    return {};
+  }
   if (const auto* c = std::get_if<Command>(&m)) {
     if (c->step < step_ || !seen_commands_.first(c->step, c->group)) return {};
     auto& prefs = preferred_[c->step];

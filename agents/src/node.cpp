@@ -9,9 +9,9 @@ namespace swarmform::agents {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Wall = std::chrono::steady_clock;
 
-double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+double seconds(Wall::duration d) { return std::chrono::duration<double>(d).count(); }
 
 }  // namespace
 
@@ -25,13 +25,15 @@ std::string role_name(Role role) {
 }
 
 NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
-  const auto t0 = Clock::now();
+  const auto t0 = Wall::now();
   const bool coordinator = o.role == Role::kCoordinator;
-  std::map<std::pair<int, int>, Clock::time_point> last_heard;  // (role, id) -> when
+  std::map<std::pair<int, int>, Wall::time_point> last_heard;  // (role, id) -> when
   bool heard_coordinator = false;
   std::uint64_t beats = 0;
   int last_step = 0;
   auto next_beat = t0;
+  const auto tick_period = agent.tick_period();
+  auto next_tick = t0 + tick_period;
   int watched_step = -1;
   auto step_since = t0;
   NodeResult result;
@@ -52,7 +54,7 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
     for (const auto& m : agent.start()) bus.publish(m);
     while (!agent.done()) {
       if (o.interrupted && o.interrupted->load()) return fail(fmt::format("{} {} interrupted", role_name(o.role), o.id));
-      const auto now = Clock::now();
+      const auto now = Wall::now();
       if (now >= next_beat) {
         bus.publish(Heartbeat{o.role, o.id, last_step, ++beats});
         next_beat = now + o.heartbeat_period;
@@ -77,12 +79,18 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
           return fail(fmt::format("{} {}: no coordinator within {:.0f} s", role_name(o.role), o.id,
                                   seconds(o.start_timeout)));
       }
-      bus.wait(std::chrono::duration_cast<std::chrono::milliseconds>(next_beat - Clock::now()) +
-               std::chrono::milliseconds(1));
+      if (tick_period.count() > 0 && now >= next_tick) {
+        for (const auto& m : agent.tick()) bus.publish(m);
+        next_tick += tick_period;
+        if (next_tick < now) next_tick = now + tick_period;  // fell behind: skip, do not rush
+      }
+      const auto wake = tick_period.count() > 0 ? std::min(next_beat, next_tick) : next_beat;
+      const auto left = std::chrono::duration_cast<std::chrono::microseconds>(wake - Wall::now());
+      if (left.count() > 0) bus.wait(std::chrono::duration_cast<std::chrono::milliseconds>(left + std::chrono::microseconds(999)));
       for (const auto& m : bus.receive()) {
         if (const auto* h = std::get_if<Heartbeat>(&m)) {
           // Robot and group agents watch the coordinator; the coordinator watches everyone.
-          if (coordinator || h->role == Role::kCoordinator) last_heard[{static_cast<int>(h->role), h->id}] = Clock::now();
+          if (coordinator || h->role == Role::kCoordinator) last_heard[{static_cast<int>(h->role), h->id}] = Wall::now();
           heard_coordinator = heard_coordinator || h->role == Role::kCoordinator;
           continue;
         }

@@ -86,7 +86,7 @@ LaunchPlan load_plan(const std::string& path) {
   } catch (const YAML::Exception& e) {
     r.fail("", std::string("not valid YAML: ") + e.what());
   }
-  r.keys(root, "", {"scenario", "seed", "method", "dds", "domain", "hosts"});
+  r.keys(root, "", {"scenario", "seed", "method", "dds", "clock", "domain", "hosts"});
   LaunchPlan plan;
   plan.file = path;
   if (!root["scenario"]) r.fail("scenario", "is required");
@@ -98,6 +98,8 @@ LaunchPlan load_plan(const std::string& path) {
   if (root["dds"]) plan.dds = r.scalar<std::string>(root["dds"], "dds", "fastdds, cyclonedds or mixed");
   if (plan.dds != "fastdds" && plan.dds != "cyclonedds" && plan.dds != "mixed")
     r.fail("dds", "must be fastdds, cyclonedds or mixed");
+  if (root["clock"]) plan.clock = r.scalar<std::string>(root["clock"], "clock", "lockstep or realtime");
+  if (plan.clock != "lockstep" && plan.clock != "realtime") r.fail("clock", "must be lockstep or realtime");
   if (root["domain"]) plan.domain = r.scalar<int>(root["domain"], "domain", "an integer");
   if (plan.domain < 0 || plan.domain > 232) r.fail("domain", "must be 0..232");
 

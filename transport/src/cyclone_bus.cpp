@@ -84,9 +84,10 @@ void to_wire(const a::Config& m, swarmform_wire_RunConfig& o, Scratch&) {
   o.scenario_yaml = lend(m.scenario_yaml);
   o.seed = m.seed;
   o.method = m.method;
+  o.clock = m.clock;
 }
 a::Config from_wire(const swarmform_wire_RunConfig& o) {
-  return {text(o.scenario_name), text(o.scenario_yaml), o.seed, o.method};
+  return {text(o.scenario_name), text(o.scenario_yaml), o.seed, o.method, o.clock};
 }
 
 void to_wire(const a::Hello& m, swarmform_wire_Hello& o, Scratch& s) {

@@ -66,8 +66,11 @@ void to_wire(const a::Config& m, w::RunConfig& o) {
   o.scenario_yaml(m.scenario_yaml);
   o.seed(m.seed);
   o.method(m.method);
+  o.clock(m.clock);
 }
-a::Config from_wire(const w::RunConfig& o) { return {o.scenario_name(), o.scenario_yaml(), o.seed(), o.method()}; }
+a::Config from_wire(const w::RunConfig& o) {
+  return {o.scenario_name(), o.scenario_yaml(), o.seed(), o.method(), o.clock()};
+}
 
 void to_wire(const a::Hello& m, w::Hello& o) {
   o.agent(m.agent);

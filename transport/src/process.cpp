@@ -24,6 +24,7 @@ void add_process_options(CLI::App& app, ProcessOptions& o) {
   app.add_option("--seed", o.seed, "seed of the random starts (default: the scenario's)");
   app.add_option("--method", o.method, "grouped or whole")->check(CLI::IsMember({"grouped", "whole"}));
   app.add_option("--dds", o.dds, "fastdds or cyclonedds");
+  app.add_option("--clock", o.clock, "lockstep (default) or realtime; every process of a run the same");
   app.add_option("--domain", o.domain, "DDS domain id, 0..232");
   app.add_option("--address", o.address, "this host's address on the swarm network (default 127.0.0.1)");
   app.add_option("--peers", o.peers, "addresses of the hosts to discover (default: --address)")->delimiter(',');
@@ -33,7 +34,7 @@ void add_process_options(CLI::App& app, ProcessOptions& o) {
 }
 
 agents::Config Process::config() const {
-  return {scenario.name, scenario_text, seed, method == Method::kWhole ? 1 : 0};
+  return {scenario.name, scenario_text, seed, method == Method::kWhole ? 1 : 0, clock == agents::Clock::kRealtime ? 1 : 0};
 }
 
 Process resolve(const ProcessOptions& o, const std::string& participant_name, agents::Role role) {
@@ -45,6 +46,9 @@ Process resolve(const ProcessOptions& o, const std::string& participant_name, ag
   p.scenario_text = text.str();
   p.seed = o.seed.value_or(p.scenario.robots.seed);
   p.method = o.method == "whole" ? Method::kWhole : Method::kGrouped;
+  if (o.clock != "lockstep" && o.clock != "realtime")
+    throw InputError("command line", "--clock", fmt::format("'{}': use lockstep or realtime", o.clock));
+  p.clock = o.clock == "realtime" ? agents::Clock::kRealtime : agents::Clock::kLockstep;
   try {
     p.bus.vendor = parse_vendor(o.dds);
   } catch (const std::invalid_argument& e) {
@@ -79,12 +83,14 @@ agents::NodeOptions node_options(const ProcessOptions& o, const Process& p, agen
   n.interrupted = &g_interrupted;
   const agents::Config mine = p.config();
   n.check_config = [mine](const agents::Config& theirs) -> std::string {
-    if (theirs.scenario_yaml != mine.scenario_yaml || theirs.seed != mine.seed || theirs.method != mine.method)
+    if (theirs.scenario_yaml != mine.scenario_yaml || theirs.seed != mine.seed || theirs.method != mine.method ||
+        theirs.clock != mine.clock)
       return fmt::format(
-          "the coordinator runs scenario '{}' (seed {}, method {}), but this process was started with '{}' "
-          "(seed {}, method {}); give every process the same --scenario, --seed and --method",
-          theirs.scenario_name, theirs.seed, theirs.method ? "whole" : "grouped", mine.scenario_name, mine.seed,
-          mine.method ? "whole" : "grouped");
+          "the coordinator runs scenario '{}' (seed {}, method {}, clock {}), but this process was started with '{}' "
+          "(seed {}, method {}, clock {}); give every process the same --scenario, --seed, --method and --clock",
+          theirs.scenario_name, theirs.seed, theirs.method ? "whole" : "grouped",
+          theirs.clock ? "realtime" : "lockstep", mine.scenario_name, mine.seed, mine.method ? "whole" : "grouped",
+          mine.clock ? "realtime" : "lockstep");
     return "";
   };
   return n;

@@ -32,6 +32,11 @@ class SeenOnce {
   std::set<std::pair<int, int>> seen_;
 };
 
+// Lock step: every step waits for all its inputs, and the run equals `swarmform sim`.
+// Realtime: robot agents move every dt of wall time with the latest data they have, as real
+// robots would, and the coordinator samples the swarm every dt.
+enum class Clock { kLockstep, kRealtime };
+
 // Every agent: hand it what arrived, collect what it says.
 class Agent {
  public:
@@ -40,6 +45,9 @@ class Agent {
   virtual std::vector<Message> start() { return {}; }
   // What it waits for now, for messages about a stuck run.
   virtual std::string waiting_for() const { return ""; }
+  // The realtime clock: tick() is due every tick_period() of wall time (zero: never).
+  virtual std::chrono::microseconds tick_period() const { return std::chrono::microseconds(0); }
+  virtual std::vector<Message> tick() { return {}; }
   bool done() const { return done_; }
 
  protected:
@@ -48,8 +56,11 @@ class Agent {
 
 class Coordinator : public Agent {
  public:
-  Coordinator(const Scenario& scenario, std::uint64_t seed, Method method, bool record_trajectory = true);
+  Coordinator(const Scenario& scenario, std::uint64_t seed, Method method, bool record_trajectory = true,
+              Clock clock = Clock::kLockstep);
   std::vector<Message> handle(const Message& m) override;
+  std::chrono::microseconds tick_period() const override;
+  std::vector<Message> tick() override;
   // After done(): the plan and the run, as `swarmform sim` reports them.
   const Plan& plan() const { return plan_; }
   const SimResult& result() const { return result_; }
@@ -63,7 +74,12 @@ class Coordinator : public Agent {
 
  private:
   std::vector<Message> finish_step();
+  // Judges the swarm after step_ (next: every robot after it) and says what comes next.
+  std::vector<Message> judge(const std::vector<MovingDisk>& next);
   const Scenario& scenario_;
+  Clock clock_;
+  std::vector<MovingDisk> latest_;  // realtime: the latest state of every robot
+  std::map<int, int> latest_step_;  // realtime: robot agent -> its latest step
   std::uint64_t seed_;
   Method method_;
   bool record_;
@@ -109,10 +125,13 @@ class GroupAgent : public Agent {
 
 class RobotAgent : public Agent {
  public:
-  RobotAgent(const Scenario& scenario, int agent, std::vector<int> robots, Points starts);
+  RobotAgent(const Scenario& scenario, int agent, std::vector<int> robots, Points starts,
+             Clock clock = Clock::kLockstep);
   std::vector<Message> start() override;
   std::vector<Message> handle(const Message& m) override;
   std::string waiting_for() const override;
+  std::chrono::microseconds tick_period() const override;
+  std::vector<Message> tick() override;
 
  private:
   std::vector<Message> try_step();
@@ -127,6 +146,11 @@ class RobotAgent : public Agent {
   std::map<int, std::vector<Vec2>> preferred_;     // by step, my robots
   std::map<int, std::size_t> preferred_count_;
   SeenOnce seen_commands_;
+  Clock clock_;
+  std::optional<std::vector<MovingDisk>> latest_;  // realtime: the coordinator's latest view
+  std::vector<MovingDisk> mine_;                   // realtime: my robots, exact
+  std::vector<Vec2> latest_preferred_;             // realtime: my robots' latest commands
+  std::map<int, int> command_step_;                // realtime: group -> step of its latest command
 };
 
 // An in-process bus: every message reaches every other endpoint, in publish order.

@@ -21,6 +21,7 @@ struct Config {
   std::string scenario_yaml;  // the scenario file's text
   std::uint64_t seed = 0;
   int method = 0;  // 0 grouped, 1 whole
+  int clock = 0;   // 0 lockstep, 1 realtime
 };
 
 // Robot agent -> all: the robots it hosts and where they start.

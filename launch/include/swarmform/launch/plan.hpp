@@ -24,6 +24,7 @@ struct LaunchPlan {
   std::optional<std::uint64_t> seed;
   std::string method = "grouped";
   std::string dds = "fastdds";  // fastdds, cyclonedds or mixed
+  std::string clock = "lockstep";  // or realtime
   int domain = 0;
   std::vector<HostPlan> hosts;
 };

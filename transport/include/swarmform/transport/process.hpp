@@ -20,6 +20,7 @@ struct ProcessOptions {
   std::optional<std::uint64_t> seed;
   std::string method = "grouped";
   std::string dds = "fastdds";
+  std::string clock = "lockstep";
   int domain = 0;
   std::string address = "127.0.0.1";
   std::vector<std::string> peers;  // default: the address itself
@@ -36,6 +37,7 @@ struct Process {
   std::string scenario_text;
   std::uint64_t seed = 0;
   Method method = Method::kGrouped;
+  agents::Clock clock = agents::Clock::kLockstep;
   BusOptions bus;
   agents::Config config() const;
 };

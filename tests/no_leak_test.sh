@@ -27,7 +27,9 @@ sleep 1.5   # tcpdump is listening
 sleep 2.5   # lingering announcements of processes that just ended would show up here
 cleanup; pids=()
 fail=0
-dds='(udp and udp[8:4] = 0x52545053) or ip multicast or ip6 multicast or ip broadcast or (udp portrange 7400-65535 and not port 53)'
+# DDS traffic: the RTPS magic, DDS's default multicast group, or UDP to the DDS port range.
+# Not "any multicast": the host itself sends IPv6 neighbour discovery and the like.
+dds='(udp and udp[8:4] = 0x52545053) or (udp and dst net 239.255.0.0/16) or (udp and dst portrange 7400-65535)'
 for i in "${ifaces[@]}"; do
   n=$(tcpdump -r "$work/$i.pcap" -n "$dds" 2>/dev/null | wc -l)
   echo "$i: $n DDS packets"

@@ -68,7 +68,9 @@ int run_distributed(const RunOptions& o) {
   if (o.clock != "lockstep" && o.clock != "realtime")
     throw InputError("command line", "--clock", fmt::format("'{}': use lockstep or realtime", o.clock));
   try {
-    transport::validate({transport::Vendor::kFastDds, o.domain, {}, "", {}});
+    transport::BusOptions bus;
+    bus.domain = o.domain;
+    transport::validate(bus);
   } catch (const std::invalid_argument& e) {
     throw InputError("command line", "--domain", e.what());
   }

@@ -50,8 +50,8 @@ int main(int argc, char** argv) {
   app.add_option("--agent", agent_id, "its id among the robot agents (default: its first robot)");
   add_process_options(app, po);
   exit_now(guarded_main(app, argc, argv, [&] {
-    Process p = resolve(po, "robot_agent " + robots, agents::Role::kRobotAgent);
-    const std::vector<int> ids = parse_robots(robots, p.scenario.robots.count);
+    const std::vector<int> ids = parse_robots(robots, load_scenario(po.scenario).robots.count);
+    Process p = resolve(po, "robot_agent " + robots, agents::Role::kRobotAgent, 0, ids);
     const int id = agent_id.value_or(ids.front());
     // Its robots start where the scenario's random starts put them (the same in every process).
     const Points all = make_starts(p.scenario, p.seed);

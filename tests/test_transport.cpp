@@ -29,8 +29,8 @@ std::vector<a::Message> samples() {
           a::GroupingMsg{{0, 1, 1}, {{0, 0}, {1, 1}, {2, 2}}},
           a::PlanMsg{1, {1, 2}, {{7, 8}, {9, 10}}},
           c,
-          a::Command{9, 2, {4}, {{0.125, -0.5}}, {{30, 40}}},
-          a::States{11, 3, {5, 6}, {MovingDisk{{1, 2}, {3, 4}}, MovingDisk{{-1, -2}, {1e-300, 0.1}}}},
+          a::Command{9, 2, {4}, {{0.125, -0.5}}, {{30, 40}}, {MovingDisk{{1, 2}, {3, 4}}}},
+          a::States{11, 3, {5, 6}, {MovingDisk{{1, 2}, {3, 4}}, MovingDisk{{-1, -2}, {1e-300, 0.1}}}, {{7, 8}, {9, 10}}},
           a::Heartbeat{a::Role::kGroupAgent, 2, 17, 123456789012ull}};
 }
 
@@ -55,9 +55,11 @@ bool same(const a::Message& x, const a::Message& y) {
                  l.failure == r.failure;
         else if constexpr (std::is_same_v<T, a::Command>)
           return l.step == r.step && l.group == r.group && l.robots == r.robots && l.preferred == r.preferred &&
-                 l.goals == r.goals;
+                 l.goals == r.goals && l.states.size() == r.states.size() &&
+                 l.states[0].position == r.states[0].position && l.states[0].velocity == r.states[0].velocity;
         else if constexpr (std::is_same_v<T, a::States>) {
-          if (l.step != r.step || l.agent != r.agent || l.robots != r.robots || l.states.size() != r.states.size())
+          if (l.step != r.step || l.agent != r.agent || l.robots != r.robots || l.states.size() != r.states.size() ||
+              l.goals != r.goals)
             return false;
           for (std::size_t i = 0; i < l.states.size(); ++i)
             if (l.states[i].position != r.states[i].position || l.states[i].velocity != r.states[i].velocity)
@@ -69,11 +71,20 @@ bool same(const a::Message& x, const a::Message& y) {
       x);
 }
 
+BusOptions options(Vendor vendor, int domain, Network network = {}) {
+  BusOptions o;
+  o.vendor = vendor;
+  o.domain = domain;
+  o.network = std::move(network);
+  return o;
+}
+
 // Sends every sample from `from` to `to`; the heartbeat is volatile, so it is repeated until
 // the reader has matched.
 void expect_carried(Vendor from_vendor, Vendor to_vendor, int domain) {
-  auto from = open_bus({from_vendor, domain, {}, "from", {}});
-  auto to = open_bus({to_vendor, domain, {}, "to", {}});
+  auto from = open_bus(options(from_vendor, domain));
+  auto to = open_bus(options(to_vendor, domain));
+  to->follow_group(2);  // commands have a topic per group
   const auto sent = samples();
   for (std::size_t i = 0; i + 1 < sent.size(); ++i) from->publish(sent[i]);
   std::vector<a::Message> got;
@@ -118,12 +129,12 @@ TEST(Transport, BadOptionsAreRejectedWithTheField) {
     }
     return std::string();
   };
-  EXPECT_NE(message({Vendor::kFastDds, 233, {}, "", {}}).find("domain 233"), std::string::npos);
-  EXPECT_NE(message({Vendor::kFastDds, -1, {}, "", {}}).find("domain -1"), std::string::npos);
-  EXPECT_NE(message({Vendor::kFastDds, 1, {"10.0.0.300", {"127.0.0.1"}, 50}, "", {}}).find("address"), std::string::npos);
-  EXPECT_NE(message({Vendor::kFastDds, 1, {"127.0.0.1", {"host"}, 50}, "", {}}).find("peers"), std::string::npos);
-  EXPECT_NE(message({Vendor::kFastDds, 1, {"127.0.0.1", {}, 50}, "", {}}).find("peers"), std::string::npos);
-  EXPECT_EQ(message({Vendor::kCycloneDds, 232, {}, "", {}}), "");
+  EXPECT_NE(message(options(Vendor::kFastDds, 233)).find("domain 233"), std::string::npos);
+  EXPECT_NE(message(options(Vendor::kFastDds, -1)).find("domain -1"), std::string::npos);
+  EXPECT_NE(message(options(Vendor::kFastDds, 1, {"10.0.0.300", {"127.0.0.1"}, 50})).find("address"), std::string::npos);
+  EXPECT_NE(message(options(Vendor::kFastDds, 1, {"127.0.0.1", {"host"}, 50})).find("peers"), std::string::npos);
+  EXPECT_NE(message(options(Vendor::kFastDds, 1, {"127.0.0.1", {}, 50})).find("peers"), std::string::npos);
+  EXPECT_EQ(message(options(Vendor::kCycloneDds, 232)), "");
   EXPECT_THROW(parse_vendor("opendds"), std::invalid_argument);
   EXPECT_EQ(parse_vendor("cyclonedds"), Vendor::kCycloneDds);
 }

@@ -18,15 +18,43 @@ void check(const States& s, std::size_t robots) {
 
 }  // namespace
 
+// ---------------------------------------------------------------------------- judging a step
+
+StepJudge::Verdict StepJudge::judge(int step, const std::vector<MovingDisk>& states, const Points& goals) {
+  // The tally of record_step in core/src/sim.cpp, term for term, so that the sums agree.
+  const double tolerance = scenario_.controller.goal_tolerance;
+  Verdict v;
+  v.at_goal.resize(states.size());
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const double off = (states[i].position - goals[i]).norm();
+    v.at_goal[i] = off <= tolerance;
+    if (v.at_goal[i]) ++v.at_goal_count;
+    v.remaining += std::max(0.0, off - tolerance);
+  }
+  if (v.at_goal_count == static_cast<int>(states.size())) {
+    v.formed = true;
+    return v;
+  }
+  stall_.update(step, v.remaining, scenario_.controller.stall_steps, scenario_.robots.max_speed, scenario_.controller.dt);
+  v.stalls = stall_.stalls;
+  if (step == scenario_.controller.max_steps) {
+    v.limit = true;
+    return v;
+  }
+  v.breaking = stall_.breaking(step + 1);
+  if (v.breaking) v.near_unfinished = parked_near_unfinished(states, v.at_goal, params_);
+  return v;
+}
+
 // ---------------------------------------------------------------------------- coordinator
 
 Coordinator::Coordinator(const Scenario& scenario, std::uint64_t seed, Method method, bool record_trajectory,
                          Clock clock)
     : scenario_(scenario),
-      clock_(clock),
       seed_(seed),
       method_(method),
       record_(record_trajectory),
+      clock_(clock),
       params_(ControllerParams::from(scenario)),
       n_(static_cast<std::size_t>(scenario.robots.count)),
       starts_(n_, Vec2::Zero()),
@@ -45,7 +73,8 @@ std::vector<Message> Coordinator::handle(const Message& m) {
       starts_[id] = hello->starts[i];
     }
     if (present_count_ < n_ || grouped_) return {};
-    // Everyone is here: group (the paper's Section III) and tell everyone.
+    // Everyone is here: group (the paper's Section III) and tell everyone; the group agents
+    // plan and start the steps.
     grouped_ = true;
     const auto t0 = std::chrono::steady_clock::now();
     double objective = 0;
@@ -58,6 +87,11 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     begin_run(result_, scenario_, plan_, record_);
     current_.assign(n_, MovingDisk{});
     for (std::size_t i = 0; i < n_; ++i) current_[i].position = starts_[i];
+    latest_ = current_;
+    latest_goals_ = result_.goal;
+    judge_.emplace(scenario_, params_);
+    step_ = 1;
+    started_at_ = std::chrono::steady_clock::now();
     return {GroupingMsg{group_of, starts_}};
   }
   if (const auto* plan = std::get_if<PlanMsg>(&m)) {
@@ -65,43 +99,36 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     if (plan->group < 0 || static_cast<std::size_t>(plan->group) >= plan_.groups.size())
       throw std::runtime_error(fmt::format("a plan from group agent {}, but this run has {} group(s)", plan->group,
                                            plan_.groups.size()));
-    const auto& mine = plan_.groups[static_cast<std::size_t>(plan->group)];
-    if (plan->goals != mine.goals)
+    if (plan->goals != plan_.groups[static_cast<std::size_t>(plan->group)].goals)
       throw std::runtime_error(fmt::format("group agent {} planned other goals than the coordinator", plan->group));
     plans_[plan->group] = *plan;
-    if (plans_.size() < plan_.groups.size()) return {};
-    step_ = 1;
-    started_at_ = std::chrono::steady_clock::now();
-    Control go;
-    go.step = 1;
-    go.states = current_;
-    latest_ = current_;
-    return {go};
-  }
-  if (const auto* s = std::get_if<States>(&m); s && clock_ == Clock::kRealtime) {
-    if (step_ == 0 || s->step <= latest_step_[s->agent]) return {};
-    check(*s, n_);
-    latest_step_[s->agent] = s->step;
-    for (std::size_t i = 0; i < s->robots.size(); ++i) latest_[static_cast<std::size_t>(s->robots[i])] = s->states[i];
     return {};
   }
   if (const auto* s = std::get_if<States>(&m)) {
-    if (s->step == 0 || step_ == 0 || s->step < step_ || !seen_states_.first(s->step, s->agent)) return {};
+    if (!grouped_ || done_ || s->step == 0) return {};
     check(*s, n_);
+    if (s->goals.size() != s->robots.size()) throw std::runtime_error("malformed States message: goals");
+    if (clock_ == Clock::kRealtime) {
+      if (s->step <= latest_step_[s->agent]) return {};
+      latest_step_[s->agent] = s->step;
+      for (std::size_t i = 0; i < s->robots.size(); ++i) {
+        latest_[static_cast<std::size_t>(s->robots[i])] = s->states[i];
+        latest_goals_[static_cast<std::size_t>(s->robots[i])] = s->goals[i];
+      }
+      return {};
+    }
+    if (s->step < step_ || !seen_states_.first(s->step, s->agent)) return {};
     auto& slot = states_[s->step];
-    if (slot.empty()) slot.assign(n_, MovingDisk{});
-    for (std::size_t i = 0; i < s->robots.size(); ++i) slot[static_cast<std::size_t>(s->robots[i])] = s->states[i];
+    auto& goals = goals_[s->step];
+    if (slot.empty()) {
+      slot.assign(n_, MovingDisk{});
+      goals.assign(n_, Vec2::Zero());
+    }
+    for (std::size_t i = 0; i < s->robots.size(); ++i) {
+      slot[static_cast<std::size_t>(s->robots[i])] = s->states[i];
+      goals[static_cast<std::size_t>(s->robots[i])] = s->goals[i];
+    }
     states_count_[s->step] += s->robots.size();
-    return finish_step();
-  }
-  if (const auto* c = std::get_if<Command>(&m)) {
-    if (clock_ == Clock::kLockstep && (c->step < step_ || !seen_commands_.first(c->step, c->group))) return {};
-    if (c->robots.size() != c->goals.size()) throw std::runtime_error("malformed Command message");
-    for (int id : c->robots)
-      if (id < 0 || static_cast<std::size_t>(id) >= n_) throw std::runtime_error(fmt::format("Command names robot {}", id));
-    for (std::size_t i = 0; i < c->robots.size(); ++i) result_.goal[static_cast<std::size_t>(c->robots[i])] = c->goals[i];
-    if (clock_ == Clock::kRealtime) return {};
-    commands_count_[c->step] += c->robots.size();
     return finish_step();
   }
   return {};
@@ -124,30 +151,27 @@ std::string Coordinator::waiting_for() const {
       }
     return fmt::format("a Hello from {} robot(s): {}{}", count, missing, count > 8 ? ", ..." : "");
   }
-  if (step_ == 0) {
-    std::string missing;
-    for (std::size_t g = 0; g < plan_.groups.size(); ++g)
-      if (!plans_.count(static_cast<int>(g))) missing += (missing.empty() ? "" : ", ") + std::to_string(g);
-    return "the plans of group agent(s) " + missing;
-  }
   std::string missing;
   for (const auto& [agent, robots] : agents_)
     if (!seen_states_.has(step_, agent)) missing += fmt::format("{}robot agent {}", missing.empty() ? "" : ", ", agent);
   for (std::size_t g = 0; g < plan_.groups.size(); ++g)
-    if (!seen_commands_.has(step_, static_cast<int>(g)))
-      missing += fmt::format("{}group agent {}", missing.empty() ? "" : ", ", g);
+    if (!plans_.count(static_cast<int>(g)))
+      missing += fmt::format("{}the plan of group agent {}", missing.empty() ? "" : ", ", g);
   return fmt::format("step {}: {}", step_, missing.empty() ? "nothing" : missing);
 }
 
 std::vector<Message> Coordinator::finish_step() {
-  if (done_ || step_ == 0 || states_count_[step_] < n_ || commands_count_[step_] < n_) return {};
-  const std::vector<MovingDisk> next = std::move(states_[step_]);
-  states_.erase(step_);
-  states_count_.erase(step_);
-  commands_count_.erase(step_);
-  seen_states_.forget_before(step_ + 1);
-  seen_commands_.forget_before(step_ + 1);
-  return judge(next);
+  std::vector<Message> out;
+  while (!done_ && states_count_[step_] >= n_) {
+    const std::vector<MovingDisk> next = std::move(states_[step_]);
+    const Points goals = std::move(goals_[step_]);
+    states_.erase(step_);
+    goals_.erase(step_);
+    states_count_.erase(step_);
+    seen_states_.forget_before(step_ + 1);
+    for (auto& m : judge(next, goals)) out.push_back(std::move(m));
+  }
+  return out;
 }
 
 std::chrono::microseconds Coordinator::tick_period() const {
@@ -158,90 +182,108 @@ std::chrono::microseconds Coordinator::tick_period() const {
 // Realtime: every dt, the latest state of every robot is the swarm after step_.
 std::vector<Message> Coordinator::tick() {
   if (done_ || step_ == 0) return {};
-  return judge(latest_);
+  return judge(latest_, latest_goals_);
 }
 
-std::vector<Message> Coordinator::judge(const std::vector<MovingDisk>& next) {
-  const double dt = scenario_.controller.dt;
-  const StepTally tally = record_step(result_, scenario_, current_, next, at_goal_, step_, record_);
-  const int at_goal_count = tally.at_goal;
-  const double remaining = tally.remaining;
+std::vector<Message> Coordinator::judge(const std::vector<MovingDisk>& next, const Points& goals) {
+  result_.goal = goals;  // where each robot headed during this step
+  record_step(result_, scenario_, current_, next, at_goal_, step_, record_);
+  const StepJudge::Verdict v = judge_->judge(step_, next, goals);
   current_ = next;
-  Control next_control;
-  next_control.step = step_ + 1;
-  if (at_goal_count == static_cast<int>(n_)) {
-    result_.formed = true;
-    next_control.stop = next_control.formed = true;
+  if (!v.formed) result_.stalls = v.stalls;  // a formed step is not judged for stalls
+  Control stop;
+  stop.step = step_ + 1;
+  stop.stop = true;
+  if (v.formed) {
+    result_.formed = stop.formed = true;
+  } else if (v.limit) {
+    result_.reason = fmt::format("step limit {} reached with {} of {} robots at their goals ({} stalls)",
+                                 scenario_.controller.max_steps, v.at_goal_count, n_, result_.stalls);
   } else {
-    if (stall_.update(step_, remaining, scenario_.controller.stall_steps, scenario_.robots.max_speed, dt))
-      result_.stalls = stall_.stalls;
-    if (step_ == scenario_.controller.max_steps) {
-      result_.reason = fmt::format("step limit {} reached with {} of {} robots at their goals ({} stalls)",
-                                   scenario_.controller.max_steps, at_goal_count, n_, result_.stalls);
-      next_control.stop = true;
-    }
+    ++step_;
+    return {};
   }
-  if (next_control.stop) {
-    done_ = true;
-    end_run(result_, current_, dt);
-    return {next_control};
-  }
-  next_control.breaking = stall_.breaking(step_ + 1);
-  next_control.stalls = stall_.stalls;
-  if (next_control.breaking) {
-    next_control.at_goal = at_goal_;
-    next_control.near_unfinished = parked_near_unfinished(current_, at_goal_, params_);
-  }
-  next_control.states = current_;
-  ++step_;
-  return {next_control};
+  done_ = true;
+  end_run(result_, current_, scenario_.controller.dt);
+  return {stop};
 }
 
 // ---------------------------------------------------------------------------- group agent
 
-GroupAgent::GroupAgent(const Scenario& scenario, std::uint64_t seed, Method method, int group)
-    : scenario_(scenario), seed_(seed), method_(method), group_(group), params_(ControllerParams::from(scenario)) {}
+GroupAgent::GroupAgent(const Scenario& scenario, std::uint64_t seed, Method method, int group, Clock clock)
+    : scenario_(scenario),
+      seed_(seed),
+      method_(method),
+      group_(group),
+      clock_(clock),
+      params_(ControllerParams::from(scenario)),
+      n_(static_cast<std::size_t>(scenario.robots.count)) {}
 
 std::vector<Message> GroupAgent::handle(const Message& m) {
   if (const auto* g = std::get_if<GroupingMsg>(&m)) {
     if (mine_) return {};
+    if (g->starts.size() != n_ || g->group_of.size() != n_) throw std::runtime_error("malformed Grouping message");
     // Every group agent plans every group (deterministic, so they all agree, and the rule
     // that keeps letters apart needs them all) and keeps its own.
     const Plan plan = plan_groups(scenario_, g->starts, seed_, method_, g->group_of);
     mine_ = plan.groups.at(static_cast<std::size_t>(group_));
+    judge_.emplace(scenario_, params_);
     if (!params_.reassign) {  // keep the plan's assignment: robots[i] -> goals[i]
       for (std::size_t i = 0; i < mine_->robots.size(); ++i) warm_.row_to_col.push_back(static_cast<int>(i));
       have_warm_ = true;
     }
+    auto& start = states_[0];
+    for (const auto& p : g->starts) start.push_back(MovingDisk{p, Vec2::Zero()});
+    states_count_[0] = n_;
+    latest_ = start;
     std::vector<Message> out{PlanMsg{group_, mine_->robots, mine_->goals}};
-    if (control_) {  // the first step was called before the grouping arrived
-      auto more = try_step();
-      out.insert(out.end(), more.begin(), more.end());
-    }
+    if (clock_ == Clock::kLockstep)
+      for (auto& c : try_step()) out.push_back(std::move(c));
     return out;
   }
-  if (const auto* c = std::get_if<Control>(&m)) {
-    if (c->stop) {
-      done_ = true;
+  if (const auto* s = std::get_if<States>(&m)) {
+    if (s->step == 0) return {};
+    check(*s, n_);
+    if (s->goals.size() != s->robots.size()) throw std::runtime_error("malformed States message: goals");
+    if (clock_ == Clock::kRealtime) {
+      if (latest_.empty() || s->step <= latest_step_[s->agent]) return {};
+      latest_step_[s->agent] = s->step;
+      for (std::size_t i = 0; i < s->robots.size(); ++i) latest_[static_cast<std::size_t>(s->robots[i])] = s->states[i];
       return {};
     }
-    if (c->step < next_) return {};
-    control_ = *c;
+    if (s->step < next_ - 1 || !seen_states_.first(s->step, s->agent)) return {};
+    auto& slot = states_[s->step];
+    auto& goals = goals_[s->step];
+    if (slot.empty()) {
+      slot.assign(n_, MovingDisk{});
+      goals.assign(n_, Vec2::Zero());
+    }
+    for (std::size_t i = 0; i < s->robots.size(); ++i) {
+      slot[static_cast<std::size_t>(s->robots[i])] = s->states[i];
+      goals[static_cast<std::size_t>(s->robots[i])] = s->goals[i];
+    }
+    states_count_[s->step] += s->robots.size();
     return try_step();
+  }
+  if (const auto* c = std::get_if<Control>(&m)) {
+    if (c->stop) done_ = true;
   }
   return {};
 }
 
-std::vector<Message> GroupAgent::try_step() {
-  if (!control_ || !mine_) return {};
-  const int k = control_->step;
-  if (control_->states.size() != static_cast<std::size_t>(scenario_.robots.count))
-    throw std::runtime_error(fmt::format("Control of step {} carries {} states, not {}", k, control_->states.size(),
-                                         scenario_.robots.count));
+std::string GroupAgent::waiting_for() const {
+  if (!mine_) return "the grouping";
+  const auto it = states_count_.find(next_ - 1);
+  return fmt::format("step {}: states of step {} for {} of {} robots", next_, next_ - 1,
+                     it == states_count_.end() ? 0 : it->second, n_);
+}
+
+Command GroupAgent::command(int k, const std::vector<MovingDisk>& before, const StepJudge::Verdict* v) {
   Points positions;
-  for (int id : mine_->robots) positions.push_back(control_->states[static_cast<std::size_t>(id)].position);
+  for (int id : mine_->robots) positions.push_back(before[static_cast<std::size_t>(id)].position);
+  const bool breaking = v && v->breaking;
   ControllerParams p = params_;
-  p.steer_around = !control_->breaking;
+  p.steer_around = !breaking;
   GroupCommand cmd = group_step(positions, mine_->goals, have_warm_ ? &warm_ : nullptr, scenario_.obstacles, p);
   warm_ = std::move(cmd.assignment);
   have_warm_ = true;
@@ -252,15 +294,47 @@ std::vector<Message> GroupAgent::try_step() {
   for (std::size_t i = 0; i < mine_->robots.size(); ++i) {
     const auto id = static_cast<std::size_t>(mine_->robots[i]);
     Vec2 pref = cmd.preferred[i];
-    if (control_->breaking)
-      pref = break_symmetry(id, pref, control_->at_goal[id], control_->near_unfinished[id], control_->stalls,
-                            scenario_.robots.max_speed);
+    if (breaking)
+      pref = break_symmetry(id, pref, v->at_goal[id], v->near_unfinished[id], v->stalls, scenario_.robots.max_speed);
     out.preferred.push_back(pref);
     out.goals.push_back(mine_->goals[static_cast<std::size_t>(cmd.goal_of_robot[i])]);
   }
-  next_ = k + 1;
-  control_.reset();
-  return {out};
+  out.states = before;
+  return out;
+}
+
+// Lock step: Command{k} once every robot's state after step k-1 is in, judged as the
+// coordinator judges it (formed, the step limit, a stall to break).
+std::vector<Message> GroupAgent::try_step() {
+  std::vector<Message> out;
+  while (mine_ && !done_ && next_ > 0 && states_count_[next_ - 1] >= n_) {
+    const int k = next_;
+    const std::vector<MovingDisk> before = std::move(states_[k - 1]);
+    std::optional<StepJudge::Verdict> v;
+    if (k > 1) v = judge_->judge(k - 1, before, goals_[k - 1]);
+    states_.erase(k - 1);
+    goals_.erase(k - 1);
+    states_count_.erase(k - 1);
+    seen_states_.forget_before(k);
+    if (v && (v->formed || v->limit)) {  // the coordinator stops the run after this step
+      next_ = -1;
+      break;
+    }
+    out.push_back(command(k, before, v ? &*v : nullptr));
+    ++next_;
+  }
+  return out;
+}
+
+std::chrono::microseconds GroupAgent::tick_period() const {
+  if (clock_ != Clock::kRealtime) return std::chrono::microseconds(0);
+  return std::chrono::microseconds(static_cast<long>(scenario_.controller.dt * 1e6));
+}
+
+// Realtime: every dt, commands from the latest state of every robot (no stall breaking).
+std::vector<Message> GroupAgent::tick() {
+  if (!mine_ || done_) return {};
+  return {command(next_++, latest_, nullptr)};
 }
 
 // ---------------------------------------------------------------------------- robot agent
@@ -270,11 +344,85 @@ RobotAgent::RobotAgent(const Scenario& scenario, int agent, std::vector<int> rob
       agent_(agent),
       robots_(std::move(robots)),
       starts_(std::move(starts)),
+      clock_(clock),
       params_(ControllerParams::from(scenario)),
-      n_(static_cast<std::size_t>(scenario.robots.count)),
-      clock_(clock) {
+      n_(static_cast<std::size_t>(scenario.robots.count)) {
   for (const auto& p : starts_) mine_.push_back(MovingDisk{p, Vec2::Zero()});
   latest_preferred_.assign(robots_.size(), Vec2::Zero());
+  latest_goal_ = starts_;
+}
+
+std::vector<Message> RobotAgent::start() { return {Hello{agent_, robots_, starts_}}; }
+
+std::vector<Message> RobotAgent::handle(const Message& m) {
+  if (const auto* g = std::get_if<GroupingMsg>(&m)) {
+    if (!groups_.empty()) return {};
+    if (g->group_of.size() != n_) throw std::runtime_error("malformed Grouping message");
+    for (int id : robots_) groups_.insert(g->group_of[static_cast<std::size_t>(id)]);
+    return try_step();
+  }
+  if (const auto* c = std::get_if<Command>(&m)) {
+    if (c->robots.size() != c->preferred.size() || c->robots.size() != c->goals.size() || c->states.size() != n_)
+      throw std::runtime_error("malformed Command message");
+    if (!groups_.empty() && !groups_.count(c->group)) return {};
+    if (clock_ == Clock::kRealtime) {
+      if (c->step <= latest_step_ && latest_) {
+        // an older view of the swarm; still take this group's commands
+      } else {
+        latest_ = c->states;
+        latest_step_ = c->step;
+      }
+    } else {
+      if (c->step < step_ || !seen_commands_.first(c->step, c->group)) return {};
+      if (!before_.count(c->step)) before_[c->step] = c->states;
+      ++commands_count_[c->step];
+    }
+    auto& prefs = preferred_[clock_ == Clock::kRealtime ? 0 : c->step];
+    auto& goals = goal_[clock_ == Clock::kRealtime ? 0 : c->step];
+    if (prefs.empty()) {
+      prefs.assign(robots_.size(), Vec2::Zero());
+      goals = starts_;
+    }
+    for (std::size_t i = 0; i < c->robots.size(); ++i)
+      for (std::size_t j = 0; j < robots_.size(); ++j)
+        if (robots_[j] == c->robots[i]) {
+          prefs[j] = c->preferred[i];
+          goals[j] = c->goals[i];
+        }
+    return clock_ == Clock::kRealtime ? std::vector<Message>{} : try_step();
+  }
+  if (const auto* c = std::get_if<Control>(&m)) {
+    if (c->stop) done_ = true;
+  }
+  return {};
+}
+
+std::string RobotAgent::waiting_for() const {
+  if (groups_.empty()) return "the grouping";
+  const auto it = commands_count_.find(step_);
+  return fmt::format("step {}: commands of {} of {} group(s)", step_, it == commands_count_.end() ? 0 : it->second,
+                     groups_.size());
+}
+
+// Lock step: step k once every group of my robots has sent Command{k}.
+std::vector<Message> RobotAgent::try_step() {
+  std::vector<Message> out;
+  while (!done_ && !groups_.empty() && commands_count_[step_] >= groups_.size()) {
+    const auto& before = before_[step_];
+    const NeighborGrid grid(before, params_.orca.neighbor_dist);
+    States s{step_, agent_, robots_, {}, goal_[step_]};
+    for (std::size_t j = 0; j < robots_.size(); ++j)
+      s.states.push_back(robot_step(static_cast<std::size_t>(robots_[j]), step_, before, grid, scenario_.obstacles,
+                                    preferred_[step_][j], params_));
+    before_.erase(step_);
+    preferred_.erase(step_);
+    goal_.erase(step_);
+    commands_count_.erase(step_);
+    seen_commands_.forget_before(step_ + 1);
+    out.push_back(std::move(s));
+    ++step_;
+  }
+  return out;
 }
 
 std::chrono::microseconds RobotAgent::tick_period() const {
@@ -282,89 +430,20 @@ std::chrono::microseconds RobotAgent::tick_period() const {
   return std::chrono::microseconds(static_cast<long>(scenario_.controller.dt * 1e6));
 }
 
-// Realtime: one step of my robots with what I know now; my own robots' states are exact, the
-// others' are the coordinator's latest view.
+// Realtime: one step of my robots with what I know now: my robots' states are exact, the
+// others' come from the latest command.
 std::vector<Message> RobotAgent::tick() {
   if (done_ || !latest_) return {};
   std::vector<MovingDisk> before = *latest_;
   for (std::size_t j = 0; j < robots_.size(); ++j) before[static_cast<std::size_t>(robots_[j])] = mine_[j];
   const NeighborGrid grid(before, params_.orca.neighbor_dist);
-  States s{step_, agent_, robots_, {}};
+  States s{step_, agent_, robots_, {}, goal_[0]};
   for (std::size_t j = 0; j < robots_.size(); ++j)
     s.states.push_back(robot_step(static_cast<std::size_t>(robots_[j]), step_, before, grid, scenario_.obstacles,
-                                  latest_preferred_[j], params_));
+                                  preferred_[0][j], params_));
   mine_ = s.states;
   ++step_;
   return {s};
-}
-
-std::vector<Message> RobotAgent::start() { return {Hello{agent_, robots_, starts_}}; }
-
-std::vector<Message> RobotAgent::handle(const Message& m) {
-  if (clock_ == Clock::kRealtime) {
-    if (const auto* c = std::get_if<Command>(&m)) {
-      auto& last = command_step_[c->group];
-      if (c->step <= last) return {};
-      last = c->step;
-      for (std::size_t i = 0; i < c->robots.size(); ++i)
-        for (std::size_t j = 0; j < robots_.size(); ++j)
-          if (robots_[j] == c->robots[i]) latest_preferred_[j] = c->preferred[i];
-    } else if (const auto* c = std::get_if<Control>(&m)) {
-      if (c->stop) done_ = true;
-      else if (c->states.size() == n_) latest_ = c->states;
-    }
-    return {};
-  }
-  if (const auto* c = std::get_if<Command>(&m)) {
-    if (c->step < step_ || !seen_commands_.first(c->step, c->group)) return {};
-    auto& prefs = preferred_[c->step];
-    if (prefs.empty()) prefs.assign(robots_.size(), Vec2::Zero());
-    for (std::size_t i = 0; i < c->robots.size(); ++i)
-      for (std::size_t j = 0; j < robots_.size(); ++j)
-        if (robots_[j] == c->robots[i]) {
-          prefs[j] = c->preferred[i];
-          ++preferred_count_[c->step];
-        }
-    return try_step();
-  }
-  if (const auto* c = std::get_if<Control>(&m)) {
-    if (c->stop) {
-      done_ = true;
-      return {};
-    }
-    if (c->step < step_) return {};
-    if (c->states.size() != n_)
-      throw std::runtime_error(fmt::format("Control of step {} carries {} states, not {}", c->step, c->states.size(), n_));
-    before_[c->step] = c->states;
-    return try_step();
-  }
-  return {};
-}
-
-std::string RobotAgent::waiting_for() const {
-  const auto it = preferred_count_.find(step_);
-  return fmt::format("step {}: {} the coordinator's go, commands for {} of {} robots", step_,
-                     before_.count(step_) ? "has" : "no", it == preferred_count_.end() ? 0 : it->second,
-                     robots_.size());
-}
-
-std::vector<Message> RobotAgent::try_step() {
-  std::vector<Message> out;
-  while (!done_ && before_.count(step_) && preferred_count_[step_] >= robots_.size()) {
-    const auto& before = before_[step_];
-    const NeighborGrid grid(before, params_.orca.neighbor_dist);
-    States s{step_, agent_, robots_, {}};
-    for (std::size_t j = 0; j < robots_.size(); ++j)
-      s.states.push_back(robot_step(static_cast<std::size_t>(robots_[j]), step_, before, grid, scenario_.obstacles,
-                                    preferred_[step_][j], params_));
-    before_.erase(step_);
-    preferred_.erase(step_);
-    preferred_count_.erase(step_);
-    seen_commands_.forget_before(step_ + 1);
-    out.push_back(std::move(s));
-    ++step_;
-  }
-  return out;
 }
 
 // ---------------------------------------------------------------------------- in process

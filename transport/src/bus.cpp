@@ -39,6 +39,17 @@ void validate(const BusOptions& o) {
         fmt::format("max_participants_per_host {}: must be 1..119", o.network.max_participants_per_host));
 }
 
+void DdsBus::follow_my_groups(const std::vector<agents::Message>& messages) {
+  if (following_ || role_ != agents::Role::kRobotAgent) return;
+  for (const auto& m : messages)
+    if (const auto* g = std::get_if<agents::GroupingMsg>(&m)) {
+      for (int id : robots_)
+        if (id >= 0 && static_cast<std::size_t>(id) < g->group_of.size()) follow_group(g->group_of[static_cast<std::size_t>(id)]);
+      following_ = true;
+      return;
+    }
+}
+
 std::unique_ptr<DdsBus> open_bus(const BusOptions& options) {
   validate(options);
   return options.vendor == Vendor::kFastDds ? open_fast_bus(options) : open_cyclone_bus(options);

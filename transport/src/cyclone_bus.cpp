@@ -143,9 +143,10 @@ void to_wire(const a::Command& m, swarmform_wire_Command& o, Scratch& s) {
   lend(o.robots, m.robots, s);
   lend(o.preferred, m.preferred, s);
   lend(o.goals, m.goals, s);
+  lend(o.states, m.states, s);
 }
 a::Command from_wire(const swarmform_wire_Command& o) {
-  return {o.step, o.group, ints(o.robots), points(o.preferred), points(o.goals)};
+  return {o.step, o.group, ints(o.robots), points(o.preferred), points(o.goals), motions(o.states)};
 }
 
 void to_wire(const a::States& m, swarmform_wire_RobotStates& o, Scratch& s) {
@@ -153,8 +154,11 @@ void to_wire(const a::States& m, swarmform_wire_RobotStates& o, Scratch& s) {
   o.step = m.step;
   lend(o.robots, m.robots, s);
   lend(o.states, m.states, s);
+  lend(o.goals, m.goals, s);
 }
-a::States from_wire(const swarmform_wire_RobotStates& o) { return {o.step, o.agent, ints(o.robots), motions(o.states)}; }
+a::States from_wire(const swarmform_wire_RobotStates& o) {
+  return {o.step, o.agent, ints(o.robots), motions(o.states), points(o.goals)};
+}
 
 void to_wire(const a::Heartbeat& m, swarmform_wire_Heartbeat& o, Scratch&) {
   o.role = static_cast<int32_t>(m.role);
@@ -208,29 +212,32 @@ dds_qos_t* make_qos(TopicQos t) {
   return q;
 }
 
-// One topic's writer and reader, each only if the role uses it.
+// One topic, with a writer and a reader as the process needs them.
 template <class Msg>
 class CycloneTopic {
  public:
   using Wire = typename Traits<Msg>::Wire;
-  CycloneTopic(dds_entity_t participant, const std::optional<a::Role>& role, Inbox& inbox,
-               const char* name = Traits<Msg>::name, Topic which = Traits<Msg>::topic)
-      : inbox_(inbox), name_(name) {
-    const dds_entity_t topic = dds_create_topic(participant, Traits<Msg>::desc(), name, nullptr, nullptr);
-    check(topic, fmt::format("create topic {}", name));
+  using Message = Msg;
+  CycloneTopic(dds_entity_t participant, Inbox& inbox, std::string name)
+      : inbox_(inbox), participant_(participant), name_(std::move(name)) {
+    topic_ = dds_create_topic(participant, Traits<Msg>::desc(), name_.c_str(), nullptr, nullptr);
+    check(topic_, fmt::format("create topic {}", name_));
+  }
+  // Adds the endpoints asked for that are not there yet.
+  void open(bool read, bool write) {
     dds_qos_t* qos = make_qos(Traits<Msg>::qos);
-    if (writes(role, which)) writer_ = dds_create_writer(participant, topic, qos, nullptr);
-    dds_entity_t reader = 0;
-    if (reads(role, which)) {
+    if (write && writer_ <= 0) writer_ = dds_create_writer(participant_, topic_, qos, nullptr);
+    if (read && reader_ <= 0) {
       dds_listener_t* listener = dds_create_listener(this);
       dds_lset_data_available(listener, &CycloneTopic::on_data_available);
-      reader = dds_create_reader(participant, topic, qos, listener);  // copies the listener
+      reader_ = dds_create_reader(participant_, topic_, qos, listener);  // copies the listener
       dds_delete_listener(listener);
     }
     dds_delete_qos(qos);
-    check(writer_, fmt::format("create writer on {}", name));
-    check(reader, fmt::format("create reader on {}", name));
+    if (write) check(writer_, fmt::format("create writer on {}", name_));
+    if (read) check(reader_, fmt::format("create reader on {}", name_));
   }
+  bool writes() const { return writer_ > 0; }
   void write(const Msg& m) {
     if (writer_ <= 0) throw std::logic_error(fmt::format("this process's role does not write {}", name_));
     Wire out{};
@@ -255,8 +262,9 @@ class CycloneTopic {
     }
   }
   Inbox& inbox_;
-  const char* name_;
-  dds_entity_t writer_ = 0;
+  dds_entity_t participant_;
+  std::string name_;
+  dds_entity_t topic_ = 0, writer_ = 0, reader_ = 0;
 };
 
 // A domain may be created once per process; several buses on one domain (tests) share it.
@@ -289,7 +297,7 @@ using TopicSet = std::tuple<std::unique_ptr<CycloneTopic<Msgs>>...>;
 
 class CycloneBus : public DdsBus {
  public:
-  explicit CycloneBus(const BusOptions& o) : domain_(o.domain) {
+  explicit CycloneBus(const BusOptions& o) : DdsBus(o), domain_(o.domain) {
     {
       std::lock_guard lock(domains().mutex);
       auto& [handle, users] = domains().open[domain_];
@@ -308,9 +316,17 @@ class CycloneBus : public DdsBus {
       check(participant_, fmt::format("create participant on domain {}", domain_));
     }
     std::apply([&](auto&... t) {
-      ((t = std::make_unique<typename std::decay_t<decltype(t)>::element_type>(participant_, o.role, inbox_)), ...);
+      auto make = [&](auto& topic) {
+        using T = typename std::decay_t<decltype(topic)>::element_type;
+        using M = typename T::Message;
+        topic = std::make_unique<T>(participant_, inbox_, Traits<M>::name);
+        topic->open(reads(o.role, Traits<M>::topic), writes(o.role, Traits<M>::topic));
+      };
+      (make(t), ...);
     }, topics_);
-    pulse_ = std::make_unique<CycloneTopic<a::Heartbeat>>(participant_, o.role, inbox_, kPulseTopic, Topic::kPulse);
+    pulse_ = std::make_unique<CycloneTopic<a::Heartbeat>>(participant_, inbox_, kPulseTopic);
+    pulse_->open(reads(o.role, Topic::kPulse), writes(o.role, Topic::kPulse));
+    if (o.role == a::Role::kGroupAgent) command_topic(o.group).open(false, true);
   }
   ~CycloneBus() override {
     dds_delete(participant_);  // readers and their listeners go first
@@ -318,11 +334,25 @@ class CycloneBus : public DdsBus {
   }
   void publish(const a::Message& m) override {
     if (const auto* h = std::get_if<a::Heartbeat>(&m); h && h->role == a::Role::kCoordinator) return pulse_->write(*h);
+    if (const auto* c = std::get_if<a::Command>(&m)) {
+      auto& topic = command_topic(c->group);
+      if (!topic.writes()) {
+        if (role_) throw std::logic_error(fmt::format("this process does not write the commands of group {}", c->group));
+        topic.open(false, true);
+      }
+      return topic.write(*c);
+    }
     std::visit([&](const auto& msg) {
-      std::get<std::unique_ptr<CycloneTopic<std::decay_t<decltype(msg)>>>>(topics_)->write(msg);
+      if constexpr (!std::is_same_v<std::decay_t<decltype(msg)>, a::Command>)
+        std::get<std::unique_ptr<CycloneTopic<std::decay_t<decltype(msg)>>>>(topics_)->write(msg);
     }, m);
   }
-  std::vector<a::Message> receive() override { return inbox_.take(); }
+  std::vector<a::Message> receive() override {
+    auto messages = inbox_.take();
+    follow_my_groups(messages);
+    return messages;
+  }
+  void follow_group(int group) override { command_topic(group).open(true, false); }
   bool wait(std::chrono::milliseconds timeout) override { return inbox_.wait(timeout); }
 
  private:
@@ -333,11 +363,17 @@ class CycloneBus : public DdsBus {
     dds_delete(it->second.first);
     domains().open.erase(it);
   }
+  CycloneTopic<a::Command>& command_topic(int group) {
+    auto& t = commands_[group];
+    if (!t) t = std::make_unique<CycloneTopic<a::Command>>(participant_, inbox_, command_topic_name(group));
+    return *t;
+  }
   int domain_;
   Inbox inbox_;
   dds_entity_t participant_ = 0;
-  TopicSet<a::Config, a::Hello, a::GroupingMsg, a::PlanMsg, a::Control, a::Command, a::States, a::Heartbeat> topics_;
+  TopicSet<a::Config, a::Hello, a::GroupingMsg, a::PlanMsg, a::Control, a::States, a::Heartbeat> topics_;
   std::unique_ptr<CycloneTopic<a::Heartbeat>> pulse_;
+  std::map<int, std::unique_ptr<CycloneTopic<a::Command>>> commands_;  // by group
 };
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <tuple>
@@ -142,9 +143,10 @@ void to_wire(const a::Command& m, w::Command& o) {
   o.robots(m.robots);
   o.preferred(wire(m.preferred));
   o.goals(wire(m.goals));
+  o.states(wire(m.states));
 }
 a::Command from_wire(const w::Command& o) {
-  return {o.step(), o.group(), o.robots(), plain(o.preferred()), plain(o.goals())};
+  return {o.step(), o.group(), o.robots(), plain(o.preferred()), plain(o.goals()), plain(o.states())};
 }
 
 void to_wire(const a::States& m, w::RobotStates& o) {
@@ -152,8 +154,11 @@ void to_wire(const a::States& m, w::RobotStates& o) {
   o.step(m.step);
   o.robots(m.robots);
   o.states(wire(m.states));
+  o.goals(wire(m.goals));
 }
-a::States from_wire(const w::RobotStates& o) { return {o.step(), o.agent(), o.robots(), plain(o.states())}; }
+a::States from_wire(const w::RobotStates& o) {
+  return {o.step(), o.agent(), o.robots(), plain(o.states()), plain(o.goals())};
+}
 
 void to_wire(const a::Heartbeat& m, w::Heartbeat& o) {
   o.role(static_cast<int>(m.role));
@@ -201,34 +206,38 @@ void common_qos(Q& q, TopicQos t) {
 
 class FastBus;
 
-// One topic's writer and reader, each only if the role uses it. Fast DDS delivers a writer's
-// samples to the readers of its own participant too; those are dropped here.
+// One topic, with a writer and a reader as the process needs them. Fast DDS delivers a
+// writer's samples to the readers of its own participant too; those are dropped here.
 template <class Msg>
 class FastTopic : public dds::DataReaderListener {
  public:
   using Wire = typename Traits<Msg>::Wire;
-  FastTopic(dds::DomainParticipant* p, dds::Publisher* pub, dds::Subscriber* sub, const std::optional<a::Role>& role,
-            Inbox& inbox, const char* name = Traits<Msg>::name, Topic which = Traits<Msg>::topic)
-      : inbox_(inbox), name_(name) {
+  using Message = Msg;
+  FastTopic(dds::DomainParticipant* p, dds::Publisher* pub, dds::Subscriber* sub, Inbox& inbox, std::string name)
+      : inbox_(inbox), pub_(pub), sub_(sub), name_(std::move(name)) {
     dds::TypeSupport type(new typename Traits<Msg>::PubSub());
-    type.register_type(p);  // once per participant; a second call for the pulse topic is a no-op
-    topic_ = p->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-    if (!topic_) throw std::runtime_error(fmt::format("Fast DDS: cannot create topic {}", name));
-    if (writes(role, which)) {
+    type.register_type(p);  // once per participant; later calls for the same type are no-ops
+    topic_ = p->create_topic(name_, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (!topic_) throw std::runtime_error(fmt::format("Fast DDS: cannot create topic {}", name_));
+  }
+  // Adds the endpoints asked for that are not there yet.
+  void open(bool read, bool write) {
+    if (write && !writer_) {
       dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
       common_qos(wq, Traits<Msg>::qos);
       wq.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100'000'000);
-      writer_ = pub->create_datawriter(topic_, wq);
-      if (!writer_) throw std::runtime_error(fmt::format("Fast DDS: cannot create a writer on {}", name));
+      writer_ = pub_->create_datawriter(topic_, wq);
+      if (!writer_) throw std::runtime_error(fmt::format("Fast DDS: cannot create a writer on {}", name_));
       own_ = writer_->get_instance_handle();
     }
-    if (reads(role, which)) {
+    if (read && !reader_) {
       dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
       common_qos(rq, Traits<Msg>::qos);
-      reader_ = sub->create_datareader(topic_, rq, this, dds::StatusMask::data_available());
-      if (!reader_) throw std::runtime_error(fmt::format("Fast DDS: cannot create a reader on {}", name));
+      reader_ = sub_->create_datareader(topic_, rq, this, dds::StatusMask::data_available());
+      if (!reader_) throw std::runtime_error(fmt::format("Fast DDS: cannot create a reader on {}", name_));
     }
   }
+  bool writes() const { return writer_ != nullptr; }
   void write(const Msg& m) {
     if (!writer_) throw std::logic_error(fmt::format("this process's role does not write {}", name_));
     Wire out;
@@ -244,7 +253,9 @@ class FastTopic : public dds::DataReaderListener {
 
  private:
   Inbox& inbox_;
-  const char* name_;
+  dds::Publisher* pub_;
+  dds::Subscriber* sub_;
+  std::string name_;
   dds::Topic* topic_ = nullptr;
   dds::DataWriter* writer_ = nullptr;
   dds::DataReader* reader_ = nullptr;
@@ -299,7 +310,7 @@ using TopicSet = std::tuple<std::unique_ptr<FastTopic<Msgs>>...>;
 
 class FastBus : public DdsBus {
  public:
-  explicit FastBus(const BusOptions& o) {
+  explicit FastBus(const BusOptions& o) : DdsBus(o) {
     sanitize_environment();
     auto* factory = dds::DomainParticipantFactory::get_instance();
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), participant_qos(o));
@@ -307,11 +318,20 @@ class FastBus : public DdsBus {
     auto* pub = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     auto* sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (!pub || !sub) throw std::runtime_error("Fast DDS: cannot create publisher and subscriber");
+    pub_ = pub;
+    sub_ = sub;
     std::apply([&](auto&... t) {
-      ((t = std::make_unique<typename std::decay_t<decltype(t)>::element_type>(participant_, pub, sub, o.role, inbox_)),
-       ...);
+      auto make = [&](auto& topic) {
+        using T = typename std::decay_t<decltype(topic)>::element_type;
+        using M = typename T::Message;
+        topic = std::make_unique<T>(participant_, pub, sub, inbox_, Traits<M>::name);
+        topic->open(reads(o.role, Traits<M>::topic), writes(o.role, Traits<M>::topic));
+      };
+      (make(t), ...);
     }, topics_);
-    pulse_ = std::make_unique<FastTopic<a::Heartbeat>>(participant_, pub, sub, o.role, inbox_, kPulseTopic, Topic::kPulse);
+    pulse_ = std::make_unique<FastTopic<a::Heartbeat>>(participant_, pub, sub, inbox_, kPulseTopic);
+    pulse_->open(reads(o.role, Topic::kPulse), writes(o.role, Topic::kPulse));
+    if (o.role == a::Role::kGroupAgent) command_topic(o.group).open(false, true);
   }
   ~FastBus() override {
     if (!participant_) return;
@@ -320,16 +340,40 @@ class FastBus : public DdsBus {
   }
   void publish(const a::Message& m) override {
     if (const auto* h = std::get_if<a::Heartbeat>(&m); h && h->role == a::Role::kCoordinator) return pulse_->write(*h);
-    std::visit([&](const auto& msg) { std::get<std::unique_ptr<FastTopic<std::decay_t<decltype(msg)>>>>(topics_)->write(msg); }, m);
+    if (const auto* c = std::get_if<a::Command>(&m)) {
+      auto& topic = command_topic(c->group);
+      if (!topic.writes()) {
+        if (role_) throw std::logic_error(fmt::format("this process does not write the commands of group {}", c->group));
+        topic.open(false, true);
+      }
+      return topic.write(*c);
+    }
+    std::visit([&](const auto& msg) {
+      if constexpr (!std::is_same_v<std::decay_t<decltype(msg)>, a::Command>)
+        std::get<std::unique_ptr<FastTopic<std::decay_t<decltype(msg)>>>>(topics_)->write(msg);
+    }, m);
   }
-  std::vector<a::Message> receive() override { return inbox_.take(); }
+  std::vector<a::Message> receive() override {
+    auto messages = inbox_.take();
+    follow_my_groups(messages);
+    return messages;
+  }
+  void follow_group(int group) override { command_topic(group).open(true, false); }
   bool wait(std::chrono::milliseconds timeout) override { return inbox_.wait(timeout); }
 
  private:
   Inbox inbox_;
   dds::DomainParticipant* participant_ = nullptr;
-  TopicSet<a::Config, a::Hello, a::GroupingMsg, a::PlanMsg, a::Control, a::Command, a::States, a::Heartbeat> topics_;
+  FastTopic<a::Command>& command_topic(int group) {
+    auto& t = commands_[group];
+    if (!t) t = std::make_unique<FastTopic<a::Command>>(participant_, pub_, sub_, inbox_, command_topic_name(group));
+    return *t;
+  }
+  dds::Publisher* pub_ = nullptr;
+  dds::Subscriber* sub_ = nullptr;
+  TopicSet<a::Config, a::Hello, a::GroupingMsg, a::PlanMsg, a::Control, a::States, a::Heartbeat> topics_;
   std::unique_ptr<FastTopic<a::Heartbeat>> pulse_;
+  std::map<int, std::unique_ptr<FastTopic<a::Command>>> commands_;  // by group
 };
 
 }  // namespace

@@ -37,7 +37,8 @@ agents::Config Process::config() const {
   return {scenario.name, scenario_text, seed, method == Method::kWhole ? 1 : 0, clock == agents::Clock::kRealtime ? 1 : 0};
 }
 
-Process resolve(const ProcessOptions& o, const std::string& participant_name, agents::Role role) {
+Process resolve(const ProcessOptions& o, const std::string& participant_name, agents::Role role, int group,
+                std::vector<int> robots) {
   Process p;
   p.scenario = load_scenario(o.scenario);
   std::ifstream f(o.scenario);
@@ -60,6 +61,8 @@ Process resolve(const ProcessOptions& o, const std::string& participant_name, ag
   p.bus.network.max_participants_per_host = o.max_participants;
   p.bus.name = participant_name;
   p.bus.role = role;
+  p.bus.group = group;
+  p.bus.robots = std::move(robots);
   try {
     validate(p.bus);
   } catch (const std::invalid_argument& e) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 
 #include "swarmform/agents/messages.hpp"
 
@@ -12,7 +13,8 @@ inline constexpr const char* kHelloTopic = "swarmform_hello";
 inline constexpr const char* kGroupingTopic = "swarmform_grouping";
 inline constexpr const char* kPlanTopic = "swarmform_plan";
 inline constexpr const char* kControlTopic = "swarmform_control";
-inline constexpr const char* kCommandTopic = "swarmform_command";
+inline constexpr const char* kCommandTopic = "swarmform_command";  // + "_<group>"
+inline std::string command_topic_name(int group) { return std::string(kCommandTopic) + "_" + std::to_string(group); }
 inline constexpr const char* kStatesTopic = "swarmform_states";
 inline constexpr const char* kHeartbeatTopic = "swarmform_heartbeat";
 inline constexpr const char* kPulseTopic = "swarmform_pulse";  // the coordinator's heartbeat
@@ -37,12 +39,12 @@ inline bool reads(const std::optional<agents::Role>& role, Topic t) {
   if (!role) return true;
   switch (*role) {
     case Role::kCoordinator:
-      return t == Topic::kHello || t == Topic::kPlan || t == Topic::kCommand || t == Topic::kStates ||
-             t == Topic::kHeartbeat;
+      return t == Topic::kHello || t == Topic::kPlan || t == Topic::kStates || t == Topic::kHeartbeat;
     case Role::kGroupAgent:
+      return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kStates || t == Topic::kControl ||
+             t == Topic::kPulse;
+    case Role::kRobotAgent:  // and the commands of its robots' groups, once it knows them
       return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kControl || t == Topic::kPulse;
-    case Role::kRobotAgent:
-      return t == Topic::kConfig || t == Topic::kControl || t == Topic::kCommand || t == Topic::kPulse;
   }
   return true;
 }
@@ -52,7 +54,7 @@ inline bool writes(const std::optional<agents::Role>& role, Topic t) {
   switch (*role) {
     case Role::kCoordinator:
       return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kControl || t == Topic::kPulse;
-    case Role::kGroupAgent: return t == Topic::kPlan || t == Topic::kCommand || t == Topic::kHeartbeat;
+    case Role::kGroupAgent: return t == Topic::kPlan || t == Topic::kHeartbeat;  // and its group's commands
     case Role::kRobotAgent: return t == Topic::kHello || t == Topic::kStates || t == Topic::kHeartbeat;
   }
   return true;

@@ -54,6 +54,29 @@ class Agent {
   bool done_ = false;
 };
 
+// What happens after a step, judged the same way by the coordinator and every group agent
+// (the same functions on the same data, so they agree without asking each other).
+class StepJudge {
+ public:
+  StepJudge(const Scenario& scenario, const ControllerParams& params) : scenario_(scenario), params_(params) {}
+  struct Verdict {
+    bool formed = false, limit = false;  // every robot at its goal; the step limit reached
+    int at_goal_count = 0;
+    double remaining = 0;
+    std::vector<char> at_goal;
+    bool breaking = false;  // for the next step: break the stall
+    int stalls = 0;
+    std::vector<char> near_unfinished;  // for the next step, when breaking
+  };
+  // After `step`: every robot's state and the goal it headed for during the step.
+  Verdict judge(int step, const std::vector<MovingDisk>& states, const Points& goals);
+
+ private:
+  const Scenario& scenario_;
+  ControllerParams params_;
+  StallMonitor stall_;
+};
+
 class Coordinator : public Agent {
  public:
   Coordinator(const Scenario& scenario, std::uint64_t seed, Method method, bool record_trajectory = true,
@@ -64,25 +87,21 @@ class Coordinator : public Agent {
   // After done(): the plan and the run, as `swarmform sim` reports them.
   const Plan& plan() const { return plan_; }
   const SimResult& result() const { return result_; }
-  int step() const { return step_; }
-  // When step 1 was started: everything before is discovery, grouping and planning.
+  int step() const { return step_; }  // the step it waits for; 0 before the grouping
+  // When the steps began: everything before is discovery, grouping and planning.
   std::optional<std::chrono::steady_clock::time_point> started_at() const { return started_at_; }
   int at_goal_count() const;
-  int groups() const { return grouped_ ? static_cast<int>(plan_.groups.size()) : 0; }
-  // Before the run starts: what it is waiting for, e.g. "Hello from robots 3, 7".
+  // What it is waiting for, e.g. "a Hello from 2 robot(s): 3, 7" or "step 4: robot agent 5".
   std::string waiting_for() const override;
 
  private:
   std::vector<Message> finish_step();
-  // Judges the swarm after step_ (next: every robot after it) and says what comes next.
-  std::vector<Message> judge(const std::vector<MovingDisk>& next);
+  std::vector<Message> judge(const std::vector<MovingDisk>& next, const Points& goals);
   const Scenario& scenario_;
-  Clock clock_;
-  std::vector<MovingDisk> latest_;  // realtime: the latest state of every robot
-  std::map<int, int> latest_step_;  // realtime: robot agent -> its latest step
   std::uint64_t seed_;
   Method method_;
   bool record_;
+  Clock clock_;
   ControllerParams params_;
   std::size_t n_;
   Points starts_;
@@ -92,35 +111,51 @@ class Coordinator : public Agent {
   bool grouped_ = false;
   Plan plan_;
   std::map<int, PlanMsg> plans_;
-  int step_ = 0;  // the step under way
+  int step_ = 0;
   std::optional<std::chrono::steady_clock::time_point> started_at_;
   std::map<int, std::vector<MovingDisk>> states_;  // by step
+  std::map<int, Points> goals_;                    // by step
   std::map<int, std::size_t> states_count_;
-  std::map<int, std::size_t> commands_count_;
-  SeenOnce seen_states_, seen_commands_;
+  SeenOnce seen_states_;
   std::vector<MovingDisk> current_;
-  StallMonitor stall_;
+  std::optional<StepJudge> judge_;
   SimResult result_;
   std::vector<char> at_goal_;
+  std::map<int, int> latest_step_;  // realtime: robot agent -> its latest step
+  std::vector<MovingDisk> latest_;  // realtime: the latest state of every robot
+  Points latest_goals_;
 };
 
 class GroupAgent : public Agent {
  public:
-  GroupAgent(const Scenario& scenario, std::uint64_t seed, Method method, int group);
+  GroupAgent(const Scenario& scenario, std::uint64_t seed, Method method, int group, Clock clock = Clock::kLockstep);
   std::vector<Message> handle(const Message& m) override;
+  std::string waiting_for() const override;
+  std::chrono::microseconds tick_period() const override;
+  std::vector<Message> tick() override;
 
  private:
+  // Command{k} from every robot after step k-1.
+  Command command(int k, const std::vector<MovingDisk>& before, const StepJudge::Verdict* verdict);
   std::vector<Message> try_step();
   const Scenario& scenario_;
   std::uint64_t seed_;
   Method method_;
   int group_;
+  Clock clock_;
   ControllerParams params_;
+  std::size_t n_;
   std::optional<PlannedGroup> mine_;
-  std::optional<Control> control_;
+  std::optional<StepJudge> judge_;
   int next_ = 1;  // the next step to command
+  std::map<int, std::vector<MovingDisk>> states_;  // by step, every robot
+  std::map<int, Points> goals_;
+  std::map<int, std::size_t> states_count_;
+  SeenOnce seen_states_;
   Assignment warm_;
   bool have_warm_ = false;
+  std::map<int, int> latest_step_;  // realtime: robot agent -> its latest step
+  std::vector<MovingDisk> latest_;
 };
 
 class RobotAgent : public Agent {
@@ -139,18 +174,21 @@ class RobotAgent : public Agent {
   int agent_;
   std::vector<int> robots_;
   Points starts_;
+  Clock clock_;
   ControllerParams params_;
   std::size_t n_;
-  int step_ = 1;  // the next step to compute
+  std::set<int> groups_;  // of my robots, once the grouping is in
+  int step_ = 1;          // the next step to compute
   std::map<int, std::vector<MovingDisk>> before_;  // by step k: every robot after step k-1
   std::map<int, std::vector<Vec2>> preferred_;     // by step, my robots
-  std::map<int, std::size_t> preferred_count_;
+  std::map<int, Points> goal_;                     // by step, my robots
+  std::map<int, std::size_t> commands_count_;      // by step: groups heard
   SeenOnce seen_commands_;
-  Clock clock_;
-  std::optional<std::vector<MovingDisk>> latest_;  // realtime: the coordinator's latest view
-  std::vector<MovingDisk> mine_;                   // realtime: my robots, exact
-  std::vector<Vec2> latest_preferred_;             // realtime: my robots' latest commands
-  std::map<int, int> command_step_;                // realtime: group -> step of its latest command
+  std::vector<MovingDisk> mine_;        // realtime: my robots, exact
+  std::vector<Vec2> latest_preferred_;  // realtime
+  Points latest_goal_;                  // realtime
+  std::optional<std::vector<MovingDisk>> latest_;
+  int latest_step_ = 0;
 };
 
 // An in-process bus: every message reaches every other endpoint, in publish order.

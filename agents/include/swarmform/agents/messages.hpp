@@ -44,10 +44,8 @@ struct PlanMsg {
   Points goals;
 };
 
-// Coordinator -> all: go ahead with `step`, or stop. It carries every robot's state after
-// step - 1, gathered from the States of every robot agent: so each process reads one sample a
-// step instead of one per robot agent. During a stall, who is at its goal and who is parked
-// next to an unfinished robot, per robot id (judged after step - 1).
+// Coordinator -> all: stop (formed, the step limit, or a failure with its reason). The other
+// fields are kept on the wire for tools and are not needed by the agents.
 struct Control {
   int step = 0;
   bool stop = false;
@@ -59,21 +57,24 @@ struct Control {
   std::string failure;  // set when the run is stopped because something went wrong
 };
 
-// Group agent -> robot agents: preferred velocities of its robots for `step`, and the goals
-// they hold.
+// Group agent -> the robot agents of its group: preferred velocities of its robots for
+// `step` and the goals they hold, with every robot's state after step - 1 (their neighbours).
 struct Command {
   int step = 0;
   int group = 0;
   std::vector<int> robots;
   Points preferred, goals;
+  std::vector<MovingDisk> states;  // by robot id
 };
 
-// Robot agent -> coordinator: the states of its robots after `step`.
+// Robot agent -> coordinator and group agents: the states of its robots after `step`, and
+// the goal each headed for during it (step 0: the starts, no goals).
 struct States {
   int step = 0;
   int agent = 0;
   std::vector<int> robots;
   std::vector<MovingDisk> states;
+  Points goals;
 };
 
 // Every process -> all, several times a second: it is alive. See agents/node.hpp.

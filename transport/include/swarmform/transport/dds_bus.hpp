@@ -35,17 +35,31 @@ struct BusOptions {
   // Which role it plays: it then reads and writes only that role's topics (idl/README.md).
   // None: every topic (tests, tools).
   std::optional<agents::Role> role;
+  int group = 0;            // a group agent's group: it writes that group's commands
+  std::vector<int> robots;  // a robot agent's robots: it reads their groups' commands
 };
 
 // Checks what DDS would otherwise reject later or silently get wrong; throws
 // std::invalid_argument with the field and the problem.
 void validate(const BusOptions& options);
 
+// Messages this process wrote are never delivered back to it (as with MemoryHub). Each
+// group's commands have a topic of their own, so that a robot agent hears only its robots'
+// groups: a robot agent's bus follows them once the grouping passes through receive().
 class DdsBus : public agents::Bus {
  public:
-  // Blocks until a message is waiting or `timeout` passes; true if one is waiting.
-  virtual bool wait(std::chrono::milliseconds timeout) = 0;
-  // Messages this process wrote are never delivered back to it (as with MemoryHub).
+  explicit DdsBus(const BusOptions& o) : role_(o.role), robots_(o.robots) {}
+  // Deliver the commands of this group too.
+  virtual void follow_group(int group) = 0;
+
+ protected:
+  // For a robot agent: follows the groups of its robots when a grouping is among `messages`.
+  void follow_my_groups(const std::vector<agents::Message>& messages);
+  std::optional<agents::Role> role_;
+
+ private:
+  std::vector<int> robots_;
+  bool following_ = false;
 };
 
 // A participant with a writer and a reader on every topic (idl/README.md). Throws

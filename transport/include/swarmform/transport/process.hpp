@@ -41,7 +41,8 @@ struct Process {
   BusOptions bus;
   agents::Config config() const;
 };
-Process resolve(const ProcessOptions& o, const std::string& participant_name, agents::Role role);
+Process resolve(const ProcessOptions& o, const std::string& participant_name, agents::Role role, int group = 0,
+                std::vector<int> robots = {});
 
 // Node options with the timing of `o`, a Ctrl-C/SIGTERM flag, and (for group and robot
 // agents) a check that the coordinator runs what this process was started with.

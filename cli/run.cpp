@@ -24,12 +24,16 @@ struct Invocation {
   std::uint64_t seed = 0;
   int domain = 0;
   std::string address, peers;  // empty: loopback
+  int participants = 0;        // on the busiest host: how many participant indices to probe
 };
 std::vector<std::string> process_args(const std::string& program, const Invocation& run, const std::string& vendor) {
   std::vector<std::string> a{launch::own_folder() + "/" + program, "--scenario", run.scenario, "--seed",
                              std::to_string(run.seed), "--method", run.method, "--domain", std::to_string(run.domain),
                              "--dds", vendor, "--clock", run.clock};
   if (!run.address.empty()) a.insert(a.end(), {"--address", run.address, "--peers", run.peers});
+  // Probing fewer indices than the default 100 is less discovery traffic, and faster.
+  if (run.participants > 0)
+    a.insert(a.end(), {"--max-participants", std::to_string(std::min(119, run.participants + 8))});
   return a;
 }
 
@@ -83,7 +87,8 @@ int run_distributed(const RunOptions& o) {
   const fs::path logs = dir / "logs";
   fs::create_directories(logs);
 
-  const Invocation run{o.scenario, o.method, o.clock, seed, o.domain, "", ""};
+  const int groups_n = o.method == "whole" ? 1 : static_cast<int>(s.patterns.size());
+  const Invocation run{o.scenario, o.method, o.clock, seed, o.domain, "", "", 1 + groups_n + (n + per_agent - 1) / per_agent};
   int index = 0;  // mixed: processes alternate vendors
   auto vendor = [&] { return o.dds != "mixed" ? o.dds : (index++ % 2 ? "cyclonedds" : "fastdds"); };
   std::vector<launch::ProcessSpec> procs;
@@ -136,7 +141,7 @@ int run_launch_plan(const LaunchOptions& o) {
   std::vector<launch::ProcessSpec> procs;
   for (const auto& h : plan.hosts) {
     const Invocation run{plan.scenario, plan.method, plan.clock, plan.seed.value_or(s.robots.seed), plan.domain,
-                         h.address, peers};
+                         h.address, peers, 0};
     const bool here = o.host.empty() || o.host == h.name;
     auto add = [&](const std::string& name, std::vector<std::string> args, bool coordinator, const std::string& log) {
       if (!here) return;

@@ -12,7 +12,11 @@ foreach(src ${SWARMFORM_TESTS})
     SWARMFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SWARMFORM_CLI="$<TARGET_FILE:swarmform>")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(name STREQUAL "test_distributed")  # dozens of processes each: one at a time
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endforeach()
 
 # The HTML player in headless Chromium (installed by scripts/setup).

@@ -14,8 +14,8 @@
       <ParticipantIndex>auto</ParticipantIndex>
       <MaxAutoParticipantIndex>100</MaxAutoParticipantIndex>
       <Peers><Peer address="127.0.0.1"/></Peers>
-      <LeaseDuration>2s</LeaseDuration>
-      <SPDPInterval>500ms</SPDPInterval>
+      <LeaseDuration>6s</LeaseDuration>
+      <SPDPInterval>1s</SPDPInterval>
     </Discovery>
     <Tracing><Verbosity>none</Verbosity></Tracing>
   </Domain>

@@ -20,8 +20,8 @@
         <userTransports><transport_id>swarmform_udp</transport_id></userTransports>
         <builtin>
           <discovery_config>
-            <leaseDuration><sec>2</sec></leaseDuration>
-            <leaseAnnouncement><nanosec>500000000</nanosec></leaseAnnouncement>
+            <leaseDuration><sec>6</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
           </discovery_config>
           <avoid_builtin_multicast>true</avoid_builtin_multicast>
           <metatrafficUnicastLocatorList>

@@ -286,7 +286,7 @@ std::string config_xml(const Network& n) {
       "<AllowMulticast>false</AllowMulticast></General>"
       "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
       "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
-      "<Peers>{}</Peers><LeaseDuration>2s</LeaseDuration><SPDPInterval>500ms</SPDPInterval></Discovery>"
+      "<Peers>{}</Peers><LeaseDuration>6s</LeaseDuration><SPDPInterval>1s</SPDPInterval></Discovery>"
       "<Tracing><Verbosity>none</Verbosity></Tracing>"
       "</Domain></CycloneDDS>",
       n.address, n.max_participants_per_host, peers);

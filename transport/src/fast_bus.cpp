@@ -298,8 +298,11 @@ dds::DomainParticipantQos participant_qos(const BusOptions& o) {
   wire.default_unicast_locator_list.clear();
   wire.default_unicast_locator_list.push_back(locator(o.network.address));
   wire.default_multicast_locator_list.clear();
-  b.discovery_config.leaseDuration = Duration_t(2, 0);
-  b.discovery_config.leaseDuration_announcementperiod = Duration_t(0, 500'000'000);
+  // Loss is detected by the application's heartbeats (2 s); the DDS lease only cleans up. A
+  // short lease expired spuriously on a loaded 2-core host, and Fast DDS 2.9.1 can abort
+  // (PDP.cpp:1140) when a participant is dropped and found again at once.
+  b.discovery_config.leaseDuration = Duration_t(6, 0);
+  b.discovery_config.leaseDuration_announcementperiod = Duration_t(1, 0);
   b.discovery_config.initial_announcements.count = 5;
   b.discovery_config.initial_announcements.period = Duration_t(0, 100'000'000);
   return q;

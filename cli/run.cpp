@@ -54,7 +54,7 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
   cmd->add_option("--seed", o.seed, "seed of the random starts (overrides the scenario's)");
   cmd->add_option("--method", o.method, "grouped (the paper's method) or whole (the baseline)")
       ->check(CLI::IsMember({"grouped", "whole"}));
-  cmd->add_option("--dds", o.dds, "fastdds, cyclonedds, or mixed (processes alternate between the two)");
+  cmd->add_option("--dds", o.dds, "cyclonedds (default), fastdds, or mixed (processes alternate between the two)");
   cmd->add_option("--robots-per-agent", o.robots_per_agent,
                   "robots hosted by one robot agent (default: 1 up to 64 robots, else 8 agents)");
   cmd->add_option("--clock", o.clock,

@@ -11,7 +11,7 @@ struct RunOptions {
   std::string scenario;
   std::optional<std::uint64_t> seed;
   std::string method = "grouped";
-  std::string dds = "fastdds";  // fastdds, cyclonedds or mixed
+  std::string dds = "cyclonedds";  // fastdds, cyclonedds or mixed (the fastest here: docs/results.md)
   std::optional<int> robots_per_agent;
   std::string clock = "lockstep";
   int domain = 0;

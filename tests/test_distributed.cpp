@@ -168,6 +168,7 @@ void expect_noticed(int domain, const std::string& victim_pattern, int sig, cons
   const double noticed = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
   EXPECT_TRUE(run.says(lost)) << read(run.log);
   EXPECT_LE(noticed, 3.0) << "noticed only after " << noticed << " s";
+  std::printf("noticed %.2f s after the signal\n", noticed);
   EXPECT_EQ(run.wait_exit(30s), 1) << read(run.log);
   std::this_thread::sleep_for(200ms);
   EXPECT_EQ(processes_on_domain(domain), 0) << "processes left behind";

@@ -23,7 +23,7 @@ void add_process_options(CLI::App& app, ProcessOptions& o) {
   app.add_option("--scenario", o.scenario, "scenario file (YAML); every process of a run names the same")->required();
   app.add_option("--seed", o.seed, "seed of the random starts (default: the scenario's)");
   app.add_option("--method", o.method, "grouped or whole")->check(CLI::IsMember({"grouped", "whole"}));
-  app.add_option("--dds", o.dds, "fastdds or cyclonedds");
+  app.add_option("--dds", o.dds, "cyclonedds (default) or fastdds");
   app.add_option("--clock", o.clock, "lockstep (default) or realtime; every process of a run the same");
   app.add_option("--domain", o.domain, "DDS domain id, 0..232");
   app.add_option("--address", o.address, "this host's address on the swarm network (default 127.0.0.1)");

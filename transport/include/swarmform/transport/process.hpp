@@ -19,7 +19,7 @@ struct ProcessOptions {
   std::string scenario;
   std::optional<std::uint64_t> seed;
   std::string method = "grouped";
-  std::string dds = "fastdds";
+  std::string dds = "cyclonedds";
   std::string clock = "lockstep";
   int domain = 0;
   std::string address = "127.0.0.1";

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "run.hpp"
+#include "swarmform/transport/process.hpp"
 #include "swarmform/error.hpp"
 #include "swarmform/output.hpp"
 #include "swarmform/planner.hpp"
@@ -182,7 +183,7 @@ int run_sim(const CommonOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"swarmform: a swarm of disk robots forms several patterns at once"};
+  CLI::App app{"swarmform: a swarm of disk robots forms several patterns at once", "swarmform"};
   app.require_subcommand(1);
   CommonOptions plan_opts;
   auto* plan = app.add_subcommand("plan", "grouping and optimal patterns only; writes plan.json");
@@ -204,28 +205,13 @@ int main(int argc, char** argv) {
   auto* render = app.add_subcommand("render", "redraw the pictures and the player of an output folder");
   render->add_option("out_dir", render_dir, "an output folder of sim, run or trials")->required();
   render->add_flag("--png", render_png, "also export every SVG as PNG (needs rsvg-convert)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
-  }
-  try {
+  return transport::guarded_main(app, argc, argv, [&] {
     if (*plan) return run_plan(plan_opts);
     if (*sim) return run_sim(sim_opts);
     if (*trials) return run_trials(trials_opts);
     if (*run) return cli::run_distributed(run_opts);
     if (*launch) return cli::run_launch_plan(launch_opts);
     if (*render) return run_render(render_dir, render_png);
-  } catch (const InputError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
     return 2;
-  } catch (const InfeasibleError& e) {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {  // never a crash: say what went wrong
-    fmt::print(stderr, "error: {}\n", e.what());
-    return 1;
-  }
-  return 2;
+  });
 }

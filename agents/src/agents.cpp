@@ -16,6 +16,12 @@ void check(const States& s, std::size_t robots) {
     if (id < 0 || static_cast<std::size_t>(id) >= robots) throw std::runtime_error(fmt::format("States names robot {}", id));
 }
 
+// Realtime: every dt of wall time; lock step: never.
+std::chrono::microseconds realtime_period(const Scenario& scenario, Clock clock) {
+  if (clock != Clock::kRealtime) return std::chrono::microseconds(0);
+  return std::chrono::microseconds(static_cast<long>(scenario.controller.dt * 1e6));
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------- judging a step
@@ -174,10 +180,7 @@ std::vector<Message> Coordinator::finish_step() {
   return out;
 }
 
-std::chrono::microseconds Coordinator::tick_period() const {
-  if (clock_ != Clock::kRealtime) return std::chrono::microseconds(0);
-  return std::chrono::microseconds(static_cast<long>(scenario_.controller.dt * 1e6));
-}
+std::chrono::microseconds Coordinator::tick_period() const { return realtime_period(scenario_, clock_); }
 
 // Realtime: every dt, the latest state of every robot is the swarm after step_.
 std::vector<Message> Coordinator::tick() {
@@ -326,10 +329,7 @@ std::vector<Message> GroupAgent::try_step() {
   return out;
 }
 
-std::chrono::microseconds GroupAgent::tick_period() const {
-  if (clock_ != Clock::kRealtime) return std::chrono::microseconds(0);
-  return std::chrono::microseconds(static_cast<long>(scenario_.controller.dt * 1e6));
-}
+std::chrono::microseconds GroupAgent::tick_period() const { return realtime_period(scenario_, clock_); }
 
 // Realtime: every dt, commands from the latest state of every robot (no stall breaking).
 std::vector<Message> GroupAgent::tick() {
@@ -425,10 +425,7 @@ std::vector<Message> RobotAgent::try_step() {
   return out;
 }
 
-std::chrono::microseconds RobotAgent::tick_period() const {
-  if (clock_ != Clock::kRealtime) return std::chrono::microseconds(0);
-  return std::chrono::microseconds(static_cast<long>(scenario_.controller.dt * 1e6));
-}
+std::chrono::microseconds RobotAgent::tick_period() const { return realtime_period(scenario_, clock_); }
 
 // Realtime: one step of my robots with what I know now: my robots' states are exact, the
 // others' come from the latest command.

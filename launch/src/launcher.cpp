@@ -20,7 +20,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 std::atomic<int> g_signal{0};
-extern "C" void on_signal(int sig) { g_signal.store(sig); }
+extern "C" void launcher_on_signal(int sig) { g_signal.store(sig); }
 
 pid_t spawn(const ProcessSpec& p, pid_t group) {
   std::vector<char*> args;
@@ -56,7 +56,7 @@ std::string own_folder() {
 
 LaunchResult run_processes(const std::vector<ProcessSpec>& processes, const LaunchOptions& o) {
   struct sigaction sa {};
-  sa.sa_handler = on_signal;
+  sa.sa_handler = launcher_on_signal;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
   g_signal = 0;

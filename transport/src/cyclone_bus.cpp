@@ -15,6 +15,7 @@
 #include "dds/dds.h"
 #include "inbox.hpp"
 #include "swarm.h"
+#include "topic_bus.hpp"
 #include "topics.hpp"
 
 namespace swarmform::transport {
@@ -174,24 +175,21 @@ a::Heartbeat from_wire(const swarmform_wire_Heartbeat& o) {
 
 template <class Msg>
 struct Traits;
-#define SWARMFORM_TOPIC(MSG, WIRE, NAME, QOS, TOPIC)                                       \
-  template <>                                                                       \
-  struct Traits<a::MSG> {                                                           \
-    using Wire = swarmform_wire_##WIRE;                                             \
+#define SWARMFORM_WIRE(MSG, WIRE)                                                         \
+  template <>                                                                             \
+  struct Traits<a::MSG> {                                                                 \
+    using Wire = swarmform_wire_##WIRE;                                                   \
     static const dds_topic_descriptor_t* desc() { return &swarmform_wire_##WIRE##_desc; } \
-    static constexpr const char* name = NAME;                                       \
-    static constexpr Topic topic = Topic::TOPIC;                                   \
-    static constexpr TopicQos qos = QOS;                                            \
   };
-SWARMFORM_TOPIC(Config, RunConfig, kConfigTopic, kOnceQos, kConfig)
-SWARMFORM_TOPIC(Hello, Hello, kHelloTopic, kOnceQos, kHello)
-SWARMFORM_TOPIC(GroupingMsg, Grouping, kGroupingTopic, kOnceQos, kGrouping)
-SWARMFORM_TOPIC(PlanMsg, GroupPlan, kPlanTopic, kOnceQos, kPlan)
-SWARMFORM_TOPIC(Control, RunControl, kControlTopic, kStepQos, kControl)
-SWARMFORM_TOPIC(Command, Command, kCommandTopic, kStepQos, kCommand)
-SWARMFORM_TOPIC(States, RobotStates, kStatesTopic, kStepQos, kStates)
-SWARMFORM_TOPIC(Heartbeat, Heartbeat, kHeartbeatTopic, kBeatQos, kHeartbeat)
-#undef SWARMFORM_TOPIC
+SWARMFORM_WIRE(Config, RunConfig)
+SWARMFORM_WIRE(Hello, Hello)
+SWARMFORM_WIRE(GroupingMsg, Grouping)
+SWARMFORM_WIRE(PlanMsg, GroupPlan)
+SWARMFORM_WIRE(Control, RunControl)
+SWARMFORM_WIRE(Command, Command)
+SWARMFORM_WIRE(States, RobotStates)
+SWARMFORM_WIRE(Heartbeat, Heartbeat)
+#undef SWARMFORM_WIRE
 
 void check(dds_return_t rc, const std::string& what) {
   if (rc < 0) throw std::runtime_error(fmt::format("Cyclone DDS: {}: {}", what, dds_strretcode(rc)));
@@ -225,7 +223,7 @@ class CycloneTopic {
   }
   // Adds the endpoints asked for that are not there yet.
   void open(bool read, bool write) {
-    dds_qos_t* qos = make_qos(Traits<Msg>::qos);
+    dds_qos_t* qos = make_qos(TopicOf<Msg>::qos);
     if (write && writer_ <= 0) writer_ = dds_create_writer(participant_, topic_, qos, nullptr);
     if (read && reader_ <= 0) {
       dds_listener_t* listener = dds_create_listener(this);
@@ -292,12 +290,9 @@ std::string config_xml(const Network& n) {
       n.address, n.max_participants_per_host, peers);
 }
 
-template <class... Msgs>
-using TopicSet = std::tuple<std::unique_ptr<CycloneTopic<Msgs>>...>;
-
-class CycloneBus : public DdsBus {
+class CycloneBus : public TopicBus<CycloneTopic> {
  public:
-  explicit CycloneBus(const BusOptions& o) : DdsBus(o), domain_(o.domain) {
+  explicit CycloneBus(const BusOptions& o) : TopicBus(o), domain_(o.domain) {
     {
       std::lock_guard lock(domains().mutex);
       auto& [handle, users] = domains().open[domain_];
@@ -315,45 +310,14 @@ class CycloneBus : public DdsBus {
       release_domain();
       check(participant_, fmt::format("create participant on domain {}", domain_));
     }
-    std::apply([&](auto&... t) {
-      auto make = [&](auto& topic) {
-        using T = typename std::decay_t<decltype(topic)>::element_type;
-        using M = typename T::Message;
-        topic = std::make_unique<T>(participant_, inbox_, Traits<M>::name);
-        topic->open(reads(o.role, Traits<M>::topic), writes(o.role, Traits<M>::topic));
-      };
-      (make(t), ...);
-    }, topics_);
-    pulse_ = std::make_unique<CycloneTopic<a::Heartbeat>>(participant_, inbox_, kPulseTopic);
-    pulse_->open(reads(o.role, Topic::kPulse), writes(o.role, Topic::kPulse));
-    if (o.role == a::Role::kGroupAgent) command_topic(o.group).open(false, true);
+    open_topics(o, [this]<class M>(std::type_identity<M>, const std::string& name) {
+      return std::make_unique<CycloneTopic<M>>(participant_, inbox_, name);
+    });
   }
   ~CycloneBus() override {
     dds_delete(participant_);  // readers and their listeners go first
     release_domain();
   }
-  void publish(const a::Message& m) override {
-    if (const auto* h = std::get_if<a::Heartbeat>(&m); h && h->role == a::Role::kCoordinator) return pulse_->write(*h);
-    if (const auto* c = std::get_if<a::Command>(&m)) {
-      auto& topic = command_topic(c->group);
-      if (!topic.writes()) {
-        if (role_) throw std::logic_error(fmt::format("this process does not write the commands of group {}", c->group));
-        topic.open(false, true);
-      }
-      return topic.write(*c);
-    }
-    std::visit([&](const auto& msg) {
-      if constexpr (!std::is_same_v<std::decay_t<decltype(msg)>, a::Command>)
-        std::get<std::unique_ptr<CycloneTopic<std::decay_t<decltype(msg)>>>>(topics_)->write(msg);
-    }, m);
-  }
-  std::vector<a::Message> receive() override {
-    auto messages = inbox_.take();
-    follow_my_groups(messages);
-    return messages;
-  }
-  void follow_group(int group) override { command_topic(group).open(true, false); }
-  bool wait(std::chrono::milliseconds timeout) override { return inbox_.wait(timeout); }
 
  private:
   void release_domain() {
@@ -363,17 +327,8 @@ class CycloneBus : public DdsBus {
     dds_delete(it->second.first);
     domains().open.erase(it);
   }
-  CycloneTopic<a::Command>& command_topic(int group) {
-    auto& t = commands_[group];
-    if (!t) t = std::make_unique<CycloneTopic<a::Command>>(participant_, inbox_, command_topic_name(group));
-    return *t;
-  }
   int domain_;
-  Inbox inbox_;
   dds_entity_t participant_ = 0;
-  TopicSet<a::Config, a::Hello, a::GroupingMsg, a::PlanMsg, a::Control, a::States, a::Heartbeat> topics_;
-  std::unique_ptr<CycloneTopic<a::Heartbeat>> pulse_;
-  std::map<int, std::unique_ptr<CycloneTopic<a::Command>>> commands_;  // by group
 };
 
 }  // namespace

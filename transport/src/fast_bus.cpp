@@ -24,6 +24,7 @@
 #include "backends.hpp"
 #include "inbox.hpp"
 #include "swarmPubSubTypes.h"
+#include "topic_bus.hpp"
 #include "topics.hpp"
 
 namespace swarmform::transport {
@@ -172,24 +173,21 @@ a::Heartbeat from_wire(const w::Heartbeat& o) { return {static_cast<a::Role>(o.r
 
 template <class Msg>
 struct Traits;
-#define SWARMFORM_TOPIC(MSG, WIRE, NAME, QOS, TOPIC) \
-  template <>                                 \
-  struct Traits<a::MSG> {                     \
-    using Wire = w::WIRE;                     \
-    using PubSub = w::WIRE##PubSubType;       \
-    static constexpr const char* name = NAME; \
-    static constexpr Topic topic = Topic::TOPIC; \
-    static constexpr TopicQos qos = QOS;      \
+#define SWARMFORM_WIRE(MSG, WIRE)         \
+  template <>                             \
+  struct Traits<a::MSG> {                 \
+    using Wire = w::WIRE;                 \
+    using PubSub = w::WIRE##PubSubType;   \
   };
-SWARMFORM_TOPIC(Config, RunConfig, kConfigTopic, kOnceQos, kConfig)
-SWARMFORM_TOPIC(Hello, Hello, kHelloTopic, kOnceQos, kHello)
-SWARMFORM_TOPIC(GroupingMsg, Grouping, kGroupingTopic, kOnceQos, kGrouping)
-SWARMFORM_TOPIC(PlanMsg, GroupPlan, kPlanTopic, kOnceQos, kPlan)
-SWARMFORM_TOPIC(Control, RunControl, kControlTopic, kStepQos, kControl)
-SWARMFORM_TOPIC(Command, Command, kCommandTopic, kStepQos, kCommand)
-SWARMFORM_TOPIC(States, RobotStates, kStatesTopic, kStepQos, kStates)
-SWARMFORM_TOPIC(Heartbeat, Heartbeat, kHeartbeatTopic, kBeatQos, kHeartbeat)
-#undef SWARMFORM_TOPIC
+SWARMFORM_WIRE(Config, RunConfig)
+SWARMFORM_WIRE(Hello, Hello)
+SWARMFORM_WIRE(GroupingMsg, Grouping)
+SWARMFORM_WIRE(PlanMsg, GroupPlan)
+SWARMFORM_WIRE(Control, RunControl)
+SWARMFORM_WIRE(Command, Command)
+SWARMFORM_WIRE(States, RobotStates)
+SWARMFORM_WIRE(Heartbeat, Heartbeat)
+#undef SWARMFORM_WIRE
 
 template <class Q>
 void common_qos(Q& q, TopicQos t) {
@@ -203,8 +201,6 @@ void common_qos(Q& q, TopicQos t) {
   q.resource_limits().allocated_samples = 16;
   q.data_sharing().off();  // no /dev/shm
 }
-
-class FastBus;
 
 // One topic, with a writer and a reader as the process needs them. Fast DDS delivers a
 // writer's samples to the readers of its own participant too; those are dropped here.
@@ -224,7 +220,7 @@ class FastTopic : public dds::DataReaderListener {
   void open(bool read, bool write) {
     if (write && !writer_) {
       dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
-      common_qos(wq, Traits<Msg>::qos);
+      common_qos(wq, TopicOf<Msg>::qos);
       wq.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100'000'000);
       writer_ = pub_->create_datawriter(topic_, wq);
       if (!writer_) throw std::runtime_error(fmt::format("Fast DDS: cannot create a writer on {}", name_));
@@ -232,7 +228,7 @@ class FastTopic : public dds::DataReaderListener {
     }
     if (read && !reader_) {
       dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
-      common_qos(rq, Traits<Msg>::qos);
+      common_qos(rq, TopicOf<Msg>::qos);
       reader_ = sub_->create_datareader(topic_, rq, this, dds::StatusMask::data_available());
       if (!reader_) throw std::runtime_error(fmt::format("Fast DDS: cannot create a reader on {}", name_));
     }
@@ -308,12 +304,9 @@ dds::DomainParticipantQos participant_qos(const BusOptions& o) {
   return q;
 }
 
-template <class... Msgs>
-using TopicSet = std::tuple<std::unique_ptr<FastTopic<Msgs>>...>;
-
-class FastBus : public DdsBus {
+class FastBus : public TopicBus<FastTopic> {
  public:
-  explicit FastBus(const BusOptions& o) : DdsBus(o) {
+  explicit FastBus(const BusOptions& o) : TopicBus(o) {
     sanitize_environment();
     auto* factory = dds::DomainParticipantFactory::get_instance();
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), participant_qos(o));
@@ -321,62 +314,18 @@ class FastBus : public DdsBus {
     auto* pub = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     auto* sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (!pub || !sub) throw std::runtime_error("Fast DDS: cannot create publisher and subscriber");
-    pub_ = pub;
-    sub_ = sub;
-    std::apply([&](auto&... t) {
-      auto make = [&](auto& topic) {
-        using T = typename std::decay_t<decltype(topic)>::element_type;
-        using M = typename T::Message;
-        topic = std::make_unique<T>(participant_, pub, sub, inbox_, Traits<M>::name);
-        topic->open(reads(o.role, Traits<M>::topic), writes(o.role, Traits<M>::topic));
-      };
-      (make(t), ...);
-    }, topics_);
-    pulse_ = std::make_unique<FastTopic<a::Heartbeat>>(participant_, pub, sub, inbox_, kPulseTopic);
-    pulse_->open(reads(o.role, Topic::kPulse), writes(o.role, Topic::kPulse));
-    if (o.role == a::Role::kGroupAgent) command_topic(o.group).open(false, true);
+    open_topics(o, [this, pub, sub]<class M>(std::type_identity<M>, const std::string& name) {
+      return std::make_unique<FastTopic<M>>(participant_, pub, sub, inbox_, name);
+    });
   }
   ~FastBus() override {
     if (!participant_) return;
     participant_->delete_contained_entities();  // readers first: no listener call after this
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
-  void publish(const a::Message& m) override {
-    if (const auto* h = std::get_if<a::Heartbeat>(&m); h && h->role == a::Role::kCoordinator) return pulse_->write(*h);
-    if (const auto* c = std::get_if<a::Command>(&m)) {
-      auto& topic = command_topic(c->group);
-      if (!topic.writes()) {
-        if (role_) throw std::logic_error(fmt::format("this process does not write the commands of group {}", c->group));
-        topic.open(false, true);
-      }
-      return topic.write(*c);
-    }
-    std::visit([&](const auto& msg) {
-      if constexpr (!std::is_same_v<std::decay_t<decltype(msg)>, a::Command>)
-        std::get<std::unique_ptr<FastTopic<std::decay_t<decltype(msg)>>>>(topics_)->write(msg);
-    }, m);
-  }
-  std::vector<a::Message> receive() override {
-    auto messages = inbox_.take();
-    follow_my_groups(messages);
-    return messages;
-  }
-  void follow_group(int group) override { command_topic(group).open(true, false); }
-  bool wait(std::chrono::milliseconds timeout) override { return inbox_.wait(timeout); }
 
  private:
-  Inbox inbox_;
   dds::DomainParticipant* participant_ = nullptr;
-  FastTopic<a::Command>& command_topic(int group) {
-    auto& t = commands_[group];
-    if (!t) t = std::make_unique<FastTopic<a::Command>>(participant_, pub_, sub_, inbox_, command_topic_name(group));
-    return *t;
-  }
-  dds::Publisher* pub_ = nullptr;
-  dds::Subscriber* sub_ = nullptr;
-  TopicSet<a::Config, a::Hello, a::GroupingMsg, a::PlanMsg, a::Control, a::States, a::Heartbeat> topics_;
-  std::unique_ptr<FastTopic<a::Heartbeat>> pulse_;
-  std::map<int, std::unique_ptr<FastTopic<a::Command>>> commands_;  // by group
 };
 
 }  // namespace

@@ -15,7 +15,7 @@ namespace swarmform::transport {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_signal(int) { g_interrupted.store(true); }
+extern "C" void process_on_signal(int) { g_interrupted.store(true); }
 
 }  // namespace
 
@@ -76,8 +76,8 @@ Process resolve(const ProcessOptions& o, const std::string& participant_name, ag
 }
 
 agents::NodeOptions node_options(const ProcessOptions& o, const Process& p, agents::Role role, int id) {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, process_on_signal);
+  std::signal(SIGTERM, process_on_signal);
   agents::NodeOptions n;
   n.role = role;
   n.id = id;
@@ -113,13 +113,13 @@ int guarded_main(CLI::App& app, int argc, char** argv, const std::function<int()
   }
   try {
     return body();
-  } catch (const InputError& e) {
+  } catch (const InputError& e) {  // bad input: the message names the file and the field
     fmt::print(stderr, "{}: error: {}\n", app.get_name(), e.what());
     return 2;
-  } catch (const InfeasibleError& e) {
+  } catch (const InfeasibleError& e) {  // a scenario without a solution is bad input too
     fmt::print(stderr, "{}: error: {}\n", app.get_name(), e.what());
     return 2;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // never a crash: say what went wrong
     fmt::print(stderr, "{}: error: {}\n", app.get_name(), e.what());
     return 1;
   }

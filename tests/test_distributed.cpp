@@ -175,6 +175,24 @@ void expect_noticed(int domain, const std::string& victim_pattern, int sig, cons
   EXPECT_EQ(shell("ls /dev/shm").output, shm_before) << "shared memory left behind";
 }
 
+// Ctrl-C on `swarmform run` ends every process of the run, with exit code 130.
+TEST(Distributed, InterruptEndsEveryProcess) {
+  const int domain = td::kInterrupt;
+  const fs::path dir = temp_dir("interrupt");
+  Background run("run " + scenario("uncc600.yaml") + " --robots-per-agent 150 --domain " + std::to_string(domain) +
+                     " --out " + dir.string(),
+                 dir);
+  const auto start = std::chrono::steady_clock::now();
+  while (!run.says("robots at their goals") && std::chrono::steady_clock::now() - start < 60s)
+    std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(run.says("robots at their goals")) << read(run.log);
+  ASSERT_GT(processes_on_domain(domain), 8);
+  kill(run.pid, SIGINT);
+  EXPECT_EQ(run.wait_exit(20s), 130) << read(run.log);
+  std::this_thread::sleep_for(200ms);
+  EXPECT_EQ(processes_on_domain(domain), 0) << "processes left behind";
+}
+
 TEST(Distributed, KilledRobotAgentIsNoticedAndEverythingEnds) {
   expect_noticed(td::kKillRobotAgent, "robot_agent", SIGKILL, "robot agent 2 lost");
 }

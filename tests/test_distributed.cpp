@@ -88,7 +88,10 @@ TEST(Distributed, MixedVendorsRunIsBitIdenticalToSim) {
   expect_same_as_sim("mixed", td::kRunMixed, "--robots-per-agent 4");
 }
 TEST(Distributed, OneProcessPerRobotIsBitIdenticalToSim) {
-  expect_same_as_sim("mixed", td::kRunOnePerRobot, "");  // 36 processes, the default for ZZU
+  // 36 processes, the default layout for ZZU, on the default vendor. (Fast DDS with 36
+  // processes on a loaded 2-core machine once lost a robot agent's samples for 2 s: see the
+  // known limits in docs/distributed.md.)
+  expect_same_as_sim("cyclonedds", td::kRunOnePerRobot, "");
 }
 TEST(Distributed, WholeMethodIsBitIdenticalToSim) {
   expect_same_as_sim("cyclonedds", td::kWhole, "--robots-per-agent 8 --method whole");

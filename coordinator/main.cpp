@@ -61,13 +61,13 @@ int main(int argc, char** argv) {
     const double startup = std::chrono::duration<double>(coordinator.started_at().value_or(end) - t0).count();
     const double stepping = wall - startup;
     const int steps = coordinator.result().steps;
+    fmt::print("distributed run: startup {:.2f} s, {:.0f} steps/s\n", startup, stepping > 0 ? steps / stepping : 0.0);
     write_run(dir, p.scenario, coordinator.plan(), coordinator.result(), p.seed, wall,
               {{"dds", vendor_name(p.bus.vendor)},
                {"domain", p.bus.domain},
                {"clock", p.clock == agents::Clock::kRealtime ? "realtime" : "lockstep"},
                {"startup_s", startup},
                {"steps_per_s", stepping > 0 ? steps / stepping : 0.0}});
-    fmt::print("  distributed: startup {:.2f} s, {:.0f} steps/s\n", startup, stepping > 0 ? steps / stepping : 0.0);
     return coordinator.result().formed ? 0 : 1;
   }));
 }

@@ -19,10 +19,6 @@ std::vector<a::Message> samples() {
   a::Control c;
   c.step = 7;
   c.stop = true;
-  c.breaking = true;
-  c.stalls = 3;
-  c.at_goal = {1, 0, 1};
-  c.near_unfinished = {0, 1, 0};
   c.failure = "robot agent 2 lost";
   return {a::Config{"zzu", "name: zzu\n", 42ull << 33, 1, 1},
           a::Hello{3, {5, 6}, {{1.5, -2}, {3, 4.25}}},
@@ -50,9 +46,7 @@ bool same(const a::Message& x, const a::Message& y) {
         else if constexpr (std::is_same_v<T, a::PlanMsg>)
           return l.group == r.group && l.robots == r.robots && l.goals == r.goals;
         else if constexpr (std::is_same_v<T, a::Control>)
-          return l.step == r.step && l.stop == r.stop && l.formed == r.formed && l.breaking == r.breaking &&
-                 l.stalls == r.stalls && l.at_goal == r.at_goal && l.near_unfinished == r.near_unfinished &&
-                 l.failure == r.failure;
+          return l.step == r.step && l.stop == r.stop && l.formed == r.formed && l.failure == r.failure;
         else if constexpr (std::is_same_v<T, a::Command>)
           return l.step == r.step && l.group == r.group && l.robots == r.robots && l.preferred == r.preferred &&
                  l.goals == r.goals && l.states.size() == r.states.size() &&

@@ -31,7 +31,6 @@ struct Scratch {
   std::vector<std::vector<int32_t>> ints;
   std::vector<std::vector<swarmform_wire_Point>> points;
   std::vector<std::vector<swarmform_wire_Motion>> motions;
-  std::vector<std::unique_ptr<bool[]>> bools;
 };
 
 template <class Seq, class T>
@@ -48,11 +47,6 @@ void lend(dds_sequence_swarmform_wire_Point& seq, const Points& v, Scratch& s) {
   auto& b = s.points.emplace_back();
   for (const auto& p : v) b.push_back({p.x(), p.y()});
   lend(seq, b.data(), b.size());
-}
-void lend(dds_sequence_bool& seq, const std::vector<char>& v, Scratch& s) {
-  auto& b = s.bools.emplace_back(std::make_unique<bool[]>(v.size() + 1));
-  for (std::size_t i = 0; i < v.size(); ++i) b[i] = v[i] != 0;
-  lend(seq, b.get(), v.size());
 }
 void lend(dds_sequence_swarmform_wire_Motion& seq, const std::vector<MovingDisk>& v, Scratch& s) {
   auto& b = s.motions.emplace_back();
@@ -76,7 +70,6 @@ Points points(const dds_sequence_swarmform_wire_Point& s) {
   for (uint32_t i = 0; i < s._length; ++i) o.emplace_back(s._buffer[i].x, s._buffer[i].y);
   return o;
 }
-std::vector<char> flags(const dds_sequence_bool& s) { return {s._buffer, s._buffer + s._length}; }
 std::string text(const char* s) { return s ? s : ""; }
 
 void to_wire(const a::Config& m, swarmform_wire_RunConfig& o, Scratch&) {
@@ -112,16 +105,11 @@ void to_wire(const a::PlanMsg& m, swarmform_wire_GroupPlan& o, Scratch& s) {
 }
 a::PlanMsg from_wire(const swarmform_wire_GroupPlan& o) { return {o.group, ints(o.robots), points(o.goals)}; }
 
-void to_wire(const a::Control& m, swarmform_wire_RunControl& o, Scratch& s) {
+void to_wire(const a::Control& m, swarmform_wire_RunControl& o, Scratch&) {
   o.run = 0;
   o.step = m.step;
   o.stop = m.stop;
   o.formed = m.formed;
-  o.breaking = m.breaking;
-  o.stalls = m.stalls;
-  lend(o.at_goal, m.at_goal, s);
-  lend(o.near_unfinished, m.near_unfinished, s);
-  lend(o.states, m.states, s);
   o.failure = lend(m.failure);
 }
 a::Control from_wire(const swarmform_wire_RunControl& o) {
@@ -129,11 +117,6 @@ a::Control from_wire(const swarmform_wire_RunControl& o) {
   m.step = o.step;
   m.stop = o.stop;
   m.formed = o.formed;
-  m.breaking = o.breaking;
-  m.stalls = o.stalls;
-  m.at_goal = flags(o.at_goal);
-  m.near_unfinished = flags(o.near_unfinished);
-  m.states = motions(o.states);
   m.failure = text(o.failure);
   return m;
 }

@@ -59,8 +59,6 @@ Points plain(const std::vector<w::Point>& ps) {
   for (const auto& p : ps) o.push_back(plain(p));
   return o;
 }
-std::vector<bool> wire(const std::vector<char>& v) { return {v.begin(), v.end()}; }
-std::vector<char> plain(const std::vector<bool>& v) { return {v.begin(), v.end()}; }
 
 void to_wire(const a::Config& m, w::RunConfig& o) {
   o.run(0);
@@ -117,11 +115,6 @@ void to_wire(const a::Control& m, w::RunControl& o) {
   o.step(m.step);
   o.stop(m.stop);
   o.formed(m.formed);
-  o.breaking(m.breaking);
-  o.stalls(m.stalls);
-  o.at_goal(wire(m.at_goal));
-  o.near_unfinished(wire(m.near_unfinished));
-  o.states(wire(m.states));
   o.failure(m.failure);
 }
 a::Control from_wire(const w::RunControl& o) {
@@ -129,11 +122,6 @@ a::Control from_wire(const w::RunControl& o) {
   m.step = o.step();
   m.stop = o.stop();
   m.formed = o.formed();
-  m.breaking = o.breaking();
-  m.stalls = o.stalls();
-  m.at_goal = plain(o.at_goal());
-  m.near_unfinished = plain(o.near_unfinished());
-  m.states = plain(o.states());
   m.failure = o.failure();
   return m;
 }

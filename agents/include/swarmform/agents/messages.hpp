@@ -44,16 +44,12 @@ struct PlanMsg {
   Points goals;
 };
 
-// Coordinator -> all: stop (formed, the step limit, or a failure with its reason). The other
-// fields are kept on the wire for tools and are not needed by the agents.
+// Coordinator -> all: the run is over after step - 1: formed, the step limit, or a failure
+// with its reason.
 struct Control {
   int step = 0;
   bool stop = false;
   bool formed = false;
-  bool breaking = false;
-  int stalls = 0;
-  std::vector<char> at_goal, near_unfinished;
-  std::vector<MovingDisk> states;  // by robot id
   std::string failure;  // set when the run is stopped because something went wrong
 };
 

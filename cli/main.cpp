@@ -1,26 +1,26 @@
 // The `swarmform` front end: thin commands over the core library.
+#include <fmt/format.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <iostream>
-#include <cstdlib>
 #include <optional>
 #include <thread>
 
 #include "run.hpp"
-#include "swarmform/transport/process.hpp"
 #include "swarmform/error.hpp"
 #include "swarmform/output.hpp"
 #include "swarmform/planner.hpp"
-#include "swarmform/scenario.hpp"
 #include "swarmform/render.hpp"
+#include "swarmform/scenario.hpp"
 #include "swarmform/sim.hpp"
+#include "swarmform/transport/process.hpp"
 #include "swarmform/trials.hpp"
-
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace swarmform;
@@ -53,10 +53,13 @@ int run_plan(const CommonOptions& o) {
   fmt::print("{}: {} robots, {} pattern(s), method {}, seed {}\n", s.name, s.robots.count,
              s.patterns.size(), to_string(method), seed);
   for (const auto& g : plan.groups) {
-    const std::string label = g.pattern >= 0 ? s.patterns[static_cast<std::size_t>(g.pattern)].label : "all";
-    fmt::print("  group {} -> {:<8} {:>4} robots  alpha {:8.4f}  offset ({:8.3f}, {:8.3f})  cost {:10.3f}{}\n",
-               g.id, label, g.robots.size(), g.alpha, g.offset.x(), g.offset.y(), g.cost,
-               g.proven_optimal ? "" : "  (node limit: not proven optimal)");
+    const std::string label =
+        g.pattern >= 0 ? s.patterns[static_cast<std::size_t>(g.pattern)].label : "all";
+    fmt::print(
+        "  group {} -> {:<8} {:>4} robots  alpha {:8.4f}  offset ({:8.3f}, {:8.3f})  cost "
+        "{:10.3f}{}\n",
+        g.id, label, g.robots.size(), g.alpha, g.offset.x(), g.offset.y(), g.cost,
+        g.proven_optimal ? "" : "  (node limit: not proven optimal)");
   }
   fmt::print("  layout {}, total cost {:.3f}; grouping {:.3f} ms, patterns {:.3f} ms\n",
              to_string(plan.layout), plan.total_cost(), plan.grouping_time_s * 1e3,
@@ -75,9 +78,12 @@ struct TrialsOptions {
 
 void add_trials_options(CLI::App* cmd, TrialsOptions& o) {
   cmd->add_option("scenario", o.scenario, "scenario file (YAML)")->required();
-  cmd->add_option("--trials", o.trials, "number of seeds")->required()->check(CLI::Range(1, 1000000));
+  cmd->add_option("--trials", o.trials, "number of seeds")
+      ->required()
+      ->check(CLI::Range(1, 1000000));
   cmd->add_option("--seed", o.seed, "first seed (default: the scenario's)");
-  cmd->add_option("--threads", o.threads, "trials run at once (default: one per core)")->check(CLI::Range(0, 256));
+  cmd->add_option("--threads", o.threads, "trials run at once (default: one per core)")
+      ->check(CLI::Range(0, 256));
   cmd->add_option("--out", o.out, "output folder (default ./out/<scenario name>-trials)");
 }
 
@@ -86,21 +92,23 @@ int run_trials(const TrialsOptions& o) {
   const std::uint64_t first = o.seed.value_or(s.robots.seed);
   const fs::path dir = out_dir(o.out, s.name + "-trials");
   const bool tty = isatty(STDERR_FILENO);
-  const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const auto records = swarmform::run_trials(s, first, o.trials, {Method::kGrouped, Method::kWhole}, threads,
-                                             [&](int done, int total) {
-                                               if (!tty) return;
-                                               const int width = 40, filled = width * done / total;
-                                               fmt::print(stderr, "\r  [{:<{}}] {}/{} runs", std::string(filled, '#'),
-                                                          width, done, total);
-                                             });
+  const int threads = o.threads > 0
+                          ? o.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const auto records = swarmform::run_trials(
+      s, first, o.trials, {Method::kGrouped, Method::kWhole}, threads, [&](int done, int total) {
+        if (!tty) return;
+        const int width = 40, filled = width * done / total;
+        fmt::print(stderr, "\r  [{:<{}}] {}/{} runs", std::string(filled, '#'), width, done, total);
+      });
   if (tty) fmt::print(stderr, "\r{:70}\r", "");
   const nlohmann::json summary = trials_summary(records);
   write_json(dir / "summary.json", summary);
   write_trials_csv((dir / "trials.csv").string(), records);
   render_trials(summary, dir.string());
 
-  fmt::print("{}: {} trials (seeds {}..{}), {} robots\n", s.name, o.trials, first, first + o.trials - 1, s.robots.count);
+  fmt::print("{}: {} trials (seeds {}..{}), {} robots\n", s.name, o.trials, first,
+             first + o.trials - 1, s.robots.count);
   fmt::print("  {:<28} {:>22} {:>22}\n", "", "without grouping", "grouping-based");
   auto row = [&](const char* label, const char* key, double scale) {
     auto cell = [&](const char* m) -> std::string {
@@ -120,7 +128,8 @@ int run_trials(const TrialsOptions& o) {
   fmt::print("  {:<28} {:>22} {:>22}\n", "violations", summary["whole"]["violations"].get<int>(),
              summary["grouped"]["violations"].get<int>());
   fmt::print("  wrote {} and {}\n", (dir / "summary.json").string(), (dir / "trials.csv").string());
-  const bool all = summary["whole"]["formed"] == o.trials && summary["grouped"]["formed"] == o.trials &&
+  const bool all = summary["whole"]["formed"] == o.trials &&
+                   summary["grouped"]["formed"] == o.trials &&
                    summary["whole"]["violations"] == 0 && summary["grouped"]["violations"] == 0;
   return all ? 0 : 1;
 }
@@ -136,12 +145,14 @@ int run_render(const std::string& dir, bool png) {
     try {
       summary = nlohmann::json::parse(f);
     } catch (const std::exception& e) {
-      throw InputError((fs::path(dir) / "summary.json").string(), "", std::string("not valid JSON: ") + e.what());
+      throw InputError((fs::path(dir) / "summary.json").string(), "",
+                       std::string("not valid JSON: ") + e.what());
     }
     files.push_back(render_trials(summary, dir));
   }
   if (files.empty())
-    throw InputError(dir, "OUT_DIR", "holds neither report.json (from sim or run) nor summary.json (from trials)");
+    throw InputError(dir, "OUT_DIR",
+                     "holds neither report.json (from sim or run) nor summary.json (from trials)");
   if (png) {
     if (std::system("command -v rsvg-convert >/dev/null 2>&1") != 0)
       throw InputError("rsvg-convert", "--png", "not found: install Debian's librsvg2-bin");
@@ -157,7 +168,9 @@ int run_render(const std::string& dir, bool png) {
   return 0;
 }
 
-Method method_of(const CommonOptions& o) { return o.method == "whole" ? Method::kWhole : Method::kGrouped; }
+Method method_of(const CommonOptions& o) {
+  return o.method == "whole" ? Method::kWhole : Method::kGrouped;
+}
 
 int run_sim(const CommonOptions& o) {
   const Scenario s = load_scenario(o.scenario);
@@ -170,7 +183,8 @@ int run_sim(const CommonOptions& o) {
   const bool tty = isatty(STDERR_FILENO);
   if (tty) {
     options.progress = [&](int step, int at_goal) {
-      fmt::print(stderr, "\r  step {:>6}  {:>5}/{} robots at their goals", step, at_goal, s.robots.count);
+      fmt::print(stderr, "\r  step {:>6}  {:>5}/{} robots at their goals", step, at_goal,
+                 s.robots.count);
     };
   }
   const SimResult r = simulate(s, plan, options);
@@ -189,20 +203,24 @@ int main(int argc, char** argv) {
   auto* plan = app.add_subcommand("plan", "grouping and optimal patterns only; writes plan.json");
   add_common(plan, plan_opts);
   CommonOptions sim_opts;
-  auto* sim = app.add_subcommand("sim", "the whole method in one process; writes report.json, trajectory.csv");
+  auto* sim = app.add_subcommand(
+      "sim", "the whole method in one process; writes report.json, trajectory.csv");
   add_common(sim, sim_opts);
   TrialsOptions trials_opts;
   auto* trials = app.add_subcommand("trials", "Monte Carlo over seeds, both methods side by side");
   add_trials_options(trials, trials_opts);
   cli::RunOptions run_opts;
-  auto* run = app.add_subcommand("run", "the distributed system over DDS on this host: one process per role");
+  auto* run = app.add_subcommand(
+      "run", "the distributed system over DDS on this host: one process per role");
   cli::add_run_options(run, run_opts);
   cli::LaunchOptions launch_opts;
-  auto* launch = app.add_subcommand("launch", "the processes of a launch plan (deploy/), on one host or all");
+  auto* launch =
+      app.add_subcommand("launch", "the processes of a launch plan (deploy/), on one host or all");
   cli::add_launch_options(launch, launch_opts);
   std::string render_dir;
   bool render_png = false;
-  auto* render = app.add_subcommand("render", "redraw the pictures and the player of an output folder");
+  auto* render =
+      app.add_subcommand("render", "redraw the pictures and the player of an output folder");
   render->add_option("out_dir", render_dir, "an output folder of sim, run or trials")->required();
   render->add_flag("--png", render_png, "also export every SVG as PNG (needs rsvg-convert)");
   return transport::guarded_main(app, argc, argv, [&] {

@@ -11,7 +11,8 @@ struct RunOptions {
   std::string scenario;
   std::optional<std::uint64_t> seed;
   std::string method = "grouped";
-  std::string dds = "cyclonedds";  // fastdds, cyclonedds or mixed (the fastest here: docs/results.md)
+  std::string dds =
+      "cyclonedds";  // fastdds, cyclonedds or mixed (the fastest here: docs/results.md)
   std::optional<int> robots_per_agent;
   std::string clock = "lockstep";
   int domain = 0;

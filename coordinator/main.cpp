@@ -13,7 +13,8 @@ using namespace swarmform;
 using namespace swarmform::transport;
 
 int main(int argc, char** argv) {
-  CLI::App app{"swarmform coordinator: groups the robots, paces the steps, writes the result", "coordinator"};
+  CLI::App app{"swarmform coordinator: groups the robots, paces the steps, writes the result",
+               "coordinator"};
   ProcessOptions po;
   std::string out;
   app.add_option("--out", out, "output folder (default ./out/<scenario name>)");
@@ -38,9 +39,11 @@ int main(int argc, char** argv) {
       std::string line =
           coordinator.step() == 0
               ? fmt::format("coordinator: waiting for {}", coordinator.waiting_for())
-              : fmt::format("coordinator: step {:>6}  {:>5}/{} robots at their goals", coordinator.step(),
-                            coordinator.at_goal_count(), p.scenario.robots.count);
-      if (coordinator.step() > 0 && coordinator.step() == last_step) line += "  waiting for " + coordinator.waiting_for();
+              : fmt::format("coordinator: step {:>6}  {:>5}/{} robots at their goals",
+                            coordinator.step(), coordinator.at_goal_count(),
+                            p.scenario.robots.count);
+      if (coordinator.step() > 0 && coordinator.step() == last_step)
+        line += "  waiting for " + coordinator.waiting_for();
       last_step = coordinator.step();
       if (tty)
         fmt::print(stderr, "\r{:70}", line);
@@ -58,10 +61,12 @@ int main(int argc, char** argv) {
     const auto end = std::chrono::steady_clock::now();
     const double wall = std::chrono::duration<double>(end - t0).count();
     // How long until the steps began (discovery, grouping, planning), and the step rate.
-    const double startup = std::chrono::duration<double>(coordinator.started_at().value_or(end) - t0).count();
+    const double startup =
+        std::chrono::duration<double>(coordinator.started_at().value_or(end) - t0).count();
     const double stepping = wall - startup;
     const int steps = coordinator.result().steps;
-    fmt::print("distributed run: startup {:.2f} s, {:.0f} steps/s\n", startup, stepping > 0 ? steps / stepping : 0.0);
+    fmt::print("distributed run: startup {:.2f} s, {:.0f} steps/s\n", startup,
+               stepping > 0 ? steps / stepping : 0.0);
     write_run(dir, p.scenario, coordinator.plan(), coordinator.result(), p.seed, wall,
               {{"dds", vendor_name(p.bus.vendor)},
                {"domain", p.bus.domain},

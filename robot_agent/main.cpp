@@ -17,7 +17,9 @@ std::vector<int> parse_robots(const std::string& text, int count) {
   std::vector<int> ids;
   std::stringstream in(text);
   std::string part;
-  auto bad = [&](const std::string& why) { return InputError("command line", "--robots", fmt::format("'{}': {}", text, why)); };
+  auto bad = [&](const std::string& why) {
+    return InputError("command line", "--robots", fmt::format("'{}': {}", text, why));
+  };
   while (std::getline(in, part, ',')) {
     int first = 0, last = 0;
     char dash = 0;
@@ -35,7 +37,8 @@ std::vector<int> parse_robots(const std::string& text, int count) {
   std::vector<int> sorted = ids;
   std::sort(sorted.begin(), sorted.end());
   if (ids.empty()) throw bad("names no robot");
-  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) throw bad("names a robot twice");
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end())
+    throw bad("names a robot twice");
   return ids;
 }
 
@@ -59,7 +62,8 @@ int main(int argc, char** argv) {
     for (int i : ids) starts.push_back(all[static_cast<std::size_t>(i)]);
     auto bus = open_bus(p.bus);
     agents::RobotAgent agent(p.scenario, id, ids, starts, p.clock);
-    const agents::NodeResult r = run_node(agent, *bus, node_options(po, p, agents::Role::kRobotAgent, id));
+    const agents::NodeResult r =
+        run_node(agent, *bus, node_options(po, p, agents::Role::kRobotAgent, id));
     if (!r.ok) fmt::print(stderr, "robot_agent {}: {}\n", id, r.failure);
     return r.ok ? 0 : r.bad_input ? 2 : 1;
   }));

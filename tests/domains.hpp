@@ -16,6 +16,6 @@ inline constexpr int kConfigMismatch = 116;
 inline constexpr int kWhole = 117;
 inline constexpr int kRealtime = 118;
 inline constexpr int kInterrupt = 119;
-inline constexpr int kNoLeak = 120;  // tests/no_leak_test.sh
+inline constexpr int kNoLeak = 120;      // tests/no_leak_test.sh
 inline constexpr int kNamespaces = 121;  // deploy/test_namespaces.sh
 }  // namespace swarmform::test_domain

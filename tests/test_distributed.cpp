@@ -37,8 +37,12 @@ Result shell(const std::string& cmd) {
 }
 
 std::string cli() { return SWARMFORM_CLI; }
-std::string bin(const std::string& program) { return fs::path(SWARMFORM_CLI).parent_path() / program; }
-std::string scenario(const std::string& name) { return std::string(SWARMFORM_SOURCE_DIR) + "/scenarios/" + name; }
+std::string bin(const std::string& program) {
+  return fs::path(SWARMFORM_CLI).parent_path() / program;
+}
+std::string scenario(const std::string& name) {
+  return std::string(SWARMFORM_SOURCE_DIR) + "/scenarios/" + name;
+}
 
 fs::path temp_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("swarmform_dist_" + name);
@@ -55,12 +59,14 @@ std::string read(const fs::path& p) {
 
 int processes_on_domain(int domain) {
   // The bracket keeps pgrep from matching the shell that runs it.
-  return std::stoi(shell("pgrep -fc -- '--domai[n] " + std::to_string(domain) + " ' || true").output);
+  return std::stoi(
+      shell("pgrep -fc -- '--domai[n] " + std::to_string(domain) + " ' || true").output);
 }
 
 // The reference: `swarmform sim` of the same scenario and seed.
 std::string sim_trajectory(const std::string& scen, const std::string& extra = "") {
-  const fs::path dir = temp_dir("sim_" + fs::path(scen).stem().string() + (extra.empty() ? "" : "_whole"));
+  const fs::path dir =
+      temp_dir("sim_" + fs::path(scen).stem().string() + (extra.empty() ? "" : "_whole"));
   const Result r = shell(cli() + " sim " + scenario(scen) + " --out " + dir.string() + " " + extra);
   EXPECT_EQ(r.code, 0) << r.output;
   return read(dir / "trajectory.csv");
@@ -73,14 +79,17 @@ void expect_same_as_sim(const std::string& dds, int domain, const std::string& e
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("formed yes"), std::string::npos) << r.output;
   const std::string got = read(dir / "trajectory.csv");
-  const std::string want = sim_trajectory("zzu.yaml", extra.find("whole") != std::string::npos ? "--method whole" : "");
+  const std::string want =
+      sim_trajectory("zzu.yaml", extra.find("whole") != std::string::npos ? "--method whole" : "");
   ASSERT_FALSE(want.empty());
   EXPECT_TRUE(got == want) << "the distributed trajectory differs from swarmform sim's";
   EXPECT_TRUE(fs::exists(dir / "player.html"));
   EXPECT_EQ(processes_on_domain(domain), 0) << "processes left behind";
 }
 
-TEST(Distributed, FastDdsRunIsBitIdenticalToSim) { expect_same_as_sim("fastdds", td::kRunFast, "--robots-per-agent 8"); }
+TEST(Distributed, FastDdsRunIsBitIdenticalToSim) {
+  expect_same_as_sim("fastdds", td::kRunFast, "--robots-per-agent 8");
+}
 TEST(Distributed, CycloneDdsRunIsBitIdenticalToSim) {
   expect_same_as_sim("cyclonedds", td::kRunCyclone, "--robots-per-agent 8");
 }
@@ -101,8 +110,9 @@ TEST(Distributed, WholeMethodIsBitIdenticalToSim) {
 // formation must still complete, and no two robots may ever overlap.
 TEST(Distributed, RealtimeClockFormsZzuWithoutOverlaps) {
   const fs::path dir = temp_dir("realtime");
-  const Result r = shell(cli() + " run " + scenario("zzu.yaml") + " --clock realtime --dds mixed --robots-per-agent 4" +
-                         " --domain " + std::to_string(td::kRealtime) + " --out " + dir.string());
+  const Result r = shell(cli() + " run " + scenario("zzu.yaml") +
+                         " --clock realtime --dds mixed --robots-per-agent 4" + " --domain " +
+                         std::to_string(td::kRealtime) + " --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string report = read(dir / "report.json");
   EXPECT_NE(report.find("\"formed\": true"), std::string::npos) << report;
@@ -152,11 +162,13 @@ struct Background {
 
 // Kills (SIGKILL) or stops (SIGSTOP) one process of a running formation and checks that it is
 // noticed within 3 s, named with its role and id, and that everything ends with exit code 1.
-void expect_noticed(int domain, const std::string& victim_pattern, int sig, const std::string& lost) {
+void expect_noticed(int domain, const std::string& victim_pattern, int sig,
+                    const std::string& lost) {
   const std::string shm_before = shell("ls /dev/shm").output;
   const fs::path dir = temp_dir("fail" + std::to_string(domain));
-  Background run("run " + scenario("uncc600.yaml") + " --robots-per-agent 150 --dds cyclonedds --domain " +
-                     std::to_string(domain) + " --out " + dir.string(),
+  Background run("run " + scenario("uncc600.yaml") +
+                     " --robots-per-agent 150 --dds cyclonedds --domain " + std::to_string(domain) +
+                     " --out " + dir.string(),
                  dir);
   const auto start = std::chrono::steady_clock::now();
   while (!run.says("robots at their goals") && std::chrono::steady_clock::now() - start < 60s)
@@ -165,10 +177,13 @@ void expect_noticed(int domain, const std::string& victim_pattern, int sig, cons
   std::this_thread::sleep_for(1s);  // well into the steps
   const std::string pattern = victim_pattern + ".*--domai[n] " + std::to_string(domain) + " .*" +
                               (victim_pattern == "robot_agent" ? "--agent 2$" : "--group 1$");
-  ASSERT_EQ(shell("pkill -" + std::to_string(sig) + " -f -- '" + pattern + "'").code, 0) << "no such process";
+  ASSERT_EQ(shell("pkill -" + std::to_string(sig) + " -f -- '" + pattern + "'").code, 0)
+      << "no such process";
   const auto killed = std::chrono::steady_clock::now();
-  while (!run.says(lost) && std::chrono::steady_clock::now() - killed < 10s) std::this_thread::sleep_for(20ms);
-  const double noticed = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  while (!run.says(lost) && std::chrono::steady_clock::now() - killed < 10s)
+    std::this_thread::sleep_for(20ms);
+  const double noticed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
   EXPECT_TRUE(run.says(lost)) << read(run.log);
   EXPECT_LE(noticed, 3.0) << "noticed only after " << noticed << " s";
   std::printf("noticed %.2f s after the signal\n", noticed);
@@ -182,8 +197,8 @@ void expect_noticed(int domain, const std::string& victim_pattern, int sig, cons
 TEST(Distributed, InterruptEndsEveryProcess) {
   const int domain = td::kInterrupt;
   const fs::path dir = temp_dir("interrupt");
-  Background run("run " + scenario("uncc600.yaml") + " --robots-per-agent 150 --domain " + std::to_string(domain) +
-                     " --out " + dir.string(),
+  Background run("run " + scenario("uncc600.yaml") + " --robots-per-agent 150 --domain " +
+                     std::to_string(domain) + " --out " + dir.string(),
                  dir);
   const auto start = std::chrono::steady_clock::now();
   while (!run.says("robots at their goals") && std::chrono::steady_clock::now() - start < 60s)
@@ -209,7 +224,9 @@ TEST(Distributed, ProcessStartedWithAnotherSeedStopsWithExitCode2) {
   const fs::path dir = temp_dir("mismatch");
   const pid_t pid = fork();
   if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", ("exec " + bin("coordinator") + common + " --out " + dir.string() + " >/dev/null 2>&1").c_str(),
+    execl("/bin/sh", "sh", "-c",
+          ("exec " + bin("coordinator") + common + " --out " + dir.string() + " >/dev/null 2>&1")
+              .c_str(),
           nullptr);
     _exit(127);
   }
@@ -259,15 +276,18 @@ TEST(Distributed, BadLaunchPlanIsExitCode2WithTheField) {
     std::string text, expect;
   };
   const std::vector<Case> cases = {
-      {head + ok_a + "  - {name: b, address: 10.1.0.2, robots: 0-31, colour: red}\n", "hosts[1].colour"},
+      {head + ok_a + "  - {name: b, address: 10.1.0.2, robots: 0-31, colour: red}\n",
+       "hosts[1].colour"},
       {head + ok_a + "  - {name: b, address: 10.1.0.2, robots: 0-30}\n", "robot 31 runs nowhere"},
-      {head + ok_a + "  - {name: b, address: 10.1.0.2, robots: [0-31, 5]}\n", "robot 5 is placed twice"},
+      {head + ok_a + "  - {name: b, address: 10.1.0.2, robots: [0-31, 5]}\n",
+       "robot 5 is placed twice"},
       {head + ok_a + "  - {name: b, address: 10.1.0.1, robots: 0-31}\n", "hosts[1].address"},
       {head + ok_a + "  - {name: b, address: 10.1.0.256, robots: 0-31}\n", "not an IPv4 address"},
       {head + ok_a + "  - {name: b, address: 10.1.0.2, robots: 0-32}\n", "hosts[1].robots"},
       {head + "  - {name: a, address: 10.1.0.1, groups: 0-2, robots: 0-31}\n", "coordinator"},
       {"scenario: nothere.yaml\nhosts: []\n", "nothere.yaml"},
-      {head + ok_a + "  - {name: b, address: 10.1.0.2, robots: 0-31, robots_per_agent: 0}\n", "robots_per_agent"},
+      {head + ok_a + "  - {name: b, address: 10.1.0.2, robots: 0-31, robots_per_agent: 0}\n",
+       "robots_per_agent"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const fs::path plan = dir / ("plan" + std::to_string(i) + ".yaml");
@@ -275,7 +295,8 @@ TEST(Distributed, BadLaunchPlanIsExitCode2WithTheField) {
     const Result r = shell(cli() + " launch " + plan.string());
     EXPECT_EQ(r.code, 2) << cases[i].text << r.output;
     EXPECT_NE(r.output.find(cases[i].expect), std::string::npos) << cases[i].text << r.output;
-    EXPECT_NE(r.output.find(plan.string()), std::string::npos) << "the message names the file: " << r.output;
+    EXPECT_NE(r.output.find(plan.string()), std::string::npos)
+        << "the message names the file: " << r.output;
   }
 }
 

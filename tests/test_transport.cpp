@@ -26,7 +26,11 @@ std::vector<a::Message> samples() {
           a::PlanMsg{1, {1, 2}, {{7, 8}, {9, 10}}},
           c,
           a::Command{9, 2, {4}, {{0.125, -0.5}}, {{30, 40}}, {MovingDisk{{1, 2}, {3, 4}}}},
-          a::States{11, 3, {5, 6}, {MovingDisk{{1, 2}, {3, 4}}, MovingDisk{{-1, -2}, {1e-300, 0.1}}}, {{7, 8}, {9, 10}}},
+          a::States{11,
+                    3,
+                    {5, 6},
+                    {MovingDisk{{1, 2}, {3, 4}}, MovingDisk{{-1, -2}, {1e-300, 0.1}}},
+                    {{7, 8}, {9, 10}}},
           a::Heartbeat{a::Role::kGroupAgent, 2, 17, 123456789012ull}};
 }
 
@@ -37,8 +41,8 @@ bool same(const a::Message& x, const a::Message& y) {
         using T = std::decay_t<decltype(l)>;
         const T& r = std::get<T>(y);
         if constexpr (std::is_same_v<T, a::Config>)
-          return l.scenario_name == r.scenario_name && l.scenario_yaml == r.scenario_yaml && l.seed == r.seed &&
-                 l.method == r.method && l.clock == r.clock;
+          return l.scenario_name == r.scenario_name && l.scenario_yaml == r.scenario_yaml &&
+                 l.seed == r.seed && l.method == r.method && l.clock == r.clock;
         else if constexpr (std::is_same_v<T, a::Hello>)
           return l.agent == r.agent && l.robots == r.robots && l.starts == r.starts;
         else if constexpr (std::is_same_v<T, a::GroupingMsg>)
@@ -46,17 +50,21 @@ bool same(const a::Message& x, const a::Message& y) {
         else if constexpr (std::is_same_v<T, a::PlanMsg>)
           return l.group == r.group && l.robots == r.robots && l.goals == r.goals;
         else if constexpr (std::is_same_v<T, a::Control>)
-          return l.step == r.step && l.stop == r.stop && l.formed == r.formed && l.failure == r.failure;
+          return l.step == r.step && l.stop == r.stop && l.formed == r.formed &&
+                 l.failure == r.failure;
         else if constexpr (std::is_same_v<T, a::Command>)
-          return l.step == r.step && l.group == r.group && l.robots == r.robots && l.preferred == r.preferred &&
-                 l.goals == r.goals && l.states.size() == r.states.size() &&
-                 l.states[0].position == r.states[0].position && l.states[0].velocity == r.states[0].velocity;
+          return l.step == r.step && l.group == r.group && l.robots == r.robots &&
+                 l.preferred == r.preferred && l.goals == r.goals &&
+                 l.states.size() == r.states.size() &&
+                 l.states[0].position == r.states[0].position &&
+                 l.states[0].velocity == r.states[0].velocity;
         else if constexpr (std::is_same_v<T, a::States>) {
-          if (l.step != r.step || l.agent != r.agent || l.robots != r.robots || l.states.size() != r.states.size() ||
-              l.goals != r.goals)
+          if (l.step != r.step || l.agent != r.agent || l.robots != r.robots ||
+              l.states.size() != r.states.size() || l.goals != r.goals)
             return false;
           for (std::size_t i = 0; i < l.states.size(); ++i)
-            if (l.states[i].position != r.states[i].position || l.states[i].velocity != r.states[i].velocity)
+            if (l.states[i].position != r.states[i].position ||
+                l.states[i].velocity != r.states[i].velocity)
               return false;
           return true;
         } else
@@ -107,12 +115,18 @@ void expect_carried(Vendor from_vendor, Vendor to_vendor, int domain) {
   EXPECT_TRUE(from->receive().empty()) << "a bus heard its own messages";
 }
 
-TEST(Transport, FastToFast) { expect_carried(Vendor::kFastDds, Vendor::kFastDds, test_domain::kTransportFastFast); }
+TEST(Transport, FastToFast) {
+  expect_carried(Vendor::kFastDds, Vendor::kFastDds, test_domain::kTransportFastFast);
+}
 TEST(Transport, CycloneToCyclone) {
   expect_carried(Vendor::kCycloneDds, Vendor::kCycloneDds, test_domain::kTransportCycCyc);
 }
-TEST(Transport, FastToCyclone) { expect_carried(Vendor::kFastDds, Vendor::kCycloneDds, test_domain::kTransportFastCyc); }
-TEST(Transport, CycloneToFast) { expect_carried(Vendor::kCycloneDds, Vendor::kFastDds, test_domain::kTransportCycFast); }
+TEST(Transport, FastToCyclone) {
+  expect_carried(Vendor::kFastDds, Vendor::kCycloneDds, test_domain::kTransportFastCyc);
+}
+TEST(Transport, CycloneToFast) {
+  expect_carried(Vendor::kCycloneDds, Vendor::kFastDds, test_domain::kTransportCycFast);
+}
 
 TEST(Transport, BadOptionsAreRejectedWithTheField) {
   auto message = [](BusOptions o) {
@@ -125,9 +139,13 @@ TEST(Transport, BadOptionsAreRejectedWithTheField) {
   };
   EXPECT_NE(message(options(Vendor::kFastDds, 233)).find("domain 233"), std::string::npos);
   EXPECT_NE(message(options(Vendor::kFastDds, -1)).find("domain -1"), std::string::npos);
-  EXPECT_NE(message(options(Vendor::kFastDds, 1, {"10.0.0.300", {"127.0.0.1"}, 50})).find("address"), std::string::npos);
-  EXPECT_NE(message(options(Vendor::kFastDds, 1, {"127.0.0.1", {"host"}, 50})).find("peers"), std::string::npos);
-  EXPECT_NE(message(options(Vendor::kFastDds, 1, {"127.0.0.1", {}, 50})).find("peers"), std::string::npos);
+  EXPECT_NE(
+      message(options(Vendor::kFastDds, 1, {"10.0.0.300", {"127.0.0.1"}, 50})).find("address"),
+      std::string::npos);
+  EXPECT_NE(message(options(Vendor::kFastDds, 1, {"127.0.0.1", {"host"}, 50})).find("peers"),
+            std::string::npos);
+  EXPECT_NE(message(options(Vendor::kFastDds, 1, {"127.0.0.1", {}, 50})).find("peers"),
+            std::string::npos);
   EXPECT_EQ(message(options(Vendor::kCycloneDds, 232)), "");
   EXPECT_THROW(parse_vendor("opendds"), std::invalid_argument);
   EXPECT_EQ(parse_vendor("cyclonedds"), Vendor::kCycloneDds);

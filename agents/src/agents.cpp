@@ -1,7 +1,8 @@
 #include "swarmform/agents/agents.hpp"
 
-#include <chrono>
 #include <fmt/format.h>
+
+#include <chrono>
 #include <limits>
 #include <stdexcept>
 
@@ -13,7 +14,8 @@ namespace {
 void check(const States& s, std::size_t robots) {
   if (s.robots.size() != s.states.size()) throw std::runtime_error("malformed States message");
   for (int id : s.robots)
-    if (id < 0 || static_cast<std::size_t>(id) >= robots) throw std::runtime_error(fmt::format("States names robot {}", id));
+    if (id < 0 || static_cast<std::size_t>(id) >= robots)
+      throw std::runtime_error(fmt::format("States names robot {}", id));
 }
 
 // Realtime: every dt of wall time; lock step: never.
@@ -26,7 +28,8 @@ std::chrono::microseconds realtime_period(const Scenario& scenario, Clock clock)
 
 // ---------------------------------------------------------------------------- judging a step
 
-StepJudge::Verdict StepJudge::judge(int step, const std::vector<MovingDisk>& states, const Points& goals) {
+StepJudge::Verdict StepJudge::judge(int step, const std::vector<MovingDisk>& states,
+                                    const Points& goals) {
   // The tally of record_step in core/src/sim.cpp, term for term, so that the sums agree.
   const double tolerance = scenario_.controller.goal_tolerance;
   Verdict v;
@@ -41,7 +44,8 @@ StepJudge::Verdict StepJudge::judge(int step, const std::vector<MovingDisk>& sta
     v.formed = true;
     return v;
   }
-  stall_.update(step, v.remaining, scenario_.controller.stall_steps, scenario_.robots.max_speed, scenario_.controller.dt);
+  stall_.update(step, v.remaining, scenario_.controller.stall_steps, scenario_.robots.max_speed,
+                scenario_.controller.dt);
   v.stalls = stall_.stalls;
   if (step == scenario_.controller.max_steps) {
     v.limit = true;
@@ -54,8 +58,8 @@ StepJudge::Verdict StepJudge::judge(int step, const std::vector<MovingDisk>& sta
 
 // ---------------------------------------------------------------------------- coordinator
 
-Coordinator::Coordinator(const Scenario& scenario, std::uint64_t seed, Method method, bool record_trajectory,
-                         Clock clock)
+Coordinator::Coordinator(const Scenario& scenario, std::uint64_t seed, Method method,
+                         bool record_trajectory, Clock clock)
     : scenario_(scenario),
       seed_(seed),
       method_(method),
@@ -69,11 +73,14 @@ Coordinator::Coordinator(const Scenario& scenario, std::uint64_t seed, Method me
 
 std::vector<Message> Coordinator::handle(const Message& m) {
   if (const auto* hello = std::get_if<Hello>(&m)) {
-    if (hello->robots.size() != hello->starts.size()) throw std::runtime_error("malformed Hello message");
+    if (hello->robots.size() != hello->starts.size())
+      throw std::runtime_error("malformed Hello message");
     agents_[hello->agent] = hello->robots;
     for (std::size_t i = 0; i < hello->robots.size(); ++i) {
       const auto id = static_cast<std::size_t>(hello->robots[i]);
-      if (id >= n_) throw std::runtime_error(fmt::format("robot agent {} hosts robot {}, but the scenario has {}", hello->agent, id, n_));
+      if (id >= n_)
+        throw std::runtime_error(fmt::format(
+            "robot agent {} hosts robot {}, but the scenario has {}", hello->agent, id, n_));
       if (!present_[id]) ++present_count_;
       present_[id] = 1;
       starts_[id] = hello->starts[i];
@@ -84,9 +91,11 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     grouped_ = true;
     const auto t0 = std::chrono::steady_clock::now();
     double objective = 0;
-    const std::vector<int> group_of = method_ == Method::kGrouped ? group_starts(scenario_, starts_, seed_, &objective)
-                                                                  : std::vector<int>(n_, 0);
-    const double grouping_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::vector<int> group_of = method_ == Method::kGrouped
+                                          ? group_starts(scenario_, starts_, seed_, &objective)
+                                          : std::vector<int>(n_, 0);
+    const double grouping_time =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     plan_ = plan_groups(scenario_, starts_, seed_, method_, group_of);
     plan_.grouping_time_s = grouping_time;
     plan_.grouping_objective = objective;
@@ -103,17 +112,20 @@ std::vector<Message> Coordinator::handle(const Message& m) {
   if (const auto* plan = std::get_if<PlanMsg>(&m)) {
     if (!grouped_) return {};  // not from this run: nobody can plan before the grouping
     if (plan->group < 0 || static_cast<std::size_t>(plan->group) >= plan_.groups.size())
-      throw std::runtime_error(fmt::format("a plan from group agent {}, but this run has {} group(s)", plan->group,
-                                           plan_.groups.size()));
+      throw std::runtime_error(
+          fmt::format("a plan from group agent {}, but this run has {} group(s)", plan->group,
+                      plan_.groups.size()));
     if (plan->goals != plan_.groups[static_cast<std::size_t>(plan->group)].goals)
-      throw std::runtime_error(fmt::format("group agent {} planned other goals than the coordinator", plan->group));
+      throw std::runtime_error(
+          fmt::format("group agent {} planned other goals than the coordinator", plan->group));
     plans_[plan->group] = *plan;
     return {};
   }
   if (const auto* s = std::get_if<States>(&m)) {
     if (!grouped_ || done_ || s->step == 0) return {};
     check(*s, n_);
-    if (s->goals.size() != s->robots.size()) throw std::runtime_error("malformed States message: goals");
+    if (s->goals.size() != s->robots.size())
+      throw std::runtime_error("malformed States message: goals");
     if (clock_ == Clock::kRealtime) {
       if (s->step <= latest_step_[s->agent]) return {};
       latest_step_[s->agent] = s->step;
@@ -159,7 +171,8 @@ std::string Coordinator::waiting_for() const {
   }
   std::string missing;
   for (const auto& [agent, robots] : agents_)
-    if (!seen_states_.has(step_, agent)) missing += fmt::format("{}robot agent {}", missing.empty() ? "" : ", ", agent);
+    if (!seen_states_.has(step_, agent))
+      missing += fmt::format("{}robot agent {}", missing.empty() ? "" : ", ", agent);
   for (std::size_t g = 0; g < plan_.groups.size(); ++g)
     if (!plans_.count(static_cast<int>(g)))
       missing += fmt::format("{}the plan of group agent {}", missing.empty() ? "" : ", ", g);
@@ -180,7 +193,9 @@ std::vector<Message> Coordinator::finish_step() {
   return out;
 }
 
-std::chrono::microseconds Coordinator::tick_period() const { return realtime_period(scenario_, clock_); }
+std::chrono::microseconds Coordinator::tick_period() const {
+  return realtime_period(scenario_, clock_);
+}
 
 // Realtime: every dt, the latest state of every robot is the swarm after step_.
 std::vector<Message> Coordinator::tick() {
@@ -200,8 +215,9 @@ std::vector<Message> Coordinator::judge(const std::vector<MovingDisk>& next, con
   if (v.formed) {
     result_.formed = stop.formed = true;
   } else if (v.limit) {
-    result_.reason = fmt::format("step limit {} reached with {} of {} robots at their goals ({} stalls)",
-                                 scenario_.controller.max_steps, v.at_goal_count, n_, result_.stalls);
+    result_.reason =
+        fmt::format("step limit {} reached with {} of {} robots at their goals ({} stalls)",
+                    scenario_.controller.max_steps, v.at_goal_count, n_, result_.stalls);
   } else {
     ++step_;
     return {};
@@ -213,7 +229,8 @@ std::vector<Message> Coordinator::judge(const std::vector<MovingDisk>& next, con
 
 // ---------------------------------------------------------------------------- group agent
 
-GroupAgent::GroupAgent(const Scenario& scenario, std::uint64_t seed, Method method, int group, Clock clock)
+GroupAgent::GroupAgent(const Scenario& scenario, std::uint64_t seed, Method method, int group,
+                       Clock clock)
     : scenario_(scenario),
       seed_(seed),
       method_(method),
@@ -225,14 +242,16 @@ GroupAgent::GroupAgent(const Scenario& scenario, std::uint64_t seed, Method meth
 std::vector<Message> GroupAgent::handle(const Message& m) {
   if (const auto* g = std::get_if<GroupingMsg>(&m)) {
     if (mine_) return {};
-    if (g->starts.size() != n_ || g->group_of.size() != n_) throw std::runtime_error("malformed Grouping message");
+    if (g->starts.size() != n_ || g->group_of.size() != n_)
+      throw std::runtime_error("malformed Grouping message");
     // Every group agent plans every group (deterministic, so they all agree, and the rule
     // that keeps letters apart needs them all) and keeps its own.
     const Plan plan = plan_groups(scenario_, g->starts, seed_, method_, g->group_of);
     mine_ = plan.groups.at(static_cast<std::size_t>(group_));
     judge_.emplace(scenario_, params_);
     if (!params_.reassign) {  // keep the plan's assignment: robots[i] -> goals[i]
-      for (std::size_t i = 0; i < mine_->robots.size(); ++i) warm_.row_to_col.push_back(static_cast<int>(i));
+      for (std::size_t i = 0; i < mine_->robots.size(); ++i)
+        warm_.row_to_col.push_back(static_cast<int>(i));
       have_warm_ = true;
     }
     auto& start = states_[0];
@@ -247,11 +266,13 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
   if (const auto* s = std::get_if<States>(&m)) {
     if (s->step == 0) return {};
     check(*s, n_);
-    if (s->goals.size() != s->robots.size()) throw std::runtime_error("malformed States message: goals");
+    if (s->goals.size() != s->robots.size())
+      throw std::runtime_error("malformed States message: goals");
     if (clock_ == Clock::kRealtime) {
       if (latest_.empty() || s->step <= latest_step_[s->agent]) return {};
       latest_step_[s->agent] = s->step;
-      for (std::size_t i = 0; i < s->robots.size(); ++i) latest_[static_cast<std::size_t>(s->robots[i])] = s->states[i];
+      for (std::size_t i = 0; i < s->robots.size(); ++i)
+        latest_[static_cast<std::size_t>(s->robots[i])] = s->states[i];
       return {};
     }
     if (s->step < next_ - 1 || !seen_states_.first(s->step, s->agent)) return {};
@@ -281,13 +302,15 @@ std::string GroupAgent::waiting_for() const {
                      it == states_count_.end() ? 0 : it->second, n_);
 }
 
-Command GroupAgent::command(int k, const std::vector<MovingDisk>& before, const StepJudge::Verdict* v) {
+Command GroupAgent::command(int k, const std::vector<MovingDisk>& before,
+                            const StepJudge::Verdict* v) {
   Points positions;
   for (int id : mine_->robots) positions.push_back(before[static_cast<std::size_t>(id)].position);
   const bool breaking = v && v->breaking;
   ControllerParams p = params_;
   p.steer_around = !breaking;
-  GroupCommand cmd = group_step(positions, mine_->goals, have_warm_ ? &warm_ : nullptr, scenario_.obstacles, p);
+  GroupCommand cmd =
+      group_step(positions, mine_->goals, have_warm_ ? &warm_ : nullptr, scenario_.obstacles, p);
   warm_ = std::move(cmd.assignment);
   have_warm_ = true;
   Command out;
@@ -298,7 +321,8 @@ Command GroupAgent::command(int k, const std::vector<MovingDisk>& before, const 
     const auto id = static_cast<std::size_t>(mine_->robots[i]);
     Vec2 pref = cmd.preferred[i];
     if (breaking)
-      pref = break_symmetry(id, pref, v->at_goal[id], v->near_unfinished[id], v->stalls, scenario_.robots.max_speed);
+      pref = break_symmetry(id, pref, v->at_goal[id], v->near_unfinished[id], v->stalls,
+                            scenario_.robots.max_speed);
     out.preferred.push_back(pref);
     out.goals.push_back(mine_->goals[static_cast<std::size_t>(cmd.goal_of_robot[i])]);
   }
@@ -329,7 +353,9 @@ std::vector<Message> GroupAgent::try_step() {
   return out;
 }
 
-std::chrono::microseconds GroupAgent::tick_period() const { return realtime_period(scenario_, clock_); }
+std::chrono::microseconds GroupAgent::tick_period() const {
+  return realtime_period(scenario_, clock_);
+}
 
 // Realtime: every dt, commands from the latest state of every robot (no stall breaking).
 std::vector<Message> GroupAgent::tick() {
@@ -339,7 +365,8 @@ std::vector<Message> GroupAgent::tick() {
 
 // ---------------------------------------------------------------------------- robot agent
 
-RobotAgent::RobotAgent(const Scenario& scenario, int agent, std::vector<int> robots, Points starts, Clock clock)
+RobotAgent::RobotAgent(const Scenario& scenario, int agent, std::vector<int> robots, Points starts,
+                       Clock clock)
     : scenario_(scenario),
       agent_(agent),
       robots_(std::move(robots)),
@@ -362,7 +389,8 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
     return try_step();
   }
   if (const auto* c = std::get_if<Command>(&m)) {
-    if (c->robots.size() != c->preferred.size() || c->robots.size() != c->goals.size() || c->states.size() != n_)
+    if (c->robots.size() != c->preferred.size() || c->robots.size() != c->goals.size() ||
+        c->states.size() != n_)
       throw std::runtime_error("malformed Command message");
     if (!groups_.empty() && !groups_.count(c->group)) return {};
     if (clock_ == Clock::kRealtime) {
@@ -400,8 +428,8 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
 std::string RobotAgent::waiting_for() const {
   if (groups_.empty()) return "the grouping";
   const auto it = commands_count_.find(step_);
-  return fmt::format("step {}: commands of {} of {} group(s)", step_, it == commands_count_.end() ? 0 : it->second,
-                     groups_.size());
+  return fmt::format("step {}: commands of {} of {} group(s)", step_,
+                     it == commands_count_.end() ? 0 : it->second, groups_.size());
 }
 
 // Lock step: step k once every group of my robots has sent Command{k}.
@@ -412,8 +440,8 @@ std::vector<Message> RobotAgent::try_step() {
     const NeighborGrid grid(before, params_.orca.neighbor_dist);
     States s{step_, agent_, robots_, {}, goal_[step_]};
     for (std::size_t j = 0; j < robots_.size(); ++j)
-      s.states.push_back(robot_step(static_cast<std::size_t>(robots_[j]), step_, before, grid, scenario_.obstacles,
-                                    preferred_[step_][j], params_));
+      s.states.push_back(robot_step(static_cast<std::size_t>(robots_[j]), step_, before, grid,
+                                    scenario_.obstacles, preferred_[step_][j], params_));
     before_.erase(step_);
     preferred_.erase(step_);
     goal_.erase(step_);
@@ -425,19 +453,22 @@ std::vector<Message> RobotAgent::try_step() {
   return out;
 }
 
-std::chrono::microseconds RobotAgent::tick_period() const { return realtime_period(scenario_, clock_); }
+std::chrono::microseconds RobotAgent::tick_period() const {
+  return realtime_period(scenario_, clock_);
+}
 
 // Realtime: one step of my robots with what I know now: my robots' states are exact, the
 // others' come from the latest command.
 std::vector<Message> RobotAgent::tick() {
   if (done_ || !latest_) return {};
   std::vector<MovingDisk> before = *latest_;
-  for (std::size_t j = 0; j < robots_.size(); ++j) before[static_cast<std::size_t>(robots_[j])] = mine_[j];
+  for (std::size_t j = 0; j < robots_.size(); ++j)
+    before[static_cast<std::size_t>(robots_[j])] = mine_[j];
   const NeighborGrid grid(before, params_.orca.neighbor_dist);
   States s{step_, agent_, robots_, {}, goal_[0]};
   for (std::size_t j = 0; j < robots_.size(); ++j)
-    s.states.push_back(robot_step(static_cast<std::size_t>(robots_[j]), step_, before, grid, scenario_.obstacles,
-                                  preferred_[0][j], params_));
+    s.states.push_back(robot_step(static_cast<std::size_t>(robots_[j]), step_, before, grid,
+                                  scenario_.obstacles, preferred_[0][j], params_));
   mine_ = s.states;
   ++step_;
   return {s};
@@ -467,7 +498,8 @@ class MemoryEndpoint : public Bus {
 
 std::unique_ptr<Bus> MemoryHub::endpoint() { return std::make_unique<MemoryEndpoint>(*this); }
 
-InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method method, int robots_per_agent) {
+InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method method,
+                            int robots_per_agent) {
   const auto t0 = std::chrono::steady_clock::now();
   MemoryHub hub;
   const Points starts = make_starts(scenario, seed);
@@ -501,7 +533,8 @@ InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method
     if (!moved) throw std::runtime_error("in-process run: no message moved, the protocol is stuck");
   }
   InProcessRun run{coord->plan(), coord->result()};
-  run.result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  run.result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return run;
 }
 

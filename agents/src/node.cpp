@@ -17,9 +17,12 @@ double seconds(Wall::duration d) { return std::chrono::duration<double>(d).count
 
 std::string role_name(Role role) {
   switch (role) {
-    case Role::kCoordinator: return "coordinator";
-    case Role::kGroupAgent: return "group agent";
-    case Role::kRobotAgent: return "robot agent";
+    case Role::kCoordinator:
+      return "coordinator";
+    case Role::kGroupAgent:
+      return "group agent";
+    case Role::kRobotAgent:
+      return "robot agent";
   }
   return "unknown role";
 }
@@ -53,7 +56,8 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
   try {
     for (const auto& m : agent.start()) bus.publish(m);
     while (!agent.done()) {
-      if (o.interrupted && o.interrupted->load()) return fail(fmt::format("{} {} interrupted", role_name(o.role), o.id));
+      if (o.interrupted && o.interrupted->load())
+        return fail(fmt::format("{} {} interrupted", role_name(o.role), o.id));
       const auto now = Wall::now();
       if (now >= next_beat) {
         bus.publish(Heartbeat{o.role, o.id, last_step, ++beats});
@@ -62,16 +66,19 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
         for (const auto& [who, when] : last_heard)
           if (now - when > o.lost_after)
             return fail(fmt::format("{} {} lost: silent for {:.1f} s (killed, stopped or cut off)",
-                                    role_name(static_cast<Role>(who.first)), who.second, seconds(now - when)));
+                                    role_name(static_cast<Role>(who.first)), who.second,
+                                    seconds(now - when)));
         if (coordinator && o.started && !o.started() && now - t0 > o.start_timeout)
-          return fail(fmt::format("the run did not start within {:.0f} s: still waiting for {}", seconds(o.start_timeout),
+          return fail(fmt::format("the run did not start within {:.0f} s: still waiting for {}",
+                                  seconds(o.start_timeout),
                                   o.waiting_for ? o.waiting_for() : "its peers"));
         if (o.step) {
           if (const int k = o.step(); k != watched_step) {
             watched_step = k;
             step_since = now;
           } else if (k > 0 && now - step_since > o.stuck_after) {
-            return fail(fmt::format("stuck: no progress for {:.0f} s, still waiting for {}", seconds(now - step_since),
+            return fail(fmt::format("stuck: no progress for {:.0f} s, still waiting for {}",
+                                    seconds(now - step_since),
                                     o.waiting_for ? o.waiting_for() : "its peers"));
           }
         }
@@ -86,11 +93,14 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
       }
       const auto wake = tick_period.count() > 0 ? std::min(next_beat, next_tick) : next_beat;
       const auto left = std::chrono::duration_cast<std::chrono::microseconds>(wake - Wall::now());
-      if (left.count() > 0) bus.wait(std::chrono::duration_cast<std::chrono::milliseconds>(left + std::chrono::microseconds(999)));
+      if (left.count() > 0)
+        bus.wait(std::chrono::duration_cast<std::chrono::milliseconds>(
+            left + std::chrono::microseconds(999)));
       for (const auto& m : bus.receive()) {
         if (const auto* h = std::get_if<Heartbeat>(&m)) {
           // Robot and group agents watch the coordinator; the coordinator watches everyone.
-          if (coordinator || h->role == Role::kCoordinator) last_heard[{static_cast<int>(h->role), h->id}] = Wall::now();
+          if (coordinator || h->role == Role::kCoordinator)
+            last_heard[{static_cast<int>(h->role), h->id}] = Wall::now();
           heard_coordinator = heard_coordinator || h->role == Role::kCoordinator;
           continue;
         }
@@ -109,7 +119,8 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
           if (c->stop && !c->failure.empty()) {
             const std::string mine = agent.waiting_for();
             agent.handle(m);
-            result.failure = c->failure + (mine.empty() ? "" : " (this process was waiting for " + mine + ")");
+            result.failure =
+                c->failure + (mine.empty() ? "" : " (this process was waiting for " + mine + ")");
             return result;
           }
           last_step = c->step - 1;

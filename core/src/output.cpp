@@ -26,8 +26,8 @@ void write_json(const fs::path& path, const nlohmann::json& j) {
   if (!f) throw InputError(path.string(), "--out", "cannot write the file");
 }
 
-void write_run(const fs::path& dir, const Scenario& s, const Plan& plan, const SimResult& r, std::uint64_t seed,
-               double wall_time_s, const nlohmann::json& extra) {
+void write_run(const fs::path& dir, const Scenario& s, const Plan& plan, const SimResult& r,
+               std::uint64_t seed, double wall_time_s, const nlohmann::json& extra) {
   nlohmann::json report = report_json(s, plan, r);
   report["wall_time_s"] = wall_time_s;
   for (const auto& [key, value] : extra.items()) report[key] = value;
@@ -35,15 +35,18 @@ void write_run(const fs::path& dir, const Scenario& s, const Plan& plan, const S
   write_trajectory_csv((dir / "trajectory.csv").string(), r, s.controller.dt);
   render_run(read_run(dir.string()), dir.string());
 
-  fmt::print("{}: {} robots, {} group(s), method {}, seed {}\n", s.name, s.robots.count, plan.groups.size(),
-             to_string(plan.method), seed);
-  fmt::print("  formed {}  steps {}  makespan {:.2f} s  total distance {:.2f}\n", r.formed ? "yes" : "NO", r.steps,
-             r.sim_time_s, r.total_distance);
-  fmt::print("  min robot distance {:.4f} (2r = {:.4f})  min obstacle clearance {}  wall {:.1f} ms\n",
-             r.min_robot_distance, 2 * s.robots.radius,
-             std::isfinite(r.min_obstacle_clearance) ? fmt::format("{:.4f}", r.min_obstacle_clearance) : "-",
-             wall_time_s * 1e3);
-  fmt::print("  wrote {}, {} and pictures\n", (dir / "report.json").string(), (dir / "trajectory.csv").string());
+  fmt::print("{}: {} robots, {} group(s), method {}, seed {}\n", s.name, s.robots.count,
+             plan.groups.size(), to_string(plan.method), seed);
+  fmt::print("  formed {}  steps {}  makespan {:.2f} s  total distance {:.2f}\n",
+             r.formed ? "yes" : "NO", r.steps, r.sim_time_s, r.total_distance);
+  fmt::print(
+      "  min robot distance {:.4f} (2r = {:.4f})  min obstacle clearance {}  wall {:.1f} ms\n",
+      r.min_robot_distance, 2 * s.robots.radius,
+      std::isfinite(r.min_obstacle_clearance) ? fmt::format("{:.4f}", r.min_obstacle_clearance)
+                                              : "-",
+      wall_time_s * 1e3);
+  fmt::print("  wrote {}, {} and pictures\n", (dir / "report.json").string(),
+             (dir / "trajectory.csv").string());
   fmt::print("  player: {}\n", fs::absolute(dir / "player.html").string());
   if (!r.formed) fmt::print(stderr, "not formed: {}\n", r.reason);
 }

@@ -69,7 +69,8 @@ LaunchResult run_processes(const std::vector<ProcessSpec>& processes, const Laun
     if (group == 0) group = pid;
     running[pid] = i;
   }
-  bool failed = false, interrupted = false, coordinator_done = false, terminated = false, killed = false;
+  bool failed = false, interrupted = false, coordinator_done = false, terminated = false,
+       killed = false;
   Clock::time_point deadline = Clock::time_point::max();  // then SIGTERM
   Clock::time_point kill_at = Clock::time_point::max();   // then SIGKILL
   auto terminate_all = [&](Clock::time_point now) {
@@ -94,10 +95,13 @@ LaunchResult run_processes(const std::vector<ProcessSpec>& processes, const Laun
         if (deadline == Clock::time_point::max()) deadline = now + o.grace;
       } else if (code != 0 && !terminated) {
         failed = true;
-        result.problems.push_back(WIFEXITED(status) ? fmt::format("{} exited with code {}", p.name, code)
-                                                    : fmt::format("{} was killed by signal {}", p.name, WTERMSIG(status)));
+        result.problems.push_back(
+            WIFEXITED(status)
+                ? fmt::format("{} exited with code {}", p.name, code)
+                : fmt::format("{} was killed by signal {}", p.name, WTERMSIG(status)));
         // The coordinator notices the loss and stops the run; give it the time to say so.
-        if (deadline == Clock::time_point::max()) deadline = now + o.grace + std::chrono::seconds(2);
+        if (deadline == Clock::time_point::max())
+          deadline = now + o.grace + std::chrono::seconds(2);
       }
       continue;
     }
@@ -123,9 +127,12 @@ LaunchResult run_processes(const std::vector<ProcessSpec>& processes, const Laun
   bool has_coordinator = false;
   for (const auto& p : processes) has_coordinator = has_coordinator || p.coordinator;
   if (!has_coordinator && !failed) result.exit_code = 0;  // a host without the coordinator
-  if (interrupted) result.exit_code = 130;
-  else if (failed && result.exit_code == 0) result.exit_code = 1;
-  else if (has_coordinator && !coordinator_done) result.exit_code = 1;
+  if (interrupted)
+    result.exit_code = 130;
+  else if (failed && result.exit_code == 0)
+    result.exit_code = 1;
+  else if (has_coordinator && !coordinator_done)
+    result.exit_code = 1;
   signal(SIGINT, SIG_DFL);
   signal(SIGTERM, SIG_DFL);
   return result;

@@ -50,7 +50,8 @@ void lend(dds_sequence_swarmform_wire_Point& seq, const Points& v, Scratch& s) {
 }
 void lend(dds_sequence_swarmform_wire_Motion& seq, const std::vector<MovingDisk>& v, Scratch& s) {
   auto& b = s.motions.emplace_back();
-  for (const auto& d : v) b.push_back({d.position.x(), d.position.y(), d.velocity.x(), d.velocity.y()});
+  for (const auto& d : v)
+    b.push_back({d.position.x(), d.position.y(), d.velocity.x(), d.velocity.y()});
   lend(seq, b.data(), b.size());
 }
 std::vector<MovingDisk> motions(const dds_sequence_swarmform_wire_Motion& s) {
@@ -89,21 +90,27 @@ void to_wire(const a::Hello& m, swarmform_wire_Hello& o, Scratch& s) {
   lend(o.robots, m.robots, s);
   lend(o.starts, m.starts, s);
 }
-a::Hello from_wire(const swarmform_wire_Hello& o) { return {o.agent, ints(o.robots), points(o.starts)}; }
+a::Hello from_wire(const swarmform_wire_Hello& o) {
+  return {o.agent, ints(o.robots), points(o.starts)};
+}
 
 void to_wire(const a::GroupingMsg& m, swarmform_wire_Grouping& o, Scratch& s) {
   o.run = 0;
   lend(o.group_of, m.group_of, s);
   lend(o.starts, m.starts, s);
 }
-a::GroupingMsg from_wire(const swarmform_wire_Grouping& o) { return {ints(o.group_of), points(o.starts)}; }
+a::GroupingMsg from_wire(const swarmform_wire_Grouping& o) {
+  return {ints(o.group_of), points(o.starts)};
+}
 
 void to_wire(const a::PlanMsg& m, swarmform_wire_GroupPlan& o, Scratch& s) {
   o.group = m.group;
   lend(o.robots, m.robots, s);
   lend(o.goals, m.goals, s);
 }
-a::PlanMsg from_wire(const swarmform_wire_GroupPlan& o) { return {o.group, ints(o.robots), points(o.goals)}; }
+a::PlanMsg from_wire(const swarmform_wire_GroupPlan& o) {
+  return {o.group, ints(o.robots), points(o.goals)};
+}
 
 void to_wire(const a::Control& m, swarmform_wire_RunControl& o, Scratch&) {
   o.run = 0;
@@ -175,17 +182,20 @@ SWARMFORM_WIRE(Heartbeat, Heartbeat)
 #undef SWARMFORM_WIRE
 
 void check(dds_return_t rc, const std::string& what) {
-  if (rc < 0) throw std::runtime_error(fmt::format("Cyclone DDS: {}: {}", what, dds_strretcode(rc)));
+  if (rc < 0)
+    throw std::runtime_error(fmt::format("Cyclone DDS: {}: {}", what, dds_strretcode(rc)));
 }
 
 dds_qos_t* make_qos(TopicQos t) {
   dds_qos_t* q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  dds_qset_durability(q, t.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  dds_qset_durability(q,
+                      t.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, t.depth);
   // Cyclone keeps historical data (for readers matched late) by this setting, not by the
   // history above; its default of one sample per key loses step 0 once step 1 is written.
-  dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, t.depth, kMaxInstances * t.depth, kMaxInstances, t.depth);
+  dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, t.depth, kMaxInstances * t.depth,
+                              kMaxInstances, t.depth);
   dds_qset_resource_limits(q, kMaxInstances * t.depth, kMaxInstances, t.depth);
   const dds_data_representation_id_t xcdr1[] = {DDS_DATA_REPRESENTATION_XCDR1};
   dds_qset_data_representation(q, 1, xcdr1);
@@ -220,7 +230,8 @@ class CycloneTopic {
   }
   bool writes() const { return writer_ > 0; }
   void write(const Msg& m) {
-    if (writer_ <= 0) throw std::logic_error(fmt::format("this process's role does not write {}", name_));
+    if (writer_ <= 0)
+      throw std::logic_error(fmt::format("this process's role does not write {}", name_));
     Wire out{};
     Scratch scratch;
     to_wire(m, out, scratch);
@@ -238,7 +249,8 @@ class CycloneTopic {
       const int n = dds_take(reader, samples, infos, kBatch, kBatch);
       if (n <= 0) return;
       for (int i = 0; i < n; ++i)
-        if (infos[i].valid_data) self->inbox_.push(from_wire(*static_cast<const Wire*>(samples[i])));
+        if (infos[i].valid_data)
+          self->inbox_.push(from_wire(*static_cast<const Wire*>(samples[i])));
       dds_return_loan(reader, samples, n);
     }
   }
@@ -267,7 +279,8 @@ std::string config_xml(const Network& n) {
       "<AllowMulticast>false</AllowMulticast></General>"
       "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
       "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
-      "<Peers>{}</Peers><LeaseDuration>6s</LeaseDuration><SPDPInterval>1s</SPDPInterval></Discovery>"
+      "<Peers>{}</Peers><LeaseDuration>6s</LeaseDuration><SPDPInterval>1s</SPDPInterval></"
+      "Discovery>"
       "<Tracing><Verbosity>none</Verbosity></Tracing>"
       "</Domain></CycloneDDS>",
       n.address, n.max_participants_per_host, peers);
@@ -280,7 +293,8 @@ class CycloneBus : public TopicBus<CycloneTopic> {
       std::lock_guard lock(domains().mutex);
       auto& [handle, users] = domains().open[domain_];
       if (users == 0) {
-        handle = dds_create_domain(static_cast<dds_domainid_t>(domain_), config_xml(o.network).c_str());
+        handle =
+            dds_create_domain(static_cast<dds_domainid_t>(domain_), config_xml(o.network).c_str());
         if (handle < 0) {
           domains().open.erase(domain_);
           check(handle, fmt::format("create domain {}", domain_));
@@ -316,6 +330,8 @@ class CycloneBus : public TopicBus<CycloneTopic> {
 
 }  // namespace
 
-std::unique_ptr<DdsBus> open_cyclone_bus(const BusOptions& options) { return std::make_unique<CycloneBus>(options); }
+std::unique_ptr<DdsBus> open_cyclone_bus(const BusOptions& options) {
+  return std::make_unique<CycloneBus>(options);
+}
 
 }  // namespace swarmform::transport

@@ -2,6 +2,8 @@
 // only (builtin transports, and with them shared memory, are off), unicast discovery with
 // explicit peers, a 2 s participant lease, explicit resource limits and a 100 ms heartbeat.
 // docs/dds-notes.md says why each setting is there.
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fmt/format.h>
 
 #include <cstdlib>
@@ -14,8 +16,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -135,7 +135,8 @@ void to_wire(const a::Command& m, w::Command& o) {
   o.states(wire(m.states));
 }
 a::Command from_wire(const w::Command& o) {
-  return {o.step(), o.group(), o.robots(), plain(o.preferred()), plain(o.goals()), plain(o.states())};
+  return {o.step(),         o.group(),        o.robots(), plain(o.preferred()),
+          plain(o.goals()), plain(o.states())};
 }
 
 void to_wire(const a::States& m, w::RobotStates& o) {
@@ -155,17 +156,19 @@ void to_wire(const a::Heartbeat& m, w::Heartbeat& o) {
   o.step(m.step);
   o.beat(m.beat);
 }
-a::Heartbeat from_wire(const w::Heartbeat& o) { return {static_cast<a::Role>(o.role()), o.id(), o.step(), o.beat()}; }
+a::Heartbeat from_wire(const w::Heartbeat& o) {
+  return {static_cast<a::Role>(o.role()), o.id(), o.step(), o.beat()};
+}
 
 // ------------------------------------------------------------------ topics
 
 template <class Msg>
 struct Traits;
-#define SWARMFORM_WIRE(MSG, WIRE)         \
-  template <>                             \
-  struct Traits<a::MSG> {                 \
-    using Wire = w::WIRE;                 \
-    using PubSub = w::WIRE##PubSubType;   \
+#define SWARMFORM_WIRE(MSG, WIRE)       \
+  template <>                           \
+  struct Traits<a::MSG> {               \
+    using Wire = w::WIRE;               \
+    using PubSub = w::WIRE##PubSubType; \
   };
 SWARMFORM_WIRE(Config, RunConfig)
 SWARMFORM_WIRE(Hello, Hello)
@@ -180,7 +183,8 @@ SWARMFORM_WIRE(Heartbeat, Heartbeat)
 template <class Q>
 void common_qos(Q& q, TopicQos t) {
   q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-  q.durability().kind = t.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  q.durability().kind =
+      t.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
   q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = t.depth;
   q.resource_limits().max_instances = kMaxInstances;
@@ -197,7 +201,8 @@ class FastTopic : public dds::DataReaderListener {
  public:
   using Wire = typename Traits<Msg>::Wire;
   using Message = Msg;
-  FastTopic(dds::DomainParticipant* p, dds::Publisher* pub, dds::Subscriber* sub, Inbox& inbox, std::string name)
+  FastTopic(dds::DomainParticipant* p, dds::Publisher* pub, dds::Subscriber* sub, Inbox& inbox,
+            std::string name)
       : inbox_(inbox), pub_(pub), sub_(sub), name_(std::move(name)) {
     dds::TypeSupport type(new typename Traits<Msg>::PubSub());
     type.register_type(p);  // once per participant; later calls for the same type are no-ops
@@ -211,28 +216,33 @@ class FastTopic : public dds::DataReaderListener {
       common_qos(wq, TopicOf<Msg>::qos);
       wq.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100'000'000);
       writer_ = pub_->create_datawriter(topic_, wq);
-      if (!writer_) throw std::runtime_error(fmt::format("Fast DDS: cannot create a writer on {}", name_));
+      if (!writer_)
+        throw std::runtime_error(fmt::format("Fast DDS: cannot create a writer on {}", name_));
       own_ = writer_->get_instance_handle();
     }
     if (read && !reader_) {
       dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
       common_qos(rq, TopicOf<Msg>::qos);
       reader_ = sub_->create_datareader(topic_, rq, this, dds::StatusMask::data_available());
-      if (!reader_) throw std::runtime_error(fmt::format("Fast DDS: cannot create a reader on {}", name_));
+      if (!reader_)
+        throw std::runtime_error(fmt::format("Fast DDS: cannot create a reader on {}", name_));
     }
   }
   bool writes() const { return writer_ != nullptr; }
   void write(const Msg& m) {
-    if (!writer_) throw std::logic_error(fmt::format("this process's role does not write {}", name_));
+    if (!writer_)
+      throw std::logic_error(fmt::format("this process's role does not write {}", name_));
     Wire out;
     to_wire(m, out);
-    if (writer_->write(&out) != true) throw std::runtime_error(fmt::format("Fast DDS: write on {} failed", name_));
+    if (writer_->write(&out) != true)
+      throw std::runtime_error(fmt::format("Fast DDS: write on {} failed", name_));
   }
   void on_data_available(dds::DataReader* reader) override {
     Wire in;
     dds::SampleInfo info;
     while (reader->take_next_sample(&in, &info) == ReturnCode_t::RETCODE_OK)
-      if (info.valid_data && (!writer_ || info.publication_handle != own_)) inbox_.push(from_wire(in));
+      if (info.valid_data && (!writer_ || info.publication_handle != own_))
+        inbox_.push(from_wire(in));
   }
 
  private:
@@ -250,8 +260,8 @@ class FastTopic : public dds::DataReaderListener {
 // directory, or these variables, would change the transports and discovery.
 void sanitize_environment() {
   setenv("SKIP_DEFAULT_XML_FILE", "1", 1);
-  for (const char* v : {"FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE", "ROS_DISCOVERY_SERVER",
-                        "ROS_SUPER_CLIENT", "FASTDDS_ENVIRONMENT_FILE"})
+  for (const char* v : {"FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE",
+                        "ROS_DISCOVERY_SERVER", "ROS_SUPER_CLIENT", "FASTDDS_ENVIRONMENT_FILE"})
     unsetenv(v);
 }
 
@@ -269,7 +279,8 @@ dds::DomainParticipantQos participant_qos(const BusOptions& o) {
   q.transport().use_builtin_transports = false;
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = {o.network.address};
-  udp->maxInitialPeersRange = static_cast<std::uint32_t>(o.network.max_participants_per_host);  // default 4!
+  udp->maxInitialPeersRange =
+      static_cast<std::uint32_t>(o.network.max_participants_per_host);  // default 4!
   q.transport().user_transports.push_back(udp);
   auto& wire = q.wire_protocol();
   auto& b = wire.builtin;
@@ -297,8 +308,11 @@ class FastBus : public TopicBus<FastTopic> {
   explicit FastBus(const BusOptions& o) : TopicBus(o) {
     sanitize_environment();
     auto* factory = dds::DomainParticipantFactory::get_instance();
-    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain), participant_qos(o));
-    if (!participant_) throw std::runtime_error(fmt::format("Fast DDS: cannot create a participant on domain {}", o.domain));
+    participant_ =
+        factory->create_participant(static_cast<dds::DomainId_t>(o.domain), participant_qos(o));
+    if (!participant_)
+      throw std::runtime_error(
+          fmt::format("Fast DDS: cannot create a participant on domain {}", o.domain));
     auto* pub = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     auto* sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (!pub || !sub) throw std::runtime_error("Fast DDS: cannot create publisher and subscriber");
@@ -318,6 +332,8 @@ class FastBus : public TopicBus<FastTopic> {
 
 }  // namespace
 
-std::unique_ptr<DdsBus> open_fast_bus(const BusOptions& options) { return std::make_unique<FastBus>(options); }
+std::unique_ptr<DdsBus> open_fast_bus(const BusOptions& options) {
+  return std::make_unique<FastBus>(options);
+}
 
 }  // namespace swarmform::transport

@@ -20,25 +20,35 @@ extern "C" void process_on_signal(int) { g_interrupted.store(true); }
 }  // namespace
 
 void add_process_options(CLI::App& app, ProcessOptions& o) {
-  app.add_option("--scenario", o.scenario, "scenario file (YAML); every process of a run names the same")->required();
+  app.add_option("--scenario", o.scenario,
+                 "scenario file (YAML); every process of a run names the same")
+      ->required();
   app.add_option("--seed", o.seed, "seed of the random starts (default: the scenario's)");
-  app.add_option("--method", o.method, "grouped or whole")->check(CLI::IsMember({"grouped", "whole"}));
+  app.add_option("--method", o.method, "grouped or whole")
+      ->check(CLI::IsMember({"grouped", "whole"}));
   app.add_option("--dds", o.dds, "cyclonedds (default) or fastdds");
-  app.add_option("--clock", o.clock, "lockstep (default) or realtime; every process of a run the same");
+  app.add_option("--clock", o.clock,
+                 "lockstep (default) or realtime; every process of a run the same");
   app.add_option("--domain", o.domain, "DDS domain id, 0..232");
-  app.add_option("--address", o.address, "this host's address on the swarm network (default 127.0.0.1)");
-  app.add_option("--peers", o.peers, "addresses of the hosts to discover (default: --address)")->delimiter(',');
-  app.add_option("--max-participants", o.max_participants, "DDS participants per host to probe, 1..119 (default 100)");
-  app.add_option("--lost-after", o.lost_after_s, "seconds of silence after which a peer is lost (default 2)");
-  app.add_option("--start-timeout", o.start_timeout_s, "seconds for everyone to show up (default 30)");
+  app.add_option("--address", o.address,
+                 "this host's address on the swarm network (default 127.0.0.1)");
+  app.add_option("--peers", o.peers, "addresses of the hosts to discover (default: --address)")
+      ->delimiter(',');
+  app.add_option("--max-participants", o.max_participants,
+                 "DDS participants per host to probe, 1..119 (default 100)");
+  app.add_option("--lost-after", o.lost_after_s,
+                 "seconds of silence after which a peer is lost (default 2)");
+  app.add_option("--start-timeout", o.start_timeout_s,
+                 "seconds for everyone to show up (default 30)");
 }
 
 agents::Config Process::config() const {
-  return {scenario.name, scenario_text, seed, method == Method::kWhole ? 1 : 0, clock == agents::Clock::kRealtime ? 1 : 0};
+  return {scenario.name, scenario_text, seed, method == Method::kWhole ? 1 : 0,
+          clock == agents::Clock::kRealtime ? 1 : 0};
 }
 
-Process resolve(const ProcessOptions& o, const std::string& participant_name, agents::Role role, int group,
-                std::vector<int> robots) {
+Process resolve(const ProcessOptions& o, const std::string& participant_name, agents::Role role,
+                int group, std::vector<int> robots) {
   Process p;
   p.scenario = load_scenario(o.scenario);
   std::ifstream f(o.scenario);
@@ -48,7 +58,8 @@ Process resolve(const ProcessOptions& o, const std::string& participant_name, ag
   p.seed = o.seed.value_or(p.scenario.robots.seed);
   p.method = o.method == "whole" ? Method::kWhole : Method::kGrouped;
   if (o.clock != "lockstep" && o.clock != "realtime")
-    throw InputError("command line", "--clock", fmt::format("'{}': use lockstep or realtime", o.clock));
+    throw InputError("command line", "--clock",
+                     fmt::format("'{}': use lockstep or realtime", o.clock));
   p.clock = o.clock == "realtime" ? agents::Clock::kRealtime : agents::Clock::kLockstep;
   try {
     p.bus.vendor = parse_vendor(o.dds);
@@ -75,7 +86,8 @@ Process resolve(const ProcessOptions& o, const std::string& participant_name, ag
   return p;
 }
 
-agents::NodeOptions node_options(const ProcessOptions& o, const Process& p, agents::Role role, int id) {
+agents::NodeOptions node_options(const ProcessOptions& o, const Process& p, agents::Role role,
+                                 int id) {
   std::signal(SIGINT, process_on_signal);
   std::signal(SIGTERM, process_on_signal);
   agents::NodeOptions n;
@@ -86,14 +98,16 @@ agents::NodeOptions node_options(const ProcessOptions& o, const Process& p, agen
   n.interrupted = &g_interrupted;
   const agents::Config mine = p.config();
   n.check_config = [mine](const agents::Config& theirs) -> std::string {
-    if (theirs.scenario_yaml != mine.scenario_yaml || theirs.seed != mine.seed || theirs.method != mine.method ||
-        theirs.clock != mine.clock)
+    if (theirs.scenario_yaml != mine.scenario_yaml || theirs.seed != mine.seed ||
+        theirs.method != mine.method || theirs.clock != mine.clock)
       return fmt::format(
-          "the coordinator runs scenario '{}' (seed {}, method {}, clock {}), but this process was started with '{}' "
-          "(seed {}, method {}, clock {}); give every process the same --scenario, --seed, --method and --clock",
+          "the coordinator runs scenario '{}' (seed {}, method {}, clock {}), but this process was "
+          "started with '{}' "
+          "(seed {}, method {}, clock {}); give every process the same --scenario, --seed, "
+          "--method and --clock",
           theirs.scenario_name, theirs.seed, theirs.method ? "whole" : "grouped",
-          theirs.clock ? "realtime" : "lockstep", mine.scenario_name, mine.seed, mine.method ? "whole" : "grouped",
-          mine.clock ? "realtime" : "lockstep");
+          theirs.clock ? "realtime" : "lockstep", mine.scenario_name, mine.seed,
+          mine.method ? "whole" : "grouped", mine.clock ? "realtime" : "lockstep");
     return "";
   };
   return n;

@@ -22,12 +22,12 @@ namespace swarmform::transport {
 // The name, role-table entry and QoS of each message's topic, the same for both vendors.
 template <class Msg>
 struct TopicOf;
-#define SWARMFORM_TOPIC_OF(MSG, NAME, QOS, TOPIC)     \
-  template <>                                         \
-  struct TopicOf<agents::MSG> {                       \
-    static constexpr const char* name = NAME;         \
-    static constexpr TopicQos qos = QOS;              \
-    static constexpr Topic topic = Topic::TOPIC;      \
+#define SWARMFORM_TOPIC_OF(MSG, NAME, QOS, TOPIC) \
+  template <>                                     \
+  struct TopicOf<agents::MSG> {                   \
+    static constexpr const char* name = NAME;     \
+    static constexpr TopicQos qos = QOS;          \
+    static constexpr Topic topic = Topic::TOPIC;  \
   };
 SWARMFORM_TOPIC_OF(Config, kConfigTopic, kOnceQos, kConfig)
 SWARMFORM_TOPIC_OF(Hello, kHelloTopic, kOnceQos, kHello)
@@ -45,20 +45,26 @@ class TopicBus : public DdsBus {
   using DdsBus::DdsBus;
 
   void publish(const agents::Message& m) override {
-    if (const auto* h = std::get_if<agents::Heartbeat>(&m); h && h->role == agents::Role::kCoordinator)
+    if (const auto* h = std::get_if<agents::Heartbeat>(&m);
+        h && h->role == agents::Role::kCoordinator)
       return pulse_->write(*h);
     if (const auto* c = std::get_if<agents::Command>(&m)) {
       auto& topic = command_topic(c->group);
       if (!topic.writes()) {
-        if (role_) throw std::logic_error(fmt::format("this process does not write the commands of group {}", c->group));
+        if (role_)
+          throw std::logic_error(
+              fmt::format("this process does not write the commands of group {}", c->group));
         topic.open(false, true);
       }
       return topic.write(*c);
     }
-    std::visit([&](const auto& msg) {
-      using M = std::decay_t<decltype(msg)>;
-      if constexpr (!std::is_same_v<M, agents::Command>) std::get<std::unique_ptr<TopicT<M>>>(topics_)->write(msg);
-    }, m);
+    std::visit(
+        [&](const auto& msg) {
+          using M = std::decay_t<decltype(msg)>;
+          if constexpr (!std::is_same_v<M, agents::Command>)
+            std::get<std::unique_ptr<TopicT<M>>>(topics_)->write(msg);
+        },
+        m);
   }
   std::vector<agents::Message> receive() override {
     auto messages = inbox_.take();
@@ -73,17 +79,21 @@ class TopicBus : public DdsBus {
   // endpoints of the role's topics, and the writer of a group agent's command topic.
   template <class Make>
   void open_topics(const BusOptions& o, Make make) {
-    std::apply([&](auto&... t) {
-      auto one = [&](auto& topic) {
-        using M = typename std::decay_t<decltype(topic)>::element_type::Message;
-        topic = make(std::type_identity<M>{}, TopicOf<M>::name);
-        topic->open(reads(o.role, TopicOf<M>::topic), writes(o.role, TopicOf<M>::topic));
-      };
-      (one(t), ...);
-    }, topics_);
+    std::apply(
+        [&](auto&... t) {
+          auto one = [&](auto& topic) {
+            using M = typename std::decay_t<decltype(topic)>::element_type::Message;
+            topic = make(std::type_identity<M>{}, TopicOf<M>::name);
+            topic->open(reads(o.role, TopicOf<M>::topic), writes(o.role, TopicOf<M>::topic));
+          };
+          (one(t), ...);
+        },
+        topics_);
     pulse_ = make(std::type_identity<agents::Heartbeat>{}, kPulseTopic);
     pulse_->open(reads(o.role, Topic::kPulse), writes(o.role, Topic::kPulse));
-    make_command_ = [make](const std::string& name) { return make(std::type_identity<agents::Command>{}, name); };
+    make_command_ = [make](const std::string& name) {
+      return make(std::type_identity<agents::Command>{}, name);
+    };
     if (o.role == agents::Role::kGroupAgent) command_topic(o.group).open(false, true);
   }
   // Endpoints go before the participant: the backend's destructor deletes the participant,

@@ -14,7 +14,9 @@ inline constexpr const char* kGroupingTopic = "swarmform_grouping";
 inline constexpr const char* kPlanTopic = "swarmform_plan";
 inline constexpr const char* kControlTopic = "swarmform_control";
 inline constexpr const char* kCommandTopic = "swarmform_command";  // + "_<group>"
-inline std::string command_topic_name(int group) { return std::string(kCommandTopic) + "_" + std::to_string(group); }
+inline std::string command_topic_name(int group) {
+  return std::string(kCommandTopic) + "_" + std::to_string(group);
+}
 inline constexpr const char* kStatesTopic = "swarmform_states";
 inline constexpr const char* kHeartbeatTopic = "swarmform_heartbeat";
 inline constexpr const char* kPulseTopic = "swarmform_pulse";  // the coordinator's heartbeat
@@ -26,25 +28,37 @@ struct TopicQos {
   bool transient_local = true;
   int depth = 1;
 };
-inline constexpr TopicQos kOnceQos{true, 1};     // config, hello, grouping, plan
-inline constexpr TopicQos kStepQos{true, 64};    // control, command, states
-inline constexpr TopicQos kBeatQos{false, 1};    // heartbeat
-inline constexpr int kMaxInstances = 4096;       // Fast DDS's default of 10 drops the 11th key
+inline constexpr TopicQos kOnceQos{true, 1};   // config, hello, grouping, plan
+inline constexpr TopicQos kStepQos{true, 64};  // control, command, states
+inline constexpr TopicQos kBeatQos{false, 1};  // heartbeat
+inline constexpr int kMaxInstances = 4096;     // Fast DDS's default of 10 drops the 11th key
 
 // Who reads and writes what. A process has endpoints only for these: every reader costs
 // discovery, and every sample a CPU wake-up in every process that reads it.
-enum class Topic { kConfig, kHello, kGrouping, kPlan, kControl, kCommand, kStates, kHeartbeat, kPulse };
+enum class Topic {
+  kConfig,
+  kHello,
+  kGrouping,
+  kPlan,
+  kControl,
+  kCommand,
+  kStates,
+  kHeartbeat,
+  kPulse
+};
 inline bool reads(const std::optional<agents::Role>& role, Topic t) {
   using agents::Role;
   if (!role) return true;
   switch (*role) {
     case Role::kCoordinator:
-      return t == Topic::kHello || t == Topic::kPlan || t == Topic::kStates || t == Topic::kHeartbeat;
+      return t == Topic::kHello || t == Topic::kPlan || t == Topic::kStates ||
+             t == Topic::kHeartbeat;
     case Role::kGroupAgent:
-      return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kStates || t == Topic::kControl ||
-             t == Topic::kPulse;
+      return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kStates ||
+             t == Topic::kControl || t == Topic::kPulse;
     case Role::kRobotAgent:  // and the commands of its robots' groups, once it knows them
-      return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kControl || t == Topic::kPulse;
+      return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kControl ||
+             t == Topic::kPulse;
   }
   return true;
 }
@@ -53,9 +67,12 @@ inline bool writes(const std::optional<agents::Role>& role, Topic t) {
   if (!role) return true;
   switch (*role) {
     case Role::kCoordinator:
-      return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kControl || t == Topic::kPulse;
-    case Role::kGroupAgent: return t == Topic::kPlan || t == Topic::kHeartbeat;  // and its group's commands
-    case Role::kRobotAgent: return t == Topic::kHello || t == Topic::kStates || t == Topic::kHeartbeat;
+      return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kControl ||
+             t == Topic::kPulse;
+    case Role::kGroupAgent:
+      return t == Topic::kPlan || t == Topic::kHeartbeat;  // and its group's commands
+    case Role::kRobotAgent:
+      return t == Topic::kHello || t == Topic::kStates || t == Topic::kHeartbeat;
   }
   return true;
 }

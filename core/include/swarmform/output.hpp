@@ -16,7 +16,8 @@ std::filesystem::path out_dir(const std::string& out, const std::string& default
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
 
 // Writes everything and prints the summary lines; `extra` fields go into report.json.
-void write_run(const std::filesystem::path& dir, const Scenario& s, const Plan& plan, const SimResult& r,
-               std::uint64_t seed, double wall_time_s, const nlohmann::json& extra = nlohmann::json::object());
+void write_run(const std::filesystem::path& dir, const Scenario& s, const Plan& plan,
+               const SimResult& r, std::uint64_t seed, double wall_time_s,
+               const nlohmann::json& extra = nlohmann::json::object());
 
 }  // namespace swarmform

@@ -58,7 +58,8 @@ class Agent {
 // (the same functions on the same data, so they agree without asking each other).
 class StepJudge {
  public:
-  StepJudge(const Scenario& scenario, const ControllerParams& params) : scenario_(scenario), params_(params) {}
+  StepJudge(const Scenario& scenario, const ControllerParams& params)
+      : scenario_(scenario), params_(params) {}
   struct Verdict {
     bool formed = false, limit = false;  // every robot at its goal; the step limit reached
     int at_goal_count = 0;
@@ -79,8 +80,8 @@ class StepJudge {
 
 class Coordinator : public Agent {
  public:
-  Coordinator(const Scenario& scenario, std::uint64_t seed, Method method, bool record_trajectory = true,
-              Clock clock = Clock::kLockstep);
+  Coordinator(const Scenario& scenario, std::uint64_t seed, Method method,
+              bool record_trajectory = true, Clock clock = Clock::kLockstep);
   std::vector<Message> handle(const Message& m) override;
   std::chrono::microseconds tick_period() const override;
   std::vector<Message> tick() override;
@@ -128,7 +129,8 @@ class Coordinator : public Agent {
 
 class GroupAgent : public Agent {
  public:
-  GroupAgent(const Scenario& scenario, std::uint64_t seed, Method method, int group, Clock clock = Clock::kLockstep);
+  GroupAgent(const Scenario& scenario, std::uint64_t seed, Method method, int group,
+             Clock clock = Clock::kLockstep);
   std::vector<Message> handle(const Message& m) override;
   std::string waiting_for() const override;
   std::chrono::microseconds tick_period() const override;
@@ -147,7 +149,7 @@ class GroupAgent : public Agent {
   std::size_t n_;
   std::optional<PlannedGroup> mine_;
   std::optional<StepJudge> judge_;
-  int next_ = 1;  // the next step to command
+  int next_ = 1;                                   // the next step to command
   std::map<int, std::vector<MovingDisk>> states_;  // by step, every robot
   std::map<int, Points> goals_;
   std::map<int, std::size_t> states_count_;
@@ -177,8 +179,8 @@ class RobotAgent : public Agent {
   Clock clock_;
   ControllerParams params_;
   std::size_t n_;
-  std::set<int> groups_;  // of my robots, once the grouping is in
-  int step_ = 1;          // the next step to compute
+  std::set<int> groups_;                           // of my robots, once the grouping is in
+  int step_ = 1;                                   // the next step to compute
   std::map<int, std::vector<MovingDisk>> before_;  // by step k: every robot after step k-1
   std::map<int, std::vector<Vec2>> preferred_;     // by step, my robots
   std::map<int, Points> goal_;                     // by step, my robots
@@ -207,6 +209,7 @@ struct InProcessRun {
   Plan plan;
   SimResult result;
 };
-InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method method, int robots_per_agent);
+InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method method,
+                            int robots_per_agent);
 
 }  // namespace swarmform::agents

@@ -82,7 +82,8 @@ struct Heartbeat {
   std::uint64_t beat = 0;
 };
 
-using Message = std::variant<Config, Hello, GroupingMsg, PlanMsg, Control, Command, States, Heartbeat>;
+using Message =
+    std::variant<Config, Hello, GroupingMsg, PlanMsg, Control, Command, States, Heartbeat>;
 
 // Where messages go. A DDS backend, or MemoryBus for one process.
 class Bus {

@@ -40,7 +40,7 @@ struct NodeOptions {
 
 struct NodeResult {
   bool ok = false;
-  std::string failure;  // why not, for the log: "robot agent 3 lost: silent for 2.0 s"
+  std::string failure;     // why not, for the log: "robot agent 3 lost: silent for 2.0 s"
   bool bad_input = false;  // the failure is a configuration mistake (exit code 2)
 };
 

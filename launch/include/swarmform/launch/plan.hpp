@@ -23,7 +23,8 @@ struct LaunchPlan {
   std::string scenario;  // resolved against the plan's folder
   std::optional<std::uint64_t> seed;
   std::string method = "grouped";
-  std::string dds = "cyclonedds";  // fastdds, cyclonedds or mixed (the fastest here: docs/results.md)
+  std::string dds =
+      "cyclonedds";  // fastdds, cyclonedds or mixed (the fastest here: docs/results.md)
   std::string clock = "lockstep";  // or realtime
   int domain = 0;
   std::vector<HostPlan> hosts;

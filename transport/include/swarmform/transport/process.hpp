@@ -2,8 +2,9 @@
 // options, the scenario they agree on, the bus, signals and exit codes.
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <functional>
 #include <optional>
@@ -41,12 +42,13 @@ struct Process {
   BusOptions bus;
   agents::Config config() const;
 };
-Process resolve(const ProcessOptions& o, const std::string& participant_name, agents::Role role, int group = 0,
-                std::vector<int> robots = {});
+Process resolve(const ProcessOptions& o, const std::string& participant_name, agents::Role role,
+                int group = 0, std::vector<int> robots = {});
 
 // Node options with the timing of `o`, a Ctrl-C/SIGTERM flag, and (for group and robot
 // agents) a check that the coordinator runs what this process was started with.
-agents::NodeOptions node_options(const ProcessOptions& o, const Process& p, agents::Role role, int id);
+agents::NodeOptions node_options(const ProcessOptions& o, const Process& p, agents::Role role,
+                                 int id);
 
 // Parses, runs `body`, and maps what escapes to exit codes: bad input 2, anything else 1.
 int guarded_main(CLI::App& app, int argc, char** argv, const std::function<int()>& body);

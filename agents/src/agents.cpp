@@ -26,6 +26,38 @@ std::chrono::microseconds realtime_period(const Scenario& scenario, Clock clock)
 
 }  // namespace
 
+// ---------------------------------------------------------------------------- gathering a step
+
+void StepStates::add(const States& s) {
+  Step& step = steps_[s.step];
+  if (step.states.empty()) {
+    step.states.assign(n_, MovingDisk{});
+    step.goals.assign(n_, Vec2::Zero());
+  }
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    step.states[static_cast<std::size_t>(s.robots[i])] = s.states[i];
+    step.goals[static_cast<std::size_t>(s.robots[i])] = s.goals[i];
+  }
+  step.count += s.robots.size();
+}
+
+void StepStates::put(int step, std::vector<MovingDisk> states, Points goals) {
+  const std::size_t count = states.size();
+  steps_[step] = Step{std::move(states), std::move(goals), count};
+}
+
+bool StepStates::complete(int step) const { return count(step) >= n_; }
+
+std::size_t StepStates::count(int step) const {
+  const auto it = steps_.find(step);
+  return it == steps_.end() ? 0 : it->second.count;
+}
+
+std::pair<std::vector<MovingDisk>, Points> StepStates::take(int step) {
+  auto node = steps_.extract(step);
+  return {std::move(node.mapped().states), std::move(node.mapped().goals)};
+}
+
 // ---------------------------------------------------------------------------- judging a step
 
 StepJudge::Verdict StepJudge::judge(int step, const std::vector<MovingDisk>& states,
@@ -69,6 +101,7 @@ Coordinator::Coordinator(const Scenario& scenario, std::uint64_t seed, Method me
       n_(static_cast<std::size_t>(scenario.robots.count)),
       starts_(n_, Vec2::Zero()),
       present_(n_, 0),
+      states_(n_),
       at_goal_(n_, 0) {}
 
 std::vector<Message> Coordinator::handle(const Message& m) {
@@ -136,17 +169,7 @@ std::vector<Message> Coordinator::handle(const Message& m) {
       return {};
     }
     if (s->step < step_ || !seen_states_.first(s->step, s->agent)) return {};
-    auto& slot = states_[s->step];
-    auto& goals = goals_[s->step];
-    if (slot.empty()) {
-      slot.assign(n_, MovingDisk{});
-      goals.assign(n_, Vec2::Zero());
-    }
-    for (std::size_t i = 0; i < s->robots.size(); ++i) {
-      slot[static_cast<std::size_t>(s->robots[i])] = s->states[i];
-      goals[static_cast<std::size_t>(s->robots[i])] = s->goals[i];
-    }
-    states_count_[s->step] += s->robots.size();
+    states_.add(*s);
     return finish_step();
   }
   return {};
@@ -181,12 +204,8 @@ std::string Coordinator::waiting_for() const {
 
 std::vector<Message> Coordinator::finish_step() {
   std::vector<Message> out;
-  while (!done_ && states_count_[step_] >= n_) {
-    const std::vector<MovingDisk> next = std::move(states_[step_]);
-    const Points goals = std::move(goals_[step_]);
-    states_.erase(step_);
-    goals_.erase(step_);
-    states_count_.erase(step_);
+  while (!done_ && states_.complete(step_)) {
+    const auto [next, goals] = states_.take(step_);
     seen_states_.forget_before(step_ + 1);
     for (auto& m : judge(next, goals)) out.push_back(std::move(m));
   }
@@ -237,7 +256,8 @@ GroupAgent::GroupAgent(const Scenario& scenario, std::uint64_t seed, Method meth
       group_(group),
       clock_(clock),
       params_(ControllerParams::from(scenario)),
-      n_(static_cast<std::size_t>(scenario.robots.count)) {}
+      n_(static_cast<std::size_t>(scenario.robots.count)),
+      states_(n_) {}
 
 std::vector<Message> GroupAgent::handle(const Message& m) {
   if (const auto* g = std::get_if<GroupingMsg>(&m)) {
@@ -254,10 +274,10 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
         warm_.row_to_col.push_back(static_cast<int>(i));
       have_warm_ = true;
     }
-    auto& start = states_[0];
+    std::vector<MovingDisk> start;
     for (const auto& p : g->starts) start.push_back(MovingDisk{p, Vec2::Zero()});
-    states_count_[0] = n_;
     latest_ = start;
+    states_.put(0, std::move(start), g->starts);  // step 0: the starts
     std::vector<Message> out{PlanMsg{group_, mine_->robots, mine_->goals}};
     if (clock_ == Clock::kLockstep)
       for (auto& c : try_step()) out.push_back(std::move(c));
@@ -276,17 +296,7 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
       return {};
     }
     if (s->step < next_ - 1 || !seen_states_.first(s->step, s->agent)) return {};
-    auto& slot = states_[s->step];
-    auto& goals = goals_[s->step];
-    if (slot.empty()) {
-      slot.assign(n_, MovingDisk{});
-      goals.assign(n_, Vec2::Zero());
-    }
-    for (std::size_t i = 0; i < s->robots.size(); ++i) {
-      slot[static_cast<std::size_t>(s->robots[i])] = s->states[i];
-      goals[static_cast<std::size_t>(s->robots[i])] = s->goals[i];
-    }
-    states_count_[s->step] += s->robots.size();
+    states_.add(*s);
     return try_step();
   }
   if (const auto* c = std::get_if<Control>(&m)) {
@@ -297,9 +307,8 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
 
 std::string GroupAgent::waiting_for() const {
   if (!mine_) return "the grouping";
-  const auto it = states_count_.find(next_ - 1);
   return fmt::format("step {}: states of step {} for {} of {} robots", next_, next_ - 1,
-                     it == states_count_.end() ? 0 : it->second, n_);
+                     states_.count(next_ - 1), n_);
 }
 
 Command GroupAgent::command(int k, const std::vector<MovingDisk>& before,
@@ -334,14 +343,11 @@ Command GroupAgent::command(int k, const std::vector<MovingDisk>& before,
 // coordinator judges it (formed, the step limit, a stall to break).
 std::vector<Message> GroupAgent::try_step() {
   std::vector<Message> out;
-  while (mine_ && !done_ && next_ > 0 && states_count_[next_ - 1] >= n_) {
+  while (mine_ && !done_ && next_ > 0 && states_.complete(next_ - 1)) {
     const int k = next_;
-    const std::vector<MovingDisk> before = std::move(states_[k - 1]);
+    const auto [before, goals] = states_.take(k - 1);
     std::optional<StepJudge::Verdict> v;
-    if (k > 1) v = judge_->judge(k - 1, before, goals_[k - 1]);
-    states_.erase(k - 1);
-    goals_.erase(k - 1);
-    states_count_.erase(k - 1);
+    if (k > 1) v = judge_->judge(k - 1, before, goals);
     seen_states_.forget_before(k);
     if (v && (v->formed || v->limit)) {  // the coordinator stops the run after this step
       next_ = -1;

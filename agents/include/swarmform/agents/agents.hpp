@@ -37,6 +37,27 @@ class SeenOnce {
 // robots would, and the coordinator samples the swarm every dt.
 enum class Clock { kLockstep, kRealtime };
 
+// The States of each step as they come in from the robot agents, gathered by robot id.
+class StepStates {
+ public:
+  explicit StepStates(std::size_t robots) : n_(robots) {}
+  void add(const States& s);
+  void put(int step, std::vector<MovingDisk> states, Points goals);  // a whole step at once
+  bool complete(int step) const;
+  std::size_t count(int step) const;
+  // Takes a complete step out: every robot's state after it, and the goal each headed for.
+  std::pair<std::vector<MovingDisk>, Points> take(int step);
+
+ private:
+  struct Step {
+    std::vector<MovingDisk> states;
+    Points goals;
+    std::size_t count = 0;
+  };
+  std::size_t n_;
+  std::map<int, Step> steps_;
+};
+
 // Every agent: hand it what arrived, collect what it says.
 class Agent {
  public:
@@ -114,9 +135,7 @@ class Coordinator : public Agent {
   std::map<int, PlanMsg> plans_;
   int step_ = 0;
   std::optional<std::chrono::steady_clock::time_point> started_at_;
-  std::map<int, std::vector<MovingDisk>> states_;  // by step
-  std::map<int, Points> goals_;                    // by step
-  std::map<int, std::size_t> states_count_;
+  StepStates states_;
   SeenOnce seen_states_;
   std::vector<MovingDisk> current_;
   std::optional<StepJudge> judge_;
@@ -149,10 +168,8 @@ class GroupAgent : public Agent {
   std::size_t n_;
   std::optional<PlannedGroup> mine_;
   std::optional<StepJudge> judge_;
-  int next_ = 1;                                   // the next step to command
-  std::map<int, std::vector<MovingDisk>> states_;  // by step, every robot
-  std::map<int, Points> goals_;
-  std::map<int, std::size_t> states_count_;
+  int next_ = 1;  // the next step to command
+  StepStates states_;
   SeenOnce seen_states_;
   Assignment warm_;
   bool have_warm_ = false;

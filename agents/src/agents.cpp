@@ -399,10 +399,9 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
         c->states.size() != n_)
       throw std::runtime_error("malformed Command message");
     if (!groups_.empty() && !groups_.count(c->group)) return {};
-    if (clock_ == Clock::kRealtime) {
-      if (c->step <= latest_step_ && latest_) {
-        // an older view of the swarm; still take this group's commands
-      } else {
+    const bool realtime = clock_ == Clock::kRealtime;
+    if (realtime) {
+      if (!latest_ || c->step > latest_step_) {  // a newer view of the swarm
         latest_ = c->states;
         latest_step_ = c->step;
       }
@@ -410,20 +409,21 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
       if (c->step < step_ || !seen_commands_.first(c->step, c->group)) return {};
       if (!before_.count(c->step)) before_[c->step] = c->states;
       ++commands_count_[c->step];
+      if (preferred_[c->step].empty()) {
+        preferred_[c->step].assign(robots_.size(), Vec2::Zero());
+        goal_[c->step] = starts_;
+      }
     }
-    auto& prefs = preferred_[clock_ == Clock::kRealtime ? 0 : c->step];
-    auto& goals = goal_[clock_ == Clock::kRealtime ? 0 : c->step];
-    if (prefs.empty()) {
-      prefs.assign(robots_.size(), Vec2::Zero());
-      goals = starts_;
-    }
+    // Realtime keeps the latest command of each robot; lock step, the command of this step.
+    auto& prefs = realtime ? latest_preferred_ : preferred_[c->step];
+    auto& goals = realtime ? latest_goal_ : goal_[c->step];
     for (std::size_t i = 0; i < c->robots.size(); ++i)
       for (std::size_t j = 0; j < robots_.size(); ++j)
         if (robots_[j] == c->robots[i]) {
           prefs[j] = c->preferred[i];
           goals[j] = c->goals[i];
         }
-    return clock_ == Clock::kRealtime ? std::vector<Message>{} : try_step();
+    return realtime ? std::vector<Message>{} : try_step();
   }
   if (const auto* c = std::get_if<Control>(&m)) {
     if (c->stop) done_ = true;
@@ -471,10 +471,10 @@ std::vector<Message> RobotAgent::tick() {
   for (std::size_t j = 0; j < robots_.size(); ++j)
     before[static_cast<std::size_t>(robots_[j])] = mine_[j];
   const NeighborGrid grid(before, params_.orca.neighbor_dist);
-  States s{step_, agent_, robots_, {}, goal_[0]};
+  States s{step_, agent_, robots_, {}, latest_goal_};
   for (std::size_t j = 0; j < robots_.size(); ++j)
     s.states.push_back(robot_step(static_cast<std::size_t>(robots_[j]), step_, before, grid,
-                                  scenario_.obstacles, preferred_[0][j], params_));
+                                  scenario_.obstacles, latest_preferred_[j], params_));
   mine_ = s.states;
   ++step_;
   return {s};

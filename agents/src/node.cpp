@@ -33,7 +33,6 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
   std::map<std::pair<int, int>, Wall::time_point> last_heard;  // (role, id) -> when
   bool heard_coordinator = false;
   std::uint64_t beats = 0;
-  int last_step = 0;
   auto next_beat = t0;
   const auto tick_period = agent.tick_period();
   auto next_tick = t0 + tick_period;
@@ -60,7 +59,7 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
         return fail(fmt::format("{} {} interrupted", role_name(o.role), o.id));
       const auto now = Wall::now();
       if (now >= next_beat) {
-        bus.publish(Heartbeat{o.role, o.id, last_step, ++beats});
+        bus.publish(Heartbeat{o.role, o.id, agent.last_step(), ++beats});
         next_beat = now + o.heartbeat_period;
         if (o.tick) o.tick();
         for (const auto& [who, when] : last_heard)
@@ -123,7 +122,6 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
                 c->failure + (mine.empty() ? "" : " (this process was waiting for " + mine + ")");
             return result;
           }
-          last_step = c->step - 1;
         }
         for (const auto& out : agent.handle(m)) bus.publish(out);
       }

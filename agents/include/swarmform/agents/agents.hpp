@@ -66,6 +66,8 @@ class Agent {
   virtual std::vector<Message> start() { return {}; }
   // What it waits for now, for messages about a stuck run.
   virtual std::string waiting_for() const { return ""; }
+  // The last step it finished, for its heartbeat.
+  virtual int last_step() const { return 0; }
   // The realtime clock: tick() is due every tick_period() of wall time (zero: never).
   virtual std::chrono::microseconds tick_period() const { return std::chrono::microseconds(0); }
   virtual std::vector<Message> tick() { return {}; }
@@ -110,6 +112,7 @@ class Coordinator : public Agent {
   const Plan& plan() const { return plan_; }
   const SimResult& result() const { return result_; }
   int step() const { return step_; }  // the step it waits for; 0 before the grouping
+  int last_step() const override { return step_ > 0 ? step_ - 1 : 0; }
   // When the steps began: everything before is discovery, grouping and planning.
   std::optional<std::chrono::steady_clock::time_point> started_at() const { return started_at_; }
   int at_goal_count() const;
@@ -152,6 +155,7 @@ class GroupAgent : public Agent {
              Clock clock = Clock::kLockstep);
   std::vector<Message> handle(const Message& m) override;
   std::string waiting_for() const override;
+  int last_step() const override { return next_ > 0 ? next_ - 1 : 0; }
   std::chrono::microseconds tick_period() const override;
   std::vector<Message> tick() override;
 
@@ -184,6 +188,7 @@ class RobotAgent : public Agent {
   std::vector<Message> start() override;
   std::vector<Message> handle(const Message& m) override;
   std::string waiting_for() const override;
+  int last_step() const override { return step_ - 1; }
   std::chrono::microseconds tick_period() const override;
   std::vector<Message> tick() override;
 

@@ -7,8 +7,6 @@
 
 namespace swarmform {
 
-const char* to_string(Method m) { return m == Method::kGrouped ? "grouped" : "whole"; }
-
 double Plan::total_cost() const {
   double sum = 0;
   for (const auto& g : groups) sum += g.cost;
@@ -154,7 +152,7 @@ nlohmann::json pairs(const Points& ps) {
 nlohmann::json to_json(const Plan& plan) {
   nlohmann::json j;
   j["scenario"] = plan.scenario;
-  j["method"] = to_string(plan.method);
+  j["method"] = std::string(to_string(plan.method));
   j["seed"] = plan.seed;
   j["grouping_time_s"] = plan.grouping_time_s;
   j["pattern_time_s"] = plan.pattern_time_s;

@@ -108,7 +108,7 @@ nlohmann::json trials_summary(const std::vector<TrialRecord>& records) {
       if (t.longest_straight > 0) makespan_ratio.push_back(t.makespan_s / t.longest_straight);
     }
     if (trials == 0) continue;
-    j[to_string(m)] = {{"trials", trials},
+    j[std::string(to_string(m))] = {{"trials", trials},
                        {"formed", formed},
                        {"violations", violations},
                        {"total_distance", stats(dist)},

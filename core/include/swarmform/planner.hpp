@@ -7,12 +7,10 @@
 #include <vector>
 
 #include "swarmform/pattern.hpp"
+#include "swarmform/run_spec.hpp"
 #include "swarmform/scenario.hpp"
 
 namespace swarmform {
-
-enum class Method { kGrouped, kWhole };
-const char* to_string(Method m);
 
 struct PlannedGroup {
   int id = 0;

@@ -1,0 +1,16 @@
+// Small text parsers shared by the scenario, launch plans and the command lines.
+#pragma once
+
+#include <string_view>
+#include <vector>
+
+namespace swarmform {
+
+// A dotted IPv4 address, such as 10.0.0.2.
+bool is_ipv4(std::string_view text);
+
+// "0-31", "4", "0-3,8,10-11" -> ids in text order, each in 0..count-1, ranges ascending, no id
+// twice. Throws std::invalid_argument with the problem (without the text itself).
+std::vector<int> parse_id_ranges(std::string_view text, int count);
+
+}  // namespace swarmform

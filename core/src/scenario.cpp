@@ -1,12 +1,12 @@
 #include "swarmform/scenario.hpp"
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <map>
 #include <set>
@@ -30,12 +30,14 @@ namespace {
 // Walks the YAML tree keeping the file and the field path for messages.
 class Reader {
  public:
-  Reader(std::string file, std::filesystem::path dir) : file_(std::move(file)), dir_(std::move(dir)) {}
+  Reader(std::string file, std::filesystem::path dir)
+      : file_(std::move(file)), dir_(std::move(dir)) {}
 
   [[noreturn]] void fail(const std::string& field, const YAML::Node& node,
                          const std::string& problem) const {
     std::string where;
-    if (node.IsDefined() && node.Mark().line >= 0) where = fmt::format(" (line {})", node.Mark().line + 1);
+    if (node.IsDefined() && node.Mark().line >= 0)
+      where = fmt::format(" (line {})", node.Mark().line + 1);
     throw InputError(file_, field, problem + where);
   }
 
@@ -82,7 +84,8 @@ class Reader {
     return v;
   }
 
-  long long integer(const YAML::Node& n, const std::string& field, long long lo, long long hi) const {
+  long long integer(const YAML::Node& n, const std::string& field, long long lo,
+                    long long hi) const {
     if (!n.IsScalar()) fail(field, n, "must be an integer");
     long long v = 0;
     try {
@@ -90,7 +93,8 @@ class Reader {
     } catch (const YAML::Exception&) {
       fail(field, n, fmt::format("must be an integer (got '{}')", n.Scalar()));
     }
-    if (v < lo || v > hi) fail(field, n, fmt::format("must be between {} and {} (got {})", lo, hi, v));
+    if (v < lo || v > hi)
+      fail(field, n, fmt::format("must be between {} and {} (got {})", lo, hi, v));
     return v;
   }
 
@@ -107,11 +111,14 @@ class Reader {
   Points points(const YAML::Node& n, const std::string& field) const {
     if (!n.IsSequence() || n.size() == 0) fail(field, n, "must be a non-empty list of [x, y]");
     Points out;
-    for (std::size_t i = 0; i < n.size(); ++i) out.push_back(point(n[i], fmt::format("{}[{}]", field, i)));
+    for (std::size_t i = 0; i < n.size(); ++i)
+      out.push_back(point(n[i], fmt::format("{}[{}]", field, i)));
     return out;
   }
 
-  std::string path(const std::string& relative) const { return (dir_ / relative).lexically_normal().string(); }
+  std::string path(const std::string& relative) const {
+    return (dir_ / relative).lexically_normal().string();
+  }
 
   const std::string& file() const { return file_; }
 
@@ -128,7 +135,8 @@ Points points_from_csv(const Reader& r, const std::string& path, const std::stri
   int f = -1;
   if (!filter_column.empty()) {
     f = t.column(filter_column);
-    if (f < 0) throw InputError(path, field, fmt::format("the header has no column '{}'", filter_column));
+    if (f < 0)
+      throw InputError(path, field, fmt::format("the header has no column '{}'", filter_column));
   }
   Points out;
   for (const auto& row : t.rows)
@@ -170,7 +178,8 @@ PatternSpec read_pattern(const Reader& r, const YAML::Node& n, const std::string
   if (n["glyph"]) {
     const std::string g = r.text(n["glyph"], field + ".glyph");
     if (g.size() != 1 || !has_glyph(g[0]))
-      r.fail(field + ".glyph", n["glyph"], fmt::format("'{}' is not a glyph (use one of A-Z, 0-9)", g));
+      r.fail(field + ".glyph", n["glyph"],
+             fmt::format("'{}' is not a glyph (use one of A-Z, 0-9)", g));
     if (!robots) r.fail(field + ".robots", n, "is required with 'glyph'");
     p.label = std::string(1, static_cast<char>(std::toupper(static_cast<unsigned char>(g[0]))));
     p.points = glyph_points(g[0], static_cast<int>(*robots));
@@ -216,7 +225,9 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
   Scenario s;
   s.file = file;
   s.name = r.text(r.required(root, "", "name"), "name");
-  if (s.name.empty() || s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") != std::string::npos)
+  if (s.name.empty() ||
+      s.name.find_first_not_of(
+          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") != std::string::npos)
     r.fail("name", root["name"], "must be a non-empty word of letters, digits, '_', '-' or '.'");
 
   const YAML::Node ws = r.map(r.required(root, "", "workspace"), "workspace", {"min", "max"});
@@ -227,12 +238,15 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
 
   const YAML::Node rb = r.map(r.required(root, "", "robots"), "robots",
                               {"count", "radius", "max_speed", "max_accel", "start"});
-  s.robots.count = static_cast<int>(r.integer(r.required(rb, "robots", "count"), "robots.count", 1, 1000000));
+  s.robots.count =
+      static_cast<int>(r.integer(r.required(rb, "robots", "count"), "robots.count", 1, 1000000));
   s.robots.radius = r.positive(r.required(rb, "robots", "radius"), "robots.radius");
   if (rb["max_speed"]) s.robots.max_speed = r.positive(rb["max_speed"], "robots.max_speed");
   if (rb["max_accel"]) s.robots.max_accel = r.positive(rb["max_accel"], "robots.max_accel");
-  const YAML::Node st = r.map(r.required(rb, "robots", "start"), "robots.start", {"random", "points", "file"});
-  if (st.size() != 1) r.fail("robots.start", st, "needs exactly one of 'random', 'points' or 'file'");
+  const YAML::Node st =
+      r.map(r.required(rb, "robots", "start"), "robots.start", {"random", "points", "file"});
+  if (st.size() != 1)
+    r.fail("robots.start", st, "needs exactly one of 'random', 'points' or 'file'");
   if (st["random"]) {
     const YAML::Node rnd = r.map(st["random"], "robots.start.random", {"seed"});
     s.robots.random_start = true;
@@ -263,9 +277,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
     s.patterns.push_back(read_pattern(r, pats[i], fmt::format("patterns[{}]", i)));
 
   if (const YAML::Node c = root["controller"]) {
-    r.map(c, "controller", {"dt", "goal_tolerance", "max_steps", "time_horizon", "obstacle_time_horizon",
-                            "neighbor_dist", "max_neighbors", "safety_margin", "gain_distance", "reassign",
-                            "stall_steps"});
+    r.map(c, "controller",
+          {"dt", "goal_tolerance", "max_steps", "time_horizon", "obstacle_time_horizon",
+           "neighbor_dist", "max_neighbors", "safety_margin", "gain_distance", "reassign",
+           "stall_steps"});
     auto& k = s.controller;
     auto pos = [&](const char* key, double& out) {
       if (c[key]) out = r.positive(c[key], std::string("controller.") + key);
@@ -276,9 +291,15 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
     pos("obstacle_time_horizon", k.obstacle_time_horizon);
     pos("neighbor_dist", k.neighbor_dist);
     pos("gain_distance", k.gain_distance);
-    if (c["max_steps"]) k.max_steps = static_cast<int>(r.integer(c["max_steps"], "controller.max_steps", 1, 100000000));
-    if (c["max_neighbors"]) k.max_neighbors = static_cast<int>(r.integer(c["max_neighbors"], "controller.max_neighbors", 1, 1000));
-    if (c["stall_steps"]) k.stall_steps = static_cast<int>(r.integer(c["stall_steps"], "controller.stall_steps", 1, 100000000));
+    if (c["max_steps"])
+      k.max_steps =
+          static_cast<int>(r.integer(c["max_steps"], "controller.max_steps", 1, 100000000));
+    if (c["max_neighbors"])
+      k.max_neighbors =
+          static_cast<int>(r.integer(c["max_neighbors"], "controller.max_neighbors", 1, 1000));
+    if (c["stall_steps"])
+      k.stall_steps =
+          static_cast<int>(r.integer(c["stall_steps"], "controller.stall_steps", 1, 100000000));
     if (c["safety_margin"]) {
       k.safety_margin = r.number(c["safety_margin"], "controller.safety_margin");
       if (k.safety_margin < 0 || k.safety_margin > 1)
@@ -293,14 +314,25 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
     }
   }
   if (const YAML::Node sv = root["solver"]) {
-    r.map(sv, "solver", {"obstacle_sides", "grouping_restarts", "reading_order_tolerance", "max_nodes", "letter_gap"});
-    if (sv["obstacle_sides"]) s.solver.obstacle_model.sides = static_cast<int>(r.integer(sv["obstacle_sides"], "solver.obstacle_sides", 4, 64));
-    if (sv["grouping_restarts"]) s.solver.grouping_restarts = static_cast<int>(r.integer(sv["grouping_restarts"], "solver.grouping_restarts", 1, 10000));
+    r.map(sv, "solver",
+          {"obstacle_sides", "grouping_restarts", "reading_order_tolerance", "max_nodes",
+           "letter_gap"});
+    if (sv["obstacle_sides"])
+      s.solver.obstacle_model.sides =
+          static_cast<int>(r.integer(sv["obstacle_sides"], "solver.obstacle_sides", 4, 64));
+    if (sv["grouping_restarts"])
+      s.solver.grouping_restarts = static_cast<int>(
+          r.integer(sv["grouping_restarts"], "solver.grouping_restarts", 1, 10000));
     if (sv["reading_order_tolerance"]) {
-      s.solver.reading_order_tolerance = r.number(sv["reading_order_tolerance"], "solver.reading_order_tolerance");
-      if (s.solver.reading_order_tolerance < 0) r.fail("solver.reading_order_tolerance", sv["reading_order_tolerance"], "must be 0 or more");
+      s.solver.reading_order_tolerance =
+          r.number(sv["reading_order_tolerance"], "solver.reading_order_tolerance");
+      if (s.solver.reading_order_tolerance < 0)
+        r.fail("solver.reading_order_tolerance", sv["reading_order_tolerance"],
+               "must be 0 or more");
     }
-    if (sv["max_nodes"]) s.solver.max_nodes = static_cast<long>(r.integer(sv["max_nodes"], "solver.max_nodes", 1, 1000000000));
+    if (sv["max_nodes"])
+      s.solver.max_nodes =
+          static_cast<long>(r.integer(sv["max_nodes"], "solver.max_nodes", 1, 1000000000));
     if (sv["letter_gap"]) s.solver.letter_gap = r.positive(sv["letter_gap"], "solver.letter_gap");
   }
   validate_scenario(s);
@@ -320,27 +352,34 @@ void validate_scenario(const Scenario& s) {
   long long total = 0;
   for (const auto& p : s.patterns) total += static_cast<long long>(p.points.size());
   if (total != s.robots.count)
-    throw InputError(f, "patterns", fmt::format("need {} robots in all, but robots.count is {}",
-                                                total, s.robots.count));
+    throw InputError(
+        f, "patterns",
+        fmt::format("need {} robots in all, but robots.count is {}", total, s.robots.count));
   const double r = s.robots.radius;
   const Vec2 lo = s.workspace.min + Vec2(r, r), hi = s.workspace.max - Vec2(r, r);
   if (!(hi.array() >= lo.array()).all())
     throw InputError(f, "robots.radius", "a robot of this radius does not fit in the workspace");
   const double least_gap = 2 * r * (1 + s.controller.safety_margin);
   if (s.solver.letter_gap > 0 && s.solver.letter_gap < least_gap)
-    throw InputError(f, "solver.letter_gap",
-                     fmt::format("must be at least 2 * radius * (1 + controller.safety_margin) = {:.4g}, or robots of "
-                                 "different groups could not all reach their goals",
-                                 least_gap));
+    throw InputError(
+        f, "solver.letter_gap",
+        fmt::format(
+            "must be at least 2 * radius * (1 + controller.safety_margin) = {:.4g}, or robots of "
+            "different groups could not all reach their goals",
+            least_gap));
   if (s.robots.random_start) return;
   const Points& pts = s.robots.start_points;
   const std::string field = "robots.start";
   if (static_cast<int>(pts.size()) != s.robots.count)
-    throw InputError(f, field, fmt::format("gives {} starts, but robots.count is {}", pts.size(), s.robots.count));
+    throw InputError(
+        f, field,
+        fmt::format("gives {} starts, but robots.count is {}", pts.size(), s.robots.count));
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (!(pts[i].array() >= lo.array()).all() || !(pts[i].array() <= hi.array()).all())
-      throw InputError(f, field, fmt::format("start {} ({}, {}) is not inside the workspace by the robot radius {}",
-                                             i, pts[i].x(), pts[i].y(), r));
+      throw InputError(
+          f, field,
+          fmt::format("start {} ({}, {}) is not inside the workspace by the robot radius {}", i,
+                      pts[i].x(), pts[i].y(), r));
     for (std::size_t o = 0; o < s.obstacles.size(); ++o)
       if ((pts[i] - s.obstacles[o].center).norm() < r + s.obstacles[o].radius)
         throw InputError(f, field, fmt::format("start {} overlaps obstacles[{}]", i, o));
@@ -348,13 +387,18 @@ void validate_scenario(const Scenario& s) {
   // Sorted sweep along x: only neighbours closer than 2r in x can overlap.
   std::vector<std::size_t> order(pts.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return pts[a].x() < pts[b].x() || (pts[a].x() == pts[b].x() && a < b); });
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) {
+    return pts[a].x() < pts[b].x() || (pts[a].x() == pts[b].x() && a < b);
+  });
   for (std::size_t a = 0; a < order.size(); ++a)
-    for (std::size_t b = a + 1; b < order.size() && pts[order[b]].x() - pts[order[a]].x() < 2 * r; ++b)
+    for (std::size_t b = a + 1; b < order.size() && pts[order[b]].x() - pts[order[a]].x() < 2 * r;
+         ++b)
       if ((pts[order[a]] - pts[order[b]]).norm() < 2 * r)
-        throw InputError(f, field, fmt::format("starts {} and {} overlap (centres {:.6g} apart, less than 2 * radius)",
-                                               std::min(order[a], order[b]), std::max(order[a], order[b]),
-                                               (pts[order[a]] - pts[order[b]]).norm()));
+        throw InputError(
+            f, field,
+            fmt::format("starts {} and {} overlap (centres {:.6g} apart, less than 2 * radius)",
+                        std::min(order[a], order[b]), std::max(order[a], order[b]),
+                        (pts[order[a]] - pts[order[b]]).norm()));
 }
 
 Points make_starts(const Scenario& s, std::uint64_t seed) {
@@ -363,9 +407,11 @@ Points make_starts(const Scenario& s, std::uint64_t seed) {
   const Vec2 lo = s.workspace.min + Vec2(r, r), hi = s.workspace.max - Vec2(r, r);
   // A uniform grid of cells 2r wide: a new start is checked against the 3 x 3 cells around it.
   const double cell = 2 * r;
-  const double cells_x = std::floor((hi.x() - lo.x()) / cell) + 1, cells_y = std::floor((hi.y() - lo.y()) / cell) + 1;
+  const double cells_x = std::floor((hi.x() - lo.x()) / cell) + 1,
+               cells_y = std::floor((hi.y() - lo.y()) / cell) + 1;
   if (cells_x * cells_y > 5e7)
-    throw InputError(s.file, "robots.radius", "is too small for the workspace (over 5e7 grid cells)");
+    throw InputError(s.file, "robots.radius",
+                     "is too small for the workspace (over 5e7 grid cells)");
   const auto nx = static_cast<long>(cells_x), ny = static_cast<long>(cells_y);
   std::vector<std::vector<int>> grid(static_cast<std::size_t>(nx * ny));
   Rng rng(seed);
@@ -374,10 +420,11 @@ Points make_starts(const Scenario& s, std::uint64_t seed) {
   long long tries = 0;
   while (static_cast<int>(pts.size()) < s.robots.count) {
     if (++tries > max_tries)
-      throw InputError(s.file, "robots.start.random",
-                       fmt::format("placed only {} of {} robots without overlap after {} tries: the "
-                                   "workspace is too crowded",
-                                   pts.size(), s.robots.count, max_tries));
+      throw InputError(
+          s.file, "robots.start.random",
+          fmt::format("placed only {} of {} robots without overlap after {} tries: the "
+                      "workspace is too crowded",
+                      pts.size(), s.robots.count, max_tries));
     const double x = rng.uniform(lo.x(), hi.x());
     const double y = rng.uniform(lo.y(), hi.y());
     const Vec2 p(x, y);

@@ -1,7 +1,6 @@
 #include "swarmform/scenario.hpp"
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cctype>
@@ -9,13 +8,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <set>
 #include <sstream>
 
 #include "csv.hpp"
 #include "swarmform/error.hpp"
 #include "swarmform/glyphs.hpp"
 #include "swarmform/rng.hpp"
+#include "swarmform/yaml_reader.hpp"
 
 namespace swarmform {
 
@@ -27,107 +26,7 @@ std::vector<int> Scenario::pattern_sizes() const {
 
 namespace {
 
-// Walks the YAML tree keeping the file and the field path for messages.
-class Reader {
- public:
-  Reader(std::string file, std::filesystem::path dir)
-      : file_(std::move(file)), dir_(std::move(dir)) {}
-
-  [[noreturn]] void fail(const std::string& field, const YAML::Node& node,
-                         const std::string& problem) const {
-    std::string where;
-    if (node.IsDefined() && node.Mark().line >= 0)
-      where = fmt::format(" (line {})", node.Mark().line + 1);
-    throw InputError(file_, field, problem + where);
-  }
-
-  YAML::Node map(const YAML::Node& node, const std::string& field,
-                 std::initializer_list<const char*> allowed) const {
-    if (!node.IsMap()) fail(field, node, "must be a mapping");
-    std::set<std::string> keys(allowed.begin(), allowed.end());
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      if (!keys.count(key)) {
-        std::string list;
-        for (const auto& k : allowed) list += (list.empty() ? "" : ", ") + std::string(k);
-        fail(join(field, key), kv.first, "unknown key (expected one of: " + list + ")");
-      }
-    }
-    return node;
-  }
-
-  static std::string join(const std::string& field, const std::string& key) {
-    return field.empty() ? key : field + "." + key;
-  }
-
-  YAML::Node required(const YAML::Node& parent, const std::string& field, const char* key) const {
-    const YAML::Node n = parent[key];
-    if (!n.IsDefined() || n.IsNull()) fail(join(field, key), parent, "is required");
-    return n;
-  }
-
-  double number(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsScalar()) fail(field, n, "must be a number");
-    double v = 0;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(field, n, fmt::format("must be a number (got '{}')", n.Scalar()));
-    }
-    if (!std::isfinite(v)) fail(field, n, fmt::format("must be finite (got '{}')", n.Scalar()));
-    return v;
-  }
-
-  double positive(const YAML::Node& n, const std::string& field) const {
-    const double v = number(n, field);
-    if (v <= 0) fail(field, n, fmt::format("must be greater than 0 (got {})", v));
-    return v;
-  }
-
-  long long integer(const YAML::Node& n, const std::string& field, long long lo,
-                    long long hi) const {
-    if (!n.IsScalar()) fail(field, n, "must be an integer");
-    long long v = 0;
-    try {
-      v = n.as<long long>();
-    } catch (const YAML::Exception&) {
-      fail(field, n, fmt::format("must be an integer (got '{}')", n.Scalar()));
-    }
-    if (v < lo || v > hi)
-      fail(field, n, fmt::format("must be between {} and {} (got {})", lo, hi, v));
-    return v;
-  }
-
-  std::string text(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsScalar()) fail(field, n, "must be a string");
-    return n.Scalar();
-  }
-
-  Vec2 point(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsSequence() || n.size() != 2) fail(field, n, "must be a pair [x, y]");
-    return {number(n[0], field + "[0]"), number(n[1], field + "[1]")};
-  }
-
-  Points points(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsSequence() || n.size() == 0) fail(field, n, "must be a non-empty list of [x, y]");
-    Points out;
-    for (std::size_t i = 0; i < n.size(); ++i)
-      out.push_back(point(n[i], fmt::format("{}[{}]", field, i)));
-    return out;
-  }
-
-  std::string path(const std::string& relative) const {
-    return (dir_ / relative).lexically_normal().string();
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-  std::filesystem::path dir_;
-};
-
-Points points_from_csv(const Reader& r, const std::string& path, const std::string& field,
+Points points_from_csv(const YamlReader& r, const std::string& path, const std::string& field,
                        const std::string& filter_column, std::optional<double> filter_value) {
   const CsvTable t = read_csv(path, field);
   const int x = t.column("x"), y = t.column("y");
@@ -160,7 +59,7 @@ void check_distinct(const Points& pts, const std::string& file, const std::strin
   }
 }
 
-PatternSpec read_pattern(const Reader& r, const YAML::Node& n, const std::string& field) {
+PatternSpec read_pattern(const YamlReader& r, const YAML::Node& n, const std::string& field) {
   r.map(n, field, {"glyph", "points", "file", "column", "value", "robots", "placement"});
   const int kinds = (n["glyph"] ? 1 : 0) + (n["points"] ? 1 : 0) + (n["file"] ? 1 : 0);
   if (kinds != 1) r.fail(field, n, "needs exactly one of 'glyph', 'points' or 'file'");
@@ -212,15 +111,8 @@ PatternSpec read_pattern(const Reader& r, const YAML::Node& n, const std::string
 }  // namespace
 
 Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
-  const Reader r(file, std::filesystem::path(file).parent_path());
-  YAML::Node loaded;
-  try {
-    loaded = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(file, "", fmt::format("not valid YAML: {} (line {})", e.msg, e.mark.line + 1));
-  }
-  const YAML::Node& root = loaded;  // const: looking a key up must never insert it
-  if (!root.IsDefined() || root.IsNull()) throw InputError(file, "", "the file is empty");
+  const YamlReader r(file, std::filesystem::path(file).parent_path());
+  const YAML::Node root = YamlReader::load(yaml_text, file);  // const: lookups never insert
   r.map(root, "", {"name", "workspace", "robots", "obstacles", "patterns", "controller", "solver"});
   Scenario s;
   s.file = file;
@@ -305,13 +197,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
       if (k.safety_margin < 0 || k.safety_margin > 1)
         r.fail("controller.safety_margin", c["safety_margin"], "must be between 0 and 1");
     }
-    if (c["reassign"]) {
-      try {
-        k.reassign = c["reassign"].as<bool>();
-      } catch (const YAML::Exception&) {
-        r.fail("controller.reassign", c["reassign"], "must be true or false");
-      }
-    }
+    if (c["reassign"]) k.reassign = r.boolean(c["reassign"], "controller.reassign");
   }
   if (const YAML::Node sv = root["solver"]) {
     r.map(sv, "solver",

@@ -16,7 +16,10 @@ bool is_ipv4(std::string_view text) {
 
 namespace {
 
+// Blanks around a number are allowed: plans write "0-3, 8" (std::stoi took them before).
 int to_int(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
   int v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (s.empty() || ec != std::errc() || end != s.data() + s.size())

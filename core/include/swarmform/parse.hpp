@@ -10,7 +10,8 @@ namespace swarmform {
 bool is_ipv4(std::string_view text);
 
 // "0-31", "4", "0-3,8,10-11" -> ids in text order, each in 0..count-1, ranges ascending, no id
-// twice. Throws std::invalid_argument with the problem (without the text itself).
+// twice; blanks around numbers are allowed. Throws std::invalid_argument with the problem
+// (without the text itself).
 std::vector<int> parse_id_ranges(std::string_view text, int count);
 
 }  // namespace swarmform

@@ -36,3 +36,6 @@ add_test(NAME Deploy.ThreeNamespacesMatchSim
          COMMAND ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/namespaces_test 121 mixed)
 set_tests_properties(Deploy.ThreeNamespacesMatchSim PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# The launch plan reader lives in swarmform_launch, which the other tests do not need.
+target_link_libraries(test_launch_plan PRIVATE swarmform_launch)

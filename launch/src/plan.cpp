@@ -1,129 +1,98 @@
 #include "swarmform/launch/plan.hpp"
 
-#include <arpa/inet.h>
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <fstream>
+#include <limits>
 #include <set>
+#include <sstream>
+#include <stdexcept>
 
 #include "swarmform/error.hpp"
-#include "swarmform/scenario.hpp"
+#include "swarmform/parse.hpp"
+#include "swarmform/yaml_reader.hpp"
 
 namespace swarmform::launch {
 
 namespace {
 
-struct Reader {
-  std::string file;
-  [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
-    throw InputError(file, field, problem);
-  }
-  void keys(const YAML::Node& n, const std::string& field,
-            const std::set<std::string>& allowed) const {
-    if (!n.IsMap()) fail(field, "must be a mapping");
-    for (const auto& kv : n) {
-      const auto key = kv.first.as<std::string>();
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& k : allowed) list += (list.empty() ? "" : ", ") + k;
-        fail(field.empty() ? key : field + "." + key,
-             "unknown key (expected one of: " + list + ")");
-      }
-    }
-  }
-  template <class T>
-  T scalar(const YAML::Node& n, const std::string& field, const char* what) const {
-    if (!n.IsScalar()) fail(field, std::string("must be ") + what);
+// 3, "0-31", "0-3,8" or a list of those -> ids in 0..count-1. An id named twice in a list is
+// left to the caller, which reports it as placed twice.
+std::vector<int> read_ids(const YamlReader& r, const YAML::Node& n, const std::string& field,
+                          int count) {
+  auto one = [&](const YAML::Node& e, const std::string& f) {
+    if (!e.IsScalar()) r.fail(f, e, "must be a number or a range like 0-31");
     try {
-      return n.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(field, fmt::format("must be {} (got '{}')", what, n.Scalar()));
+      return parse_id_ranges(e.Scalar(), count);
+    } catch (const std::invalid_argument& ex) {
+      r.fail(f, e, fmt::format("'{}': {}", e.Scalar(), ex.what()));
     }
+  };
+  if (!n.IsSequence()) return one(n, field);
+  std::vector<int> ids;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::vector<int> part = one(n[i], fmt::format("{}[{}]", field, i));
+    ids.insert(ids.end(), part.begin(), part.end());
   }
-  // 3, "0-31", [0, 1, 2] or "0-3,8" -> ids in 0..count-1
-  std::vector<int> ids(const YAML::Node& n, const std::string& field, int count) const {
-    std::vector<int> out;
-    auto range = [&](const std::string& text) {
-      std::size_t dash = text.find('-');
-      try {
-        const int a = std::stoi(text.substr(0, dash));
-        const int b = dash == std::string::npos ? a : std::stoi(text.substr(dash + 1));
-        if (a < 0 || b >= count || a > b)
-          fail(field, fmt::format("'{}' is not a range within 0..{}", text, count - 1));
-        for (int i = a; i <= b; ++i) out.push_back(i);
-      } catch (const std::logic_error&) {
-        fail(field, fmt::format("'{}' is not a number or a range like 0-31", text));
-      }
-    };
-    if (n.IsSequence()) {
-      for (const auto& e : n) range(scalar<std::string>(e, field, "a number or a range"));
-    } else {
-      const auto text = scalar<std::string>(n, field, "a number, a range like 0-31, or a list");
-      std::size_t start = 0;
-      while (start <= text.size()) {
-        const std::size_t comma = text.find(',', start);
-        range(text.substr(start, comma - start));
-        if (comma == std::string::npos) break;
-        start = comma + 1;
-      }
-    }
-    return out;
-  }
-};
+  return ids;
+}
 
-bool is_ipv4(const std::string& s) {
-  in_addr a{};
-  return inet_pton(AF_INET, s.c_str(), &a) == 1;
+HostPlan read_host(const YamlReader& r, const YAML::Node& h, const std::string& f, int groups,
+                   int robots) {
+  r.map(h, f, {"name", "address", "netns", "coordinator", "groups", "robots", "robots_per_agent"});
+  HostPlan host;
+  host.name = r.text(r.required(h, f, "name"), f + ".name");
+  host.address = r.text(r.required(h, f, "address"), f + ".address");
+  if (!is_ipv4(host.address))
+    r.fail(f + ".address", h["address"], fmt::format("'{}' is not an IPv4 address", host.address));
+  if (h["netns"]) host.netns = r.text(h["netns"], f + ".netns");
+  if (h["coordinator"]) host.coordinator = r.boolean(h["coordinator"], f + ".coordinator");
+  if (h["groups"]) host.groups = read_ids(r, h["groups"], f + ".groups", groups);
+  if (h["robots"]) host.robots = read_ids(r, h["robots"], f + ".robots", robots);
+  if (h["robots_per_agent"])
+    host.robots_per_agent =
+        static_cast<int>(r.integer(h["robots_per_agent"], f + ".robots_per_agent", 1, 1000000));
+  return host;
 }
 
 }  // namespace
 
 LaunchPlan load_plan(const std::string& path) {
-  Reader r{path};
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    r.fail("", "cannot read the file");
-  } catch (const YAML::Exception& e) {
-    r.fail("", std::string("not valid YAML: ") + e.what());
-  }
-  r.keys(root, "", {"scenario", "seed", "method", "dds", "clock", "domain", "hosts"});
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", "cannot read the file");
+  std::stringstream text;
+  text << in.rdbuf();
+  const YamlReader r(path, std::filesystem::path(path).parent_path());
+  const YAML::Node root = YamlReader::load(text.str(), path);  // const: lookups never insert
+  r.map(root, "", {"scenario", "seed", "method", "dds", "clock", "domain", "hosts"});
+
   LaunchPlan plan;
   plan.file = path;
-  if (!root["scenario"]) r.fail("scenario", "is required");
-  const auto dir = std::filesystem::path(path).parent_path();
-  plan.scenario = (dir / r.scalar<std::string>(root["scenario"], "scenario", "a file name"))
-                      .lexically_normal()
-                      .string();
+  const YAML::Node scenario = r.required(root, "", "scenario");
+  plan.scenario_file = r.path(r.text(scenario, "scenario"));
   if (root["seed"])
-    plan.seed = r.scalar<std::uint64_t>(root["seed"], "seed", "a non-negative integer");
-  if (root["method"])
-    plan.method = r.scalar<std::string>(root["method"], "method", "grouped or whole");
-  if (plan.method != "grouped" && plan.method != "whole")
-    r.fail("method", "must be grouped or whole");
-  if (root["dds"])
-    plan.dds = r.scalar<std::string>(root["dds"], "dds", "fastdds, cyclonedds or mixed");
-  if (plan.dds != "fastdds" && plan.dds != "cyclonedds" && plan.dds != "mixed")
-    r.fail("dds", "must be fastdds, cyclonedds or mixed");
-  if (root["clock"])
-    plan.clock = r.scalar<std::string>(root["clock"], "clock", "lockstep or realtime");
-  if (plan.clock != "lockstep" && plan.clock != "realtime")
-    r.fail("clock", "must be lockstep or realtime");
-  if (root["domain"]) plan.domain = r.scalar<int>(root["domain"], "domain", "an integer");
-  if (plan.domain < 0 || plan.domain > 232) r.fail("domain", "must be 0..232");
+    plan.seed = static_cast<std::uint64_t>(r.integer(root["seed"], "seed", 0, 9007199254740991LL));
+  if (root["method"]) plan.spec.method = r.choice<Method>(root["method"], "method");
+  if (root["dds"]) plan.spec.dds = r.choice<VendorMix>(root["dds"], "dds");
+  if (root["clock"]) plan.spec.clock = r.choice<Clock>(root["clock"], "clock");
+  if (const YAML::Node d = root["domain"]) {
+    plan.spec.domain = static_cast<int>(
+        r.integer(d, "domain", std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+    if (const std::string problem = domain_problem(plan.spec.domain); !problem.empty())
+      r.fail("domain", d, problem);
+  }
 
-  if (!std::filesystem::is_regular_file(plan.scenario))
-    r.fail("scenario",
+  if (!std::filesystem::is_regular_file(plan.scenario_file))
+    r.fail("scenario", scenario,
            fmt::format("'{}' is not a file (relative names are read from the plan's folder)",
-                       plan.scenario));
-  const Scenario s = load_scenario(plan.scenario);
-  const int groups = plan.method == "whole" ? 1 : static_cast<int>(s.patterns.size());
-  const int robots = s.robots.count;
-  const YAML::Node hosts = root["hosts"];
-  if (!hosts || !hosts.IsSequence() || hosts.size() == 0)
-    r.fail("hosts", "must be a non-empty list");
+                       plan.scenario_file));
+  plan.scenario = load_scenario(plan.scenario_file);
+  const int groups = group_count(plan.scenario, plan.spec.method);
+  const int robots = plan.scenario.robots.count;
+
+  const YAML::Node hosts = r.required(root, "", "hosts");
+  if (!hosts.IsSequence() || hosts.size() == 0) r.fail("hosts", hosts, "must be a non-empty list");
   std::set<std::string> names, addresses;
   std::vector<int> group_seen(static_cast<std::size_t>(groups), 0),
       robot_seen(static_cast<std::size_t>(robots), 0);
@@ -131,45 +100,29 @@ LaunchPlan load_plan(const std::string& path) {
   for (std::size_t i = 0; i < hosts.size(); ++i) {
     const std::string f = fmt::format("hosts[{}]", i);
     const YAML::Node h = hosts[i];
-    r.keys(h, f,
-           {"name", "address", "netns", "coordinator", "groups", "robots", "robots_per_agent"});
-    HostPlan host;
-    if (!h["name"] || !h["address"]) r.fail(f, "needs a name and an address");
-    host.name = r.scalar<std::string>(h["name"], f + ".name", "a name");
-    host.address = r.scalar<std::string>(h["address"], f + ".address", "an IPv4 address");
-    if (!is_ipv4(host.address))
-      r.fail(f + ".address", fmt::format("'{}' is not an IPv4 address", host.address));
+    HostPlan host = read_host(r, h, f, groups, robots);
     if (!names.insert(host.name).second)
-      r.fail(f + ".name", fmt::format("'{}' is used twice", host.name));
+      r.fail(f + ".name", h["name"], fmt::format("'{}' is used twice", host.name));
     if (!addresses.insert(host.address).second)
-      r.fail(f + ".address", fmt::format("{} is used twice", host.address));
-    if (h["netns"])
-      host.netns = r.scalar<std::string>(h["netns"], f + ".netns", "a namespace name");
-    if (h["coordinator"])
-      host.coordinator = r.scalar<bool>(h["coordinator"], f + ".coordinator", "true or false");
+      r.fail(f + ".address", h["address"], fmt::format("{} is used twice", host.address));
     coordinators += host.coordinator;
-    if (h["groups"]) host.groups = r.ids(h["groups"], f + ".groups", groups);
-    if (h["robots"]) host.robots = r.ids(h["robots"], f + ".robots", robots);
-    if (h["robots_per_agent"])
-      host.robots_per_agent =
-          r.scalar<int>(h["robots_per_agent"], f + ".robots_per_agent", "a positive integer");
-    if (host.robots_per_agent < 1) r.fail(f + ".robots_per_agent", "must be at least 1");
     for (int g : host.groups)
       if (group_seen[static_cast<std::size_t>(g)]++)
-        r.fail(f + ".groups", fmt::format("group {} is placed twice", g));
+        r.fail(f + ".groups", h["groups"], fmt::format("group {} is placed twice", g));
     for (int id : host.robots)
       if (robot_seen[static_cast<std::size_t>(id)]++)
-        r.fail(f + ".robots", fmt::format("robot {} is placed twice", id));
+        r.fail(f + ".robots", h["robots"], fmt::format("robot {} is placed twice", id));
     plan.hosts.push_back(std::move(host));
   }
   if (coordinators != 1)
-    r.fail("hosts", fmt::format("exactly one host runs the coordinator, not {}", coordinators));
+    r.fail("hosts", hosts,
+           fmt::format("exactly one host runs the coordinator, not {}", coordinators));
   for (int g = 0; g < groups; ++g)
     if (!group_seen[static_cast<std::size_t>(g)])
-      r.fail("hosts", fmt::format("group {} runs nowhere", g));
+      r.fail("hosts", hosts, fmt::format("group {} runs nowhere", g));
   for (int id = 0; id < robots; ++id)
     if (!robot_seen[static_cast<std::size_t>(id)])
-      r.fail("hosts", fmt::format("robot {} runs nowhere", id));
+      r.fail("hosts", hosts, fmt::format("robot {} runs nowhere", id));
   return plan;
 }
 

@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "swarmform/run_spec.hpp"
+#include "swarmform/scenario.hpp"
+
 namespace swarmform::launch {
 
 struct HostPlan {
@@ -20,18 +23,16 @@ struct HostPlan {
 
 struct LaunchPlan {
   std::string file;
-  std::string scenario;  // resolved against the plan's folder
+  std::string scenario_file;  // resolved against the plan's folder
+  Scenario scenario;          // loaded and validated once, here
   std::optional<std::uint64_t> seed;
-  std::string method = "grouped";
-  std::string dds =
-      "cyclonedds";  // fastdds, cyclonedds or mixed (the fastest here: docs/results.md)
-  std::string clock = "lockstep";  // or realtime
-  int domain = 0;
+  RunSpec spec;  // method, clock, dds (default cyclonedds, the fastest here: docs/results.md)
   std::vector<HostPlan> hosts;
 };
 
 // Reads and checks a plan against its scenario: one coordinator, every group and every
-// robot exactly once, addresses that are IPv4 and distinct. InputError names the field.
+// robot exactly once, addresses that are IPv4 and distinct. InputError names the file, the
+// field and the line.
 LaunchPlan load_plan(const std::string& path);
 
 }  // namespace swarmform::launch

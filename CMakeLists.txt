@@ -29,6 +29,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(agents)
+add_subdirectory(node)
 add_subdirectory(transport)
 add_subdirectory(launch)
 add_subdirectory(cli)

@@ -19,7 +19,8 @@
 #include "swarmform/render.hpp"
 #include "swarmform/scenario.hpp"
 #include "swarmform/sim.hpp"
-#include "swarmform/transport/process.hpp"
+#include "swarmform/node/options.hpp"
+#include "swarmform/node/process.hpp"
 #include "swarmform/trials.hpp"
 
 namespace fs = std::filesystem;
@@ -30,22 +31,22 @@ namespace {
 struct CommonOptions {
   std::string scenario;
   std::optional<std::uint64_t> seed;
-  std::string method = "grouped";
+  Method method = Method::kGrouped;
   std::string out;
 };
 
 void add_common(CLI::App* cmd, CommonOptions& o) {
   cmd->add_option("scenario", o.scenario, "scenario file (YAML)")->required();
   cmd->add_option("--seed", o.seed, "seed of the random starts (overrides the scenario's)");
-  cmd->add_option("--method", o.method, "grouped (the paper's method) or whole (the baseline)")
-      ->check(CLI::IsMember({"grouped", "whole"}));
+  node::add_enum_option(*cmd, "--method", o.method,
+                        "grouped: the paper's method; whole: the baseline");
   cmd->add_option("--out", o.out, "output folder (default ./out/<scenario name>)");
 }
 
 int run_plan(const CommonOptions& o) {
   const Scenario s = load_scenario(o.scenario);
   const std::uint64_t seed = o.seed.value_or(s.robots.seed);
-  const Method method = o.method == "whole" ? Method::kWhole : Method::kGrouped;
+  const Method method = o.method;
   const Plan plan = make_plan(s, seed, method);
   const fs::path dir = out_dir(o.out, s.name);
   write_json(dir / "plan.json", to_json(plan));
@@ -65,7 +66,7 @@ int run_plan(const CommonOptions& o) {
              to_string(plan.layout), plan.total_cost(), plan.grouping_time_s * 1e3,
              plan.pattern_time_s * 1e3);
   fmt::print("  wrote {}\n", (dir / "plan.json").string());
-  return 0;
+  return kExitDone;
 }
 
 struct TrialsOptions {
@@ -131,7 +132,7 @@ int run_trials(const TrialsOptions& o) {
   const bool all = summary["whole"]["formed"] == o.trials &&
                    summary["grouped"]["formed"] == o.trials &&
                    summary["whole"]["violations"] == 0 && summary["grouped"]["violations"] == 0;
-  return all ? 0 : 1;
+  return all ? kExitDone : kExitNotFormed;
 }
 
 int run_render(const std::string& dir, bool png) {
@@ -165,17 +166,13 @@ int run_render(const std::string& dir, bool png) {
     }
   }
   for (const auto& f : files) fmt::print("  wrote {}\n", f);
-  return 0;
-}
-
-Method method_of(const CommonOptions& o) {
-  return o.method == "whole" ? Method::kWhole : Method::kGrouped;
+  return kExitDone;
 }
 
 int run_sim(const CommonOptions& o) {
   const Scenario s = load_scenario(o.scenario);
   const std::uint64_t seed = o.seed.value_or(s.robots.seed);
-  const Method method = method_of(o);
+  const Method method = o.method;
   const auto t0 = std::chrono::steady_clock::now();
   const Plan plan = make_plan(s, seed, method);
   const fs::path dir = out_dir(o.out, s.name);
@@ -191,7 +188,7 @@ int run_sim(const CommonOptions& o) {
   if (tty) fmt::print(stderr, "\r{:60}\r", "");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_run(dir, s, plan, r, seed, wall);
-  return r.formed ? 0 : 1;
+  return r.formed ? kExitDone : kExitNotFormed;
 }
 
 }  // namespace
@@ -223,13 +220,13 @@ int main(int argc, char** argv) {
       app.add_subcommand("render", "redraw the pictures and the player of an output folder");
   render->add_option("out_dir", render_dir, "an output folder of sim, run or trials")->required();
   render->add_flag("--png", render_png, "also export every SVG as PNG (needs rsvg-convert)");
-  return transport::guarded_main(app, argc, argv, [&] {
+  return node::guarded_main(app, argc, argv, [&] {
     if (*plan) return run_plan(plan_opts);
     if (*sim) return run_sim(sim_opts);
     if (*trials) return run_trials(trials_opts);
     if (*run) return cli::run_distributed(run_opts);
     if (*launch) return cli::run_launch_plan(launch_opts);
     if (*render) return run_render(render_dir, render_png);
-    return 2;
+    return kExitBadInput;
   });
 }

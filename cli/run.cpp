@@ -1,50 +1,40 @@
 #include "run.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
-#include <chrono>
 #include <filesystem>
 
 #include "swarmform/error.hpp"
 #include "swarmform/launch/launcher.hpp"
 #include "swarmform/launch/plan.hpp"
+#include "swarmform/node/options.hpp"
 #include "swarmform/output.hpp"
 #include "swarmform/scenario.hpp"
-#include "swarmform/transport/dds_bus.hpp"
 
 namespace swarmform::cli {
 
 namespace fs = std::filesystem;
+using agents::Role;
 
 namespace {
 
-// The command line of one process of a run.
-struct Invocation {
-  std::string scenario, method, clock;
-  std::uint64_t seed = 0;
-  int domain = 0;
-  std::string address, peers;  // empty: loopback
-  int participants = 0;        // on the busiest host: how many participant indices to probe
-};
-std::vector<std::string> process_args(const std::string& program, const Invocation& run,
-                                      const std::string& vendor) {
-  std::vector<std::string> a{launch::own_folder() + "/" + program,
-                             "--scenario",
-                             run.scenario,
-                             "--seed",
-                             std::to_string(run.seed),
-                             "--method",
-                             run.method,
-                             "--domain",
-                             std::to_string(run.domain),
-                             "--dds",
-                             vendor,
-                             "--clock",
-                             run.clock};
-  if (!run.address.empty()) a.insert(a.end(), {"--address", run.address, "--peers", run.peers});
-  // Probing fewer indices than the default 100 is less discovery traffic, and faster.
-  if (run.participants > 0)
-    a.insert(a.end(), {"--max-participants", std::to_string(std::min(119, run.participants + 8))});
+std::string program(Role role) {
+  const char* name = role == Role::kCoordinator  ? "coordinator"
+                     : role == Role::kGroupAgent ? "group_agent"
+                                                 : "robot_agent";
+  return launch::own_folder() + "/" + name;
+}
+
+// What every process of a run is given.
+node::ProcessArgs common_args(const std::string& scenario, std::uint64_t seed,
+                              const RunSpec& spec) {
+  node::ProcessArgs a;
+  a.scenario = scenario;
+  a.seed = seed;
+  a.method = spec.method;
+  a.clock = spec.clock;
+  a.domain = spec.domain;
   return a;
 }
 
@@ -65,37 +55,26 @@ int launch_and_report(const std::vector<launch::ProcessSpec>& procs, const fs::p
 void add_run_options(CLI::App* cmd, RunOptions& o) {
   cmd->add_option("scenario", o.scenario, "scenario file (YAML)")->required();
   cmd->add_option("--seed", o.seed, "seed of the random starts (overrides the scenario's)");
-  cmd->add_option("--method", o.method, "grouped (the paper's method) or whole (the baseline)")
-      ->check(CLI::IsMember({"grouped", "whole"}));
-  cmd->add_option("--dds", o.dds,
-                  "cyclonedds (default), fastdds, or mixed (processes alternate between the two)");
+  node::add_enum_option(*cmd, "--method", o.spec.method,
+                        "grouped: the paper's method; whole: the baseline");
+  node::add_enum_option(*cmd, "--dds", o.spec.dds,
+                        "the DDS of every process, or mixed (processes alternate)");
   cmd->add_option("--robots-per-agent", o.robots_per_agent,
                   "robots hosted by one robot agent (default: 1 up to 64 robots, else 8 agents)");
-  cmd->add_option("--clock", o.clock,
-                  "lockstep: every step waits for its inputs (the result of sim); realtime: robots "
-                  "move every dt "
-                  "of wall time with the latest data, as real robots would");
-  cmd->add_option("--domain", o.domain,
-                  "DDS domain id, 0..232 (default 0); one per concurrent run");
+  node::add_enum_option(*cmd, "--clock", o.spec.clock,
+                        "lockstep: every step waits for its inputs (the result of sim); "
+                        "realtime: robots move every dt of wall time on the latest data");
+  cmd->add_option("--domain", o.spec.domain,
+                  fmt::format("DDS domain id, 0..{} (default 0); one per concurrent run",
+                              kMaxDomain));
   cmd->add_option("--out", o.out, "output folder (default ./out/<scenario name>)");
   cmd->add_flag("--verbose", o.verbose, "say when each process ends");
 }
 
 int run_distributed(const RunOptions& o) {
   const Scenario s = load_scenario(o.scenario);  // bad input stops here, before any process
-  if (o.dds != "fastdds" && o.dds != "cyclonedds" && o.dds != "mixed")
-    throw InputError("command line", "--dds",
-                     fmt::format("'{}': use fastdds, cyclonedds or mixed", o.dds));
-  if (o.clock != "lockstep" && o.clock != "realtime")
-    throw InputError("command line", "--clock",
-                     fmt::format("'{}': use lockstep or realtime", o.clock));
-  try {
-    transport::BusOptions bus;
-    bus.domain = o.domain;
-    transport::validate(bus);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("command line", "--domain", e.what());
-  }
+  if (auto why = domain_problem(o.spec.domain); !why.empty())
+    throw InputError("command line", "--domain", why);
   const int n = s.robots.count;
   const int per_agent = o.robots_per_agent.value_or(n <= 64 ? 1 : (n + 7) / 8);
   if (per_agent < 1 || per_agent > n)
@@ -106,37 +85,43 @@ int run_distributed(const RunOptions& o) {
   const fs::path logs = dir / "logs";
   fs::create_directories(logs);
 
-  const int groups_n = o.method == "whole" ? 1 : static_cast<int>(s.patterns.size());
-  const Invocation run{
-      o.scenario, o.method, o.clock, seed,
-      o.domain,   "",       "",      1 + groups_n + (n + per_agent - 1) / per_agent};
+  const int groups = group_count(s, o.spec.method);
+  const int robot_agents = (n + per_agent - 1) / per_agent;
+  node::ProcessArgs common = common_args(o.scenario, seed, o.spec);
+  // Probing fewer participant indices than the default is less discovery traffic, and faster.
+  common.max_participants = std::min(kMaxParticipantsPerHost, 1 + groups + robot_agents + 8);
   int index = 0;  // mixed: processes alternate vendors
-  auto vendor = [&] { return o.dds != "mixed" ? o.dds : (index++ % 2 ? "cyclonedds" : "fastdds"); };
+  auto args = [&] {
+    node::ProcessArgs a = common;
+    a.dds = vendor_of(o.spec.dds, index++);
+    return a;
+  };
   std::vector<launch::ProcessSpec> procs;
-  auto coordinator = process_args("coordinator", run, vendor());
-  coordinator.insert(coordinator.end(), {"--out", dir.string()});
-  procs.push_back({"coordinator", coordinator, true, ""});
-  const int groups = o.method == "whole" ? 1 : static_cast<int>(s.patterns.size());
+  node::ProcessArgs c = args();
+  c.out = dir.string();
+  procs.push_back({"coordinator", node::to_argv(program(Role::kCoordinator), c,
+                                                Role::kCoordinator), true, ""});
   for (int g = 0; g < groups; ++g) {
-    auto args = process_args("group_agent", run, vendor());
-    args.insert(args.end(), {"--group", std::to_string(g)});
-    procs.push_back({fmt::format("group_agent {}", g), args, false,
+    node::ProcessArgs a = args();
+    a.group = g;
+    procs.push_back({fmt::format("group_agent {}", g),
+                     node::to_argv(program(Role::kGroupAgent), a, Role::kGroupAgent), false,
                      (logs / fmt::format("group_agent_{}.log", g)).string()});
   }
-  int agents = 0;
-  for (int first = 0; first < n; first += per_agent, ++agents) {
-    const int last = std::min(n, first + per_agent) - 1;
-    auto args = process_args("robot_agent", run, vendor());
-    args.insert(args.end(),
-                {"--robots", fmt::format("{}-{}", first, last), "--agent", std::to_string(agents)});
-    procs.push_back({fmt::format("robot_agent {} (robots {}-{})", agents, first, last), args, false,
-                     (logs / fmt::format("robot_agent_{}.log", agents)).string()});
+  for (int agent = 0; agent < robot_agents; ++agent) {
+    const int first = agent * per_agent, last = std::min(n, first + per_agent) - 1;
+    node::ProcessArgs a = args();
+    a.robots = fmt::format("{}-{}", first, last);
+    a.agent = agent;
+    procs.push_back({fmt::format("robot_agent {} (robots {}-{})", agent, first, last),
+                     node::to_argv(program(Role::kRobotAgent), a, Role::kRobotAgent), false,
+                     (logs / fmt::format("robot_agent_{}.log", agent)).string()});
   }
   fmt::print(
       "{}: starting {} processes on this host (1 coordinator, {} group agent(s), {} robot "
-      "agent(s)), DDS {}, "
-      "domain {}, clock {}\n",
-      s.name, procs.size(), groups, agents, o.dds, o.domain, o.clock);
+      "agent(s)), DDS {}, domain {}, clock {}\n",
+      s.name, procs.size(), groups, robot_agents, to_string(o.spec.dds), o.spec.domain,
+      to_string(o.spec.clock));
   return launch_and_report(procs, logs, o.verbose);
 }
 
@@ -150,7 +135,7 @@ void add_launch_options(CLI::App* cmd, LaunchOptions& o) {
 
 int run_launch_plan(const LaunchOptions& o) {
   const launch::LaunchPlan plan = launch::load_plan(o.plan);
-  const Scenario s = load_scenario(plan.scenario);
+  const Scenario& s = plan.scenario;
   bool found = o.host.empty();
   for (const auto& h : plan.hosts) found = found || h.name == o.host;
   if (!found)
@@ -158,54 +143,51 @@ int run_launch_plan(const LaunchOptions& o) {
   const fs::path dir = out_dir(o.out, s.name);
   const fs::path logs = dir / "logs";
   fs::create_directories(logs);
-  std::string peers;
-  for (const auto& h : plan.hosts) {
-    if (!peers.empty()) peers += ',';
-    peers += h.address;
-  }
+  std::vector<std::string> peers;
+  for (const auto& h : plan.hosts) peers.push_back(h.address);
   int index = 0;
-  auto vendor = [&] {
-    return plan.dds != "mixed" ? plan.dds : (index++ % 2 ? "cyclonedds" : "fastdds");
-  };
   std::vector<launch::ProcessSpec> procs;
   for (const auto& h : plan.hosts) {
-    const Invocation run{plan.scenario, plan.method, plan.clock, plan.seed.value_or(s.robots.seed),
-                         plan.domain,   h.address,   peers,      0};
     const bool here = o.host.empty() || o.host == h.name;
-    auto add = [&](const std::string& name, std::vector<std::string> args, bool coordinator,
+    auto add = [&](Role role, node::ProcessArgs a, const std::string& name,
                    const std::string& log) {
+      a.dds = vendor_of(plan.spec.dds, index++);
       if (!here) return;
+      std::vector<std::string> argv = node::to_argv(program(role), a, role);
       if (o.host.empty() && !h.netns.empty())
-        args.insert(args.begin(), {"/usr/sbin/ip", "netns", "exec", h.netns});
-      procs.push_back({fmt::format("{} on {}", name, h.name), std::move(args), coordinator, log});
+        argv.insert(argv.begin(), {"/usr/sbin/ip", "netns", "exec", h.netns});
+      procs.push_back({fmt::format("{} on {}", name, h.name), std::move(argv),
+                       role == Role::kCoordinator, log});
     };
+    node::ProcessArgs common =
+        common_args(plan.scenario_file, plan.seed.value_or(s.robots.seed), plan.spec);
+    common.address = h.address;
+    common.peers = peers;
     if (h.coordinator) {
-      auto args = process_args("coordinator", run, vendor());
-      args.insert(args.end(), {"--out", dir.string()});
-      add("coordinator", args, true, "");
+      node::ProcessArgs a = common;
+      a.out = dir.string();
+      add(Role::kCoordinator, a, "coordinator", "");
     }
     for (int g : h.groups) {
-      auto args = process_args("group_agent", run, vendor());
-      args.insert(args.end(), {"--group", std::to_string(g)});
-      add(fmt::format("group_agent {}", g), args, false,
+      node::ProcessArgs a = common;
+      a.group = g;
+      add(Role::kGroupAgent, a, fmt::format("group_agent {}", g),
           (logs / fmt::format("group_agent_{}.log", g)).string());
     }
-    for (std::size_t i = 0; i < h.robots.size();
-         i += static_cast<std::size_t>(h.robots_per_agent)) {
-      std::string ids;
-      for (std::size_t j = i;
-           j < std::min(h.robots.size(), i + static_cast<std::size_t>(h.robots_per_agent)); ++j) {
-        if (!ids.empty()) ids += ',';
-        ids += std::to_string(h.robots[j]);
-      }
-      auto args = process_args("robot_agent", run, vendor());
-      args.insert(args.end(), {"--robots", ids});
-      add(fmt::format("robot_agent {}", h.robots[i]), args, false,
+    const auto per_agent = static_cast<std::size_t>(h.robots_per_agent);
+    for (std::size_t i = 0; i < h.robots.size(); i += per_agent) {
+      node::ProcessArgs a = common;
+      std::vector<std::string> ids;
+      for (std::size_t j = i; j < std::min(h.robots.size(), i + per_agent); ++j)
+        ids.push_back(std::to_string(h.robots[j]));
+      a.robots = fmt::format("{}", fmt::join(ids, ","));
+      add(Role::kRobotAgent, a, fmt::format("robot_agent {}", h.robots[i]),
           (logs / fmt::format("robot_agent_{}.log", h.robots[i])).string());
     }
   }
   fmt::print("{}: starting {} processes of {} ({}), DDS {}, domain {}\n", s.name, procs.size(),
-             o.plan, o.host.empty() ? "every host" : "host " + o.host, plan.dds, plan.domain);
+             o.plan, o.host.empty() ? "every host" : "host " + o.host, to_string(plan.spec.dds),
+             plan.spec.domain);
   return launch_and_report(procs, logs, o.verbose);
 }
 

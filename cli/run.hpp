@@ -1,25 +1,24 @@
-// `swarmform run`: the distributed system on this host, every role its own process.
+// `swarmform run` and `swarmform launch`: the distributed system's processes, started from
+// this program's folder. Neither opens a DDS participant, and this program links no DDS.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
 
+#include "swarmform/run_spec.hpp"
+
 namespace swarmform::cli {
 
+// `swarmform run SCENARIO`: every role its own process on this host, over loopback.
 struct RunOptions {
   std::string scenario;
   std::optional<std::uint64_t> seed;
-  std::string method = "grouped";
-  std::string dds =
-      "cyclonedds";  // fastdds, cyclonedds or mixed (the fastest here: docs/results.md)
+  RunSpec spec;  // method, clock, dds (Cyclone DDS: the fastest here, docs/results.md), domain
   std::optional<int> robots_per_agent;
-  std::string clock = "lockstep";
-  int domain = 0;
   std::string out;
   bool verbose = false;
 };
-
 void add_run_options(CLI::App* cmd, RunOptions& o);
 int run_distributed(const RunOptions& o);
 

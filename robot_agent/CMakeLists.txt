@@ -1,2 +1,2 @@
 add_executable(robot_agent main.cpp)
-target_link_libraries(robot_agent PRIVATE swarmform_transport fmt::fmt)
+target_link_libraries(robot_agent PRIVATE swarmform_node swarmform_transport fmt::fmt)

@@ -1,13 +1,25 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One executable per tests/test_*.cpp, mirroring the modules of core/.
+# One executable per tests/test_*.cpp, mirroring the modules; each links only the library it
+# tests (core by default) and includes only public headers. The CLI and distributed tests run
+# the programs, so they link no library of ours.
+set(SWARMFORM_TEST_LIBS_test_agents swarmform_agents)
+set(SWARMFORM_TEST_LIBS_test_transport swarmform_transport)
+set(SWARMFORM_TEST_LIBS_test_launch_plan swarmform_launch)
+set(SWARMFORM_TEST_LIBS_test_node swarmform_node)
+set(SWARMFORM_TEST_LIBS_test_cli nlohmann_json::nlohmann_json)
+set(SWARMFORM_TEST_LIBS_test_distributed nlohmann_json::nlohmann_json)
 file(GLOB SWARMFORM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${SWARMFORM_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE swarmform_core swarmform_agents swarmform_transport GTest::gtest GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+  if(DEFINED SWARMFORM_TEST_LIBS_${name})
+    set(libs ${SWARMFORM_TEST_LIBS_${name}})
+  else()
+    set(libs swarmform_core)
+  endif()
+  target_link_libraries(${name} PRIVATE ${libs} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     SWARMFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SWARMFORM_CLI="$<TARGET_FILE:swarmform>")
@@ -18,6 +30,9 @@ foreach(src ${SWARMFORM_TESTS})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
+# The CLI and distributed tests run the programs: build them first.
+add_dependencies(test_cli swarmform)
+add_dependencies(test_distributed swarmform)
 
 # The HTML player in headless Chromium (installed by scripts/setup).
 add_test(NAME Browser.PlayerDrawsAndSlides
@@ -36,6 +51,3 @@ add_test(NAME Deploy.ThreeNamespacesMatchSim
          COMMAND ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/namespaces_test 121 mixed)
 set_tests_properties(Deploy.ThreeNamespacesMatchSim PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
-
-# The launch plan reader lives in swarmform_launch, which the other tests do not need.
-target_link_libraries(test_launch_plan PRIVATE swarmform_launch)

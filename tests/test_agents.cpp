@@ -1,6 +1,6 @@
 // The distributed protocol in one process: coordinator, group agents and robot agents as
 // separate state machines over an in-memory bus must reproduce `swarmform sim` exactly.
-#include "swarmform/agents/agents.hpp"
+#include "swarmform/agents/in_process.hpp"
 
 #include <gtest/gtest.h>
 

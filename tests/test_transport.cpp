@@ -20,7 +20,7 @@ std::vector<a::Message> samples() {
   c.step = 7;
   c.stop = true;
   c.failure = "robot agent 2 lost";
-  return {a::Config{"zzu", "name: zzu\n", 42ull << 33, 1, 1},
+  return {a::Config{"zzu", "name: zzu\n", 42ull << 33, Method::kWhole, Clock::kRealtime},
           a::Hello{3, {5, 6}, {{1.5, -2}, {3, 4.25}}},
           a::GroupingMsg{{0, 1, 1}, {{0, 0}, {1, 1}, {2, 2}}},
           a::PlanMsg{1, {1, 2}, {{7, 8}, {9, 10}}},
@@ -73,7 +73,7 @@ bool same(const a::Message& x, const a::Message& y) {
       x);
 }
 
-BusOptions options(Vendor vendor, int domain, Network network = {}) {
+BusOptions options(Vendor vendor, int domain, NetworkSpec network = {}) {
   BusOptions o;
   o.vendor = vendor;
   o.domain = domain;
@@ -147,8 +147,6 @@ TEST(Transport, BadOptionsAreRejectedWithTheField) {
   EXPECT_NE(message(options(Vendor::kFastDds, 1, {"127.0.0.1", {}, 50})).find("peers"),
             std::string::npos);
   EXPECT_EQ(message(options(Vendor::kCycloneDds, 232)), "");
-  EXPECT_THROW(parse_vendor("opendds"), std::invalid_argument);
-  EXPECT_EQ(parse_vendor("cyclonedds"), Vendor::kCycloneDds);
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ target_compile_options(swarmform_fast_types PRIVATE -w)  # generated code
 find_package(CycloneDDS REQUIRED)
 idlc_generate(TARGET swarmform_cyclone_types FILES ${SWARMFORM_IDL} DEFAULT_EXTENSIBILITY final)
 
-add_library(swarmform_transport STATIC src/bus.cpp src/process.cpp src/fast_bus.cpp src/cyclone_bus.cpp)
+add_library(swarmform_transport STATIC src/bus.cpp src/fast_bus.cpp src/cyclone_bus.cpp)
 target_include_directories(swarmform_transport PUBLIC include PRIVATE src)
-target_link_libraries(swarmform_transport PUBLIC swarmform_agents CLI11::CLI11
+target_link_libraries(swarmform_transport PUBLIC swarmform_agents
                       PRIVATE swarmform_fast_types swarmform_cyclone_types CycloneDDS::ddsc Threads::Threads)

@@ -15,4 +15,10 @@ InputError::InputError(std::string file, std::string field, std::string problem)
       field_(std::move(field)),
       problem_(std::move(problem)) {}
 
+int exit_code_of(const std::exception& e) {
+  if (dynamic_cast<const InputError*>(&e) || dynamic_cast<const InfeasibleError*>(&e))
+    return kExitBadInput;
+  return kExitNotFormed;
+}
+
 }  // namespace swarmform

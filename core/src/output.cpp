@@ -26,15 +26,19 @@ void write_json(const fs::path& path, const nlohmann::json& j) {
   if (!f) throw InputError(path.string(), "--out", "cannot write the file");
 }
 
-void write_run(const fs::path& dir, const Scenario& s, const Plan& plan, const SimResult& r,
-               std::uint64_t seed, double wall_time_s, const nlohmann::json& extra) {
+void write_run_files(const fs::path& dir, const Scenario& s, const Plan& plan, const SimResult& r,
+                     double wall_time_s, const nlohmann::json& extra) {
   nlohmann::json report = report_json(s, plan, r);
   report["wall_time_s"] = wall_time_s;
   for (const auto& [key, value] : extra.items()) report[key] = value;
   write_json(dir / "report.json", report);
   write_trajectory_csv((dir / "trajectory.csv").string(), r, s.controller.dt);
-  render_run(read_run(dir.string()), dir.string());
+}
 
+void draw_run(const fs::path& dir) { render_run(read_run(dir.string()), dir.string()); }
+
+void print_run_summary(const fs::path& dir, const Scenario& s, const Plan& plan,
+                       const SimResult& r, std::uint64_t seed, double wall_time_s) {
   fmt::print("{}: {} robots, {} group(s), method {}, seed {}\n", s.name, s.robots.count,
              plan.groups.size(), to_string(plan.method), seed);
   fmt::print("  formed {}  steps {}  makespan {:.2f} s  total distance {:.2f}\n",
@@ -49,6 +53,13 @@ void write_run(const fs::path& dir, const Scenario& s, const Plan& plan, const S
              (dir / "trajectory.csv").string());
   fmt::print("  player: {}\n", fs::absolute(dir / "player.html").string());
   if (!r.formed) fmt::print(stderr, "not formed: {}\n", r.reason);
+}
+
+void write_run(const fs::path& dir, const Scenario& s, const Plan& plan, const SimResult& r,
+               std::uint64_t seed, double wall_time_s, const nlohmann::json& extra) {
+  write_run_files(dir, s, plan, r, wall_time_s, extra);
+  draw_run(dir);
+  print_run_summary(dir, s, plan, r, seed, wall_time_s);
 }
 
 }  // namespace swarmform

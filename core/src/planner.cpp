@@ -127,8 +127,7 @@ Plan plan_groups(const Scenario& scenario, const Points& starts, std::uint64_t s
   return plan;
 }
 
-Plan make_plan(const Scenario& scenario, std::uint64_t seed, Method method) {
-  const Points starts = make_starts(scenario, seed);
+Plan make_plan(const Scenario& scenario, const Points& starts, std::uint64_t seed, Method method) {
   if (method == Method::kWhole) return plan_groups(scenario, starts, seed, method, {});
   const auto t0 = std::chrono::steady_clock::now();
   double objective = 0;
@@ -138,6 +137,17 @@ Plan make_plan(const Scenario& scenario, std::uint64_t seed, Method method) {
   plan.grouping_time_s = grouping_time;
   plan.grouping_objective = objective;
   return plan;
+}
+
+Plan make_plan(const Scenario& scenario, std::uint64_t seed, Method method) {
+  return make_plan(scenario, make_starts(scenario, seed), seed, method);
+}
+
+std::vector<int> Plan::group_of_robot() const {
+  std::vector<int> group_of(starts.size(), 0);
+  for (const auto& g : groups)
+    for (int id : g.robots) group_of[static_cast<std::size_t>(id)] = g.id;
+  return group_of;
 }
 
 namespace {

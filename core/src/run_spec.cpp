@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "swarmform/error.hpp"
+#include "swarmform/parse.hpp"
 #include "swarmform/scenario.hpp"
 
 namespace swarmform {
@@ -39,6 +40,17 @@ std::string domain_problem(int domain) {
   if (domain >= 0 && domain <= kMaxDomain) return "";
   return fmt::format("domain {}: must be 0..{} (the DDS port numbers run out above)", domain,
                      kMaxDomain);
+}
+
+std::string network_problem(const NetworkSpec& n) {
+  if (!is_ipv4(n.address)) return fmt::format("address '{}': not an IPv4 address", n.address);
+  if (n.peers.empty()) return "peers: empty; name at least this host's address";
+  for (const auto& p : n.peers)
+    if (!is_ipv4(p)) return fmt::format("peers: '{}' is not an IPv4 address", p);
+  if (n.max_participants_per_host < 1 || n.max_participants_per_host > kMaxParticipantsPerHost)
+    return fmt::format("max participants per host {}: must be 1..{}", n.max_participants_per_host,
+                       kMaxParticipantsPerHost);
+  return "";
 }
 
 }  // namespace swarmform

@@ -9,6 +9,7 @@
 
 #include "parallel.hpp"
 #include "swarmform/error.hpp"
+#include "swarmform/step.hpp"
 
 namespace swarmform {
 
@@ -25,9 +26,7 @@ double clearance(const Points& positions, const std::vector<Disk>& obstacles, do
 
 void begin_run(SimResult& res, const Scenario& scenario, const Plan& plan, bool record_trajectory) {
   const std::size_t n = plan.starts.size();
-  res.group_of.assign(n, 0);
-  for (const auto& g : plan.groups)
-    for (int id : g.robots) res.group_of[static_cast<std::size_t>(id)] = g.id;
+  res.group_of = plan.group_of_robot();
   res.distance.assign(n, 0);
   res.goal = plan.goal_of_robot();
   res.min_robot_distance = min_pairwise_distance(plan.starts);
@@ -39,32 +38,30 @@ void begin_run(SimResult& res, const Scenario& scenario, const Plan& plan, bool 
   }
 }
 
-StepTally record_step(SimResult& res, const Scenario& scenario, const std::vector<MovingDisk>& before,
-                      const std::vector<MovingDisk>& after, std::vector<char>& at_goal, int step,
-                      bool record_trajectory) {
-  const double dt = scenario.controller.dt, tolerance = scenario.controller.goal_tolerance;
-  StepTally tally;
+void record_step(SimResult& res, const Scenario& scenario, const std::vector<MovingDisk>& before,
+                 const std::vector<MovingDisk>& after, const Points& goals, int step,
+                 bool record_trajectory) {
+  const double dt = scenario.controller.dt;
   Points positions(after.size());
-  at_goal.resize(after.size());
   for (std::size_t i = 0; i < after.size(); ++i) {
     res.distance[i] += (after[i].position - before[i].position).norm();
     res.max_speed = std::max(res.max_speed, after[i].velocity.norm());
     res.max_accel = std::max(res.max_accel, (after[i].velocity - before[i].velocity).norm() / dt);
     positions[i] = after[i].position;
-    const double off = (after[i].position - res.goal[i]).norm();
-    at_goal[i] = off <= tolerance;
-    if (at_goal[i]) ++tally.at_goal;
-    tally.remaining += std::max(0.0, off - tolerance);
   }
+  res.goal = goals;
   res.min_robot_distance = std::min(res.min_robot_distance, min_pairwise_distance(positions));
-  res.min_obstacle_clearance =
-      std::min(res.min_obstacle_clearance, clearance(positions, scenario.obstacles, scenario.robots.radius));
+  res.min_obstacle_clearance = std::min(
+      res.min_obstacle_clearance, clearance(positions, scenario.obstacles, scenario.robots.radius));
   if (record_trajectory) res.trajectory.push_back(after);
   res.steps = step;
-  return tally;
 }
 
-void end_run(SimResult& res, const std::vector<MovingDisk>& final_state, double dt) {
+void end_run(SimResult& res, const std::vector<MovingDisk>& final_state,
+             const StepJudge::Verdict& last, double dt) {
+  res.formed = last.formed;
+  res.reason = last.reason;
+  res.stalls = last.stalls;
   res.total_distance = 0;
   res.final_position.clear();
   for (std::size_t i = 0; i < final_state.size(); ++i) {
@@ -78,75 +75,46 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
   const auto t0 = std::chrono::steady_clock::now();
   const ControllerParams params = ControllerParams::from(scenario);
   const std::size_t n = plan.starts.size();
-  const double dt = scenario.controller.dt;
   SimResult res;
   begin_run(res, scenario, plan, options.record_trajectory);
   std::vector<MovingDisk> state(n);
   for (std::size_t i = 0; i < n; ++i) state[i].position = plan.starts[i];
 
-  // Each group starts from the plan's optimal assignment: robots[i] -> goals[i].
-  std::vector<Assignment> warm(plan.groups.size());
-  std::vector<char> have_warm(plan.groups.size(), !params.reassign);  // not vector<bool>: written in parallel
-  for (std::size_t g = 0; g < plan.groups.size(); ++g)
-    for (std::size_t i = 0; i < plan.groups[g].robots.size(); ++i)
-      warm[g].row_to_col.push_back(static_cast<int>(i));
-
-  const int threads = options.threads > 0 ? options.threads
-                      : n >= 256 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
-                                 : 1;
+  std::vector<GroupController> groups;
+  for (const auto& g : plan.groups) groups.emplace_back(g, params);
+  std::vector<int> everyone(n);
+  for (std::size_t i = 0; i < n; ++i) everyone[i] = static_cast<int>(i);
+  const int threads =
+      options.threads > 0 ? options.threads
+      : n >= 256          ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
+                          : 1;
   ThreadPool pool(threads);
-  std::vector<Vec2> preferred(n, Vec2::Zero());
-  std::vector<MovingDisk> next(n);
-  StallMonitor stall;
-  std::vector<char> at_goal(n, 0);  // after the last step
+  Points preferred(n, Vec2::Zero()), goals = res.goal;
+  StepJudge judge(scenario, params);
+  StepJudge::Verdict verdict;  // on the last step; none before step 1
 
   for (int step = 1; step <= scenario.controller.max_steps; ++step) {
     // Algorithm 2, lines 2-3, per group: re-assign on p(k-1), preferred velocities (19).
-    ControllerParams step_params = params;
-    step_params.steer_around = !stall.breaking(step);  // a stall may come from steering itself
-    pool.parallel_for(plan.groups.size(), [&](std::size_t g) {
-      const auto& group = plan.groups[g];
-      Points positions;
-      for (int id : group.robots) positions.push_back(state[static_cast<std::size_t>(id)].position);
-      GroupCommand cmd = group_step(positions, group.goals, have_warm[g] ? &warm[g] : nullptr,
-                                    scenario.obstacles, step_params);
-      for (std::size_t i = 0; i < group.robots.size(); ++i) {
-        const auto id = static_cast<std::size_t>(group.robots[i]);
-        res.goal[id] = group.goals[static_cast<std::size_t>(cmd.goal_of_robot[i])];
-        preferred[id] = cmd.preferred[i];
+    const StepJudge::Verdict* last = step > 1 ? &verdict : nullptr;
+    pool.parallel_for(groups.size(), [&](std::size_t g) {
+      const GroupController::Step cmd = groups[g].step(state, last, scenario);
+      const auto& robots = groups[g].group().robots;
+      for (std::size_t i = 0; i < robots.size(); ++i) {
+        preferred[static_cast<std::size_t>(robots[i])] = cmd.preferred[i];
+        goals[static_cast<std::size_t>(robots[i])] = cmd.goals[i];
       }
-      warm[g] = std::move(cmd.assignment);
-      have_warm[g] = true;
     });
-    if (stall.breaking(step)) {
-      // Who is at its goal is judged as the last step ended (positions and goals of step k-1):
-      // what a coordinator of a distributed run knows when it announces the next step.
-      const std::vector<char> near_unfinished = parked_near_unfinished(state, at_goal, params);
-      for (std::size_t i = 0; i < n; ++i)
-        preferred[i] =
-            break_symmetry(i, preferred[i], at_goal[i], near_unfinished[i], res.stalls, scenario.robots.max_speed);
-    }
     // Lines 4-5, per robot: ORCA against neighbours of any group and obstacles, then (24).
-    const NeighborGrid grid(state, params.orca.neighbor_dist);
-    pool.parallel_for(n, [&](std::size_t i) {
-      next[i] = robot_step(i, step, state, grid, scenario.obstacles, preferred[i], params);
-    });
-
-    const StepTally tally = record_step(res, scenario, state, next, at_goal, step, options.record_trajectory);
+    std::vector<MovingDisk> next =
+        step_robots(everyone, step, state, preferred, scenario.obstacles, params, &pool);
+    record_step(res, scenario, state, next, goals, step, options.record_trajectory);
+    verdict = judge.judge(step, next, goals);
     state.swap(next);
-    const int at_goal_count = tally.at_goal;
-    const double remaining = tally.remaining;
-    if (options.progress && step % options.progress_every == 0) options.progress(step, at_goal_count);
-    if (at_goal_count == static_cast<int>(n)) {
-      res.formed = true;
-      break;
-    }
-    if (stall.update(step, remaining, scenario.controller.stall_steps, scenario.robots.max_speed, dt)) res.stalls = stall.stalls;
-    if (step == scenario.controller.max_steps)
-      res.reason = fmt::format("step limit {} reached with {} of {} robots at their goals ({} stalls)",
-                               scenario.controller.max_steps, at_goal_count, n, res.stalls);
+    if (options.progress && step % options.progress_every == 0)
+      options.progress(step, verdict.at_goal_count);
+    if (verdict.formed || verdict.limit) break;
   }
-  end_run(res, state, dt);
+  end_run(res, state, verdict, scenario.controller.dt);
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

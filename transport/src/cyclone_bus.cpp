@@ -1,7 +1,7 @@
 // The Cyclone DDS 0.10 bus, over its C API. The domain is created in code with an XML text
 // before any participant (so CYCLONEDDS_URI and defaults are never read): one interface,
-// multicast off, unicast peers, automatic participant indices up to a high limit, a 2 s
-// lease, and XCDR1, the only representation Fast DDS 2.9 speaks.
+// multicast off, unicast peers, automatic participant indices up to a limit, a 6 s lease
+// (cleanup only: loss is the heartbeats' job), and XCDR1, the only representation Fast DDS 2.9 speaks.
 #include <fmt/format.h>
 
 #include <map>
@@ -78,11 +78,12 @@ void to_wire(const a::Config& m, swarmform_wire_RunConfig& o, Scratch&) {
   o.scenario_name = lend(m.scenario_name);
   o.scenario_yaml = lend(m.scenario_yaml);
   o.seed = m.seed;
-  o.method = m.method;
-  o.clock = m.clock;
+  o.method = enum_to_wire(m.method);
+  o.clock = enum_to_wire(m.clock);
 }
 a::Config from_wire(const swarmform_wire_RunConfig& o) {
-  return {text(o.scenario_name), text(o.scenario_yaml), o.seed, o.method, o.clock};
+  return {text(o.scenario_name), text(o.scenario_yaml), o.seed,
+          enum_from_wire<Method>(o.method, "method"), enum_from_wire<Clock>(o.clock, "clock")};
 }
 
 void to_wire(const a::Hello& m, swarmform_wire_Hello& o, Scratch& s) {
@@ -270,7 +271,7 @@ Domains& domains() {
   return d;
 }
 
-std::string config_xml(const Network& n) {
+std::string config_xml(const NetworkSpec& n) {
   std::string peers;
   for (const auto& p : n.peers) peers += fmt::format("<Peer address=\"{}\"/>", p);
   return fmt::format(

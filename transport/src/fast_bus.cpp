@@ -1,6 +1,6 @@
 // The Fast DDS 2.9 bus. Everything is configured in code, no XML: UDPv4 on one interface
 // only (builtin transports, and with them shared memory, are off), unicast discovery with
-// explicit peers, a 2 s participant lease, explicit resource limits and a 100 ms heartbeat.
+// explicit peers, a 6 s participant lease (cleanup only), explicit resource limits and a 100 ms heartbeat.
 // docs/dds-notes.md says why each setting is there.
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -65,11 +65,12 @@ void to_wire(const a::Config& m, w::RunConfig& o) {
   o.scenario_name(m.scenario_name);
   o.scenario_yaml(m.scenario_yaml);
   o.seed(m.seed);
-  o.method(m.method);
-  o.clock(m.clock);
+  o.method(enum_to_wire(m.method));
+  o.clock(enum_to_wire(m.clock));
 }
 a::Config from_wire(const w::RunConfig& o) {
-  return {o.scenario_name(), o.scenario_yaml(), o.seed(), o.method(), o.clock()};
+  return {o.scenario_name(), o.scenario_yaml(), o.seed(), enum_from_wire<Method>(o.method(), "method"),
+          enum_from_wire<Clock>(o.clock(), "clock")};
 }
 
 void to_wire(const a::Hello& m, w::Hello& o) {

@@ -2,11 +2,25 @@
 #pragma once
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "swarmform/agents/messages.hpp"
 
 namespace swarmform::transport {
+
+// The wire carries the run's choices as integers (idl/swarm.idl): one mapping for both
+// vendors. A value this build does not know is a malformed sample.
+template <class E>
+int enum_to_wire(E value) {
+  return static_cast<int>(value);
+}
+template <class E>
+E enum_from_wire(int value, const char* field) {
+  if (const auto e = enum_from_int<E>(value)) return *e;
+  throw std::runtime_error(std::string("malformed RunConfig: ") + field + " " +
+                           std::to_string(value));
+}
 
 inline constexpr const char* kConfigTopic = "swarmform_config";
 inline constexpr const char* kHelloTopic = "swarmform_hello";

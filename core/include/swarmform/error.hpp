@@ -25,4 +25,14 @@ class InfeasibleError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The exit codes of every program (docs/design.md).
+inline constexpr int kExitDone = 0;         // the formation was completed (or the work done)
+inline constexpr int kExitNotFormed = 1;    // it was not: step limit, a process lost, ...
+inline constexpr int kExitBadInput = 2;     // bad input or usage; the message names the field
+inline constexpr int kExitInterrupted = 130;  // Ctrl-C
+
+// What a failure escaping a program means: bad input (InputError, InfeasibleError) is
+// kExitBadInput, anything else kExitNotFormed.
+int exit_code_of(const std::exception& e);
+
 }  // namespace swarmform

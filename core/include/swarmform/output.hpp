@@ -15,7 +15,15 @@ namespace swarmform {
 std::filesystem::path out_dir(const std::string& out, const std::string& default_name);
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
 
-// Writes everything and prints the summary lines; `extra` fields go into report.json.
+// The three parts of writing a run's folder: the data files (report.json with the `extra`
+// fields, trajectory.csv), the pictures and player drawn from them, and the summary lines.
+void write_run_files(const std::filesystem::path& dir, const Scenario& s, const Plan& plan,
+                     const SimResult& r, double wall_time_s, const nlohmann::json& extra);
+void draw_run(const std::filesystem::path& dir);
+void print_run_summary(const std::filesystem::path& dir, const Scenario& s, const Plan& plan,
+                       const SimResult& r, std::uint64_t seed, double wall_time_s);
+
+// All three, as `swarmform sim` and the coordinator of `swarmform run` do.
 void write_run(const std::filesystem::path& dir, const Scenario& s, const Plan& plan,
                const SimResult& r, std::uint64_t seed, double wall_time_s,
                const nlohmann::json& extra = nlohmann::json::object());

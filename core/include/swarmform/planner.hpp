@@ -40,6 +40,8 @@ struct Plan {
   double total_cost() const;
   // Goal of every robot, by robot id.
   Points goal_of_robot() const;
+  // Group of every robot, by robot id.
+  std::vector<int> group_of_robot() const;
 };
 
 // The paper's whole-pattern baseline layout: every pattern scaled to unit height, left to right
@@ -49,6 +51,8 @@ Points whole_layout(const std::vector<PatternSpec>& patterns, std::vector<int>* 
 
 // Starts, grouping and every group's pattern: `swarmform plan`.
 Plan make_plan(const Scenario& scenario, std::uint64_t seed, Method method);
+// The same for given starts (the coordinator of a distributed run, from its robots' Hellos).
+Plan make_plan(const Scenario& scenario, const Points& starts, std::uint64_t seed, Method method);
 
 // The two halves of make_plan, for the distributed system (the coordinator groups, every group
 // agent plans): the grouping of the given starts (grouped method), and the plan of all groups

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace swarmform {
 
@@ -100,5 +101,16 @@ inline constexpr int kMaxParticipantsPerHost = 119;
 
 // "" if fine, else the problem ("domain 300: must be 0..232 (...)").
 std::string domain_problem(int domain);
+
+// Where a process's DDS participant may talk. The default keeps everything on this host's
+// loopback with unicast discovery: nothing leaves by any other interface. Across hosts, a
+// deployment names this host's address on the swarm network and the addresses of the others.
+struct NetworkSpec {
+  std::string address = "127.0.0.1";               // the only interface DDS uses
+  std::vector<std::string> peers = {"127.0.0.1"};  // unicast discovery; no multicast ever
+  int max_participants_per_host = 100;             // participant indices probed per peer
+};
+// "" if fine, else the problem, naming the setting ("address '10.0.0.300': not an IPv4 ...").
+std::string network_problem(const NetworkSpec& network);
 
 }  // namespace swarmform

@@ -9,6 +9,7 @@
 
 #include "swarmform/controller.hpp"
 #include "swarmform/planner.hpp"
+#include "swarmform/step.hpp"
 
 namespace swarmform {
 
@@ -40,18 +41,14 @@ struct SimResult {
 SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions& options = {});
 
 // The bookkeeping of a run, shared by the simulator and the coordinator of a distributed run
-// so both report the same numbers: begin with the plan, then one call per step (res.goal
-// holding the goals of that step), then end.
+// so both report the same numbers: begin with the plan, then one call per step with the
+// goals each robot headed for during it, then end with the verdict on the last step.
 void begin_run(SimResult& res, const Scenario& scenario, const Plan& plan, bool record_trajectory);
-struct StepTally {
-  int at_goal = 0;         // robots within the goal tolerance
-  double remaining = 0;    // total distance beyond the tolerance, for the stall detector
-};
-// `at_goal` (per robot) is filled for the next step's symmetry breaking.
-StepTally record_step(SimResult& res, const Scenario& scenario, const std::vector<MovingDisk>& before,
-                      const std::vector<MovingDisk>& after, std::vector<char>& at_goal, int step,
-                      bool record_trajectory);
-void end_run(SimResult& res, const std::vector<MovingDisk>& final_state, double dt);
+void record_step(SimResult& res, const Scenario& scenario, const std::vector<MovingDisk>& before,
+                 const std::vector<MovingDisk>& after, const Points& goals, int step,
+                 bool record_trajectory);
+void end_run(SimResult& res, const std::vector<MovingDisk>& final_state,
+             const StepJudge::Verdict& last, double dt);
 
 // report.json: the plan, the run, and the scenario's geometry (workspace, radius, obstacles,
 // dt) so that pictures can be redrawn from the output folder alone.

@@ -3,7 +3,6 @@
 // the protocol.
 #pragma once
 
-#include <chrono>
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -11,18 +10,21 @@
 
 #include "swarmform/geometry.hpp"
 #include "swarmform/orca.hpp"
+#include "swarmform/run_spec.hpp"
 
 namespace swarmform::agents {
 
 // Coordinator -> all: what is being run, so that a process started with another scenario,
-// seed or method finds out and stops instead of computing something else.
+// seed, method or clock finds out and stops instead of computing something else.
 struct Config {
   std::string scenario_name;
   std::string scenario_yaml;  // the scenario file's text
   std::uint64_t seed = 0;
-  int method = 0;  // 0 grouped, 1 whole
-  int clock = 0;   // 0 lockstep, 1 realtime
+  Method method = Method::kGrouped;
+  Clock clock = Clock::kLockstep;
 };
+// "" if `theirs` (the coordinator's) is what `mine` runs, else what differs and what to do.
+std::string config_mismatch(const Config& theirs, const Config& mine);
 
 // Robot agent -> all: the robots it hosts and where they start.
 struct Hello {
@@ -73,8 +75,10 @@ struct States {
   Points goals;
 };
 
-// Every process -> all, several times a second: it is alive. See agents/node.hpp.
+// Every process -> all, several times a second: it is alive. See node/loop.hpp.
 enum class Role { kCoordinator = 0, kGroupAgent = 1, kRobotAgent = 2 };
+std::string role_name(Role role);  // "group agent"
+
 struct Heartbeat {
   Role role = Role::kCoordinator;
   int id = 0;
@@ -84,16 +88,5 @@ struct Heartbeat {
 
 using Message =
     std::variant<Config, Hello, GroupingMsg, PlanMsg, Control, Command, States, Heartbeat>;
-
-// Where messages go. A DDS backend, or MemoryBus for one process.
-class Bus {
- public:
-  virtual ~Bus() = default;
-  virtual void publish(const Message& m) = 0;
-  // Everything that arrived since the last call, in arrival order.
-  virtual std::vector<Message> receive() = 0;
-  // Blocks until something can be received or `timeout` passes; true if something can.
-  virtual bool wait(std::chrono::milliseconds timeout) = 0;
-};
 
 }  // namespace swarmform::agents

@@ -8,39 +8,36 @@
 #include <string>
 #include <vector>
 
-#include "swarmform/agents/messages.hpp"
+#include "swarmform/agents/bus.hpp"
+#include "swarmform/run_spec.hpp"
 
 namespace swarmform::transport {
 
-enum class Vendor { kFastDds, kCycloneDds };
-
-// "fastdds" or "cyclonedds"; throws std::invalid_argument naming the accepted values.
-Vendor parse_vendor(const std::string& name);
-std::string vendor_name(Vendor vendor);
-
-// Where a participant may talk. The default keeps everything on this host's loopback with
-// unicast discovery: nothing leaves by any other interface. Across hosts, a deployment
-// names this host's address on the swarm network and the addresses of the others.
-struct Network {
-  std::string address = "127.0.0.1";               // the only interface DDS uses
-  std::vector<std::string> peers = {"127.0.0.1"};  // unicast discovery; no multicast ever
-  int max_participants_per_host = 100;             // participant indices probed per peer
-};
-
 struct BusOptions {
-  Vendor vendor = Vendor::kFastDds;
-  int domain = 0;  // 0..232: the DDS port formula runs out above that
-  Network network;
+  Vendor vendor = Vendor::kCycloneDds;
+  int domain = 0;  // 0..kMaxDomain (core/run_spec.hpp)
+  NetworkSpec network;
   std::string name;  // the participant's name, for tools that list them
   // Which role it plays: it then reads and writes only that role's topics (idl/README.md).
   // None: every topic (tests, tools).
   std::optional<agents::Role> role;
   int group = 0;            // a group agent's group: it writes that group's commands
   std::vector<int> robots;  // a robot agent's robots: it reads their groups' commands
+
+  static BusOptions for_role(agents::Role role, std::string name, Vendor vendor, int domain,
+                             NetworkSpec network) {
+    BusOptions o;
+    o.role = role;
+    o.name = std::move(name);
+    o.vendor = vendor;
+    o.domain = domain;
+    o.network = std::move(network);
+    return o;
+  }
 };
 
-// Checks what DDS would otherwise reject later or silently get wrong; throws
-// std::invalid_argument with the field and the problem.
+// Checks what DDS would otherwise reject later or silently get wrong (core's domain_problem
+// and network_problem); throws std::invalid_argument with the field and the problem.
 void validate(const BusOptions& options);
 
 // Messages this process wrote are never delivered back to it (as with MemoryHub). Each

@@ -5,35 +5,30 @@
 
 #include <atomic>
 #include <chrono>
-#include <functional>
+#include <optional>
 #include <string>
 
-#include "swarmform/agents/agents.hpp"
+#include "swarmform/agents/agent.hpp"
+#include "swarmform/agents/bus.hpp"
 
-namespace swarmform::agents {
-
-std::string role_name(Role role);
+namespace swarmform::node {
 
 struct NodeOptions {
-  Role role = Role::kCoordinator;
+  agents::Role role = agents::Role::kCoordinator;
   int id = 0;
   std::chrono::milliseconds heartbeat_period{500};
   // A peer heard before and silent this long is lost: killed, stopped or cut off.
   std::chrono::milliseconds lost_after{2000};
   // The run must have started (every robot present, every group planned) by then.
   std::chrono::milliseconds start_timeout{30000};
-  // The coordinator's: what the run still waits for, and whether it has started.
-  std::function<std::string()> waiting_for;
-  std::function<bool()> started;
-  // The coordinator's step under way; a run whose step stays the same this long is stuck
-  // (a lost sample, a peer that only pretends to be alive) and fails.
-  std::function<int()> step;
+  // A run whose pacing step (Agent::pacing_step) stays the same this long is stuck (a lost
+  // sample, a peer that only pretends to be alive) and fails.
   std::chrono::milliseconds stuck_after{15000};
-  // Group and robot agents: "" if the coordinator's Config is what this process runs, else
-  // why not (the run then fails with bad_input).
-  std::function<std::string(const Config&)> check_config;
-  // Called about every `heartbeat_period`, e.g. for progress output.
-  std::function<void()> tick;
+  // Group and robot agents: the run this process was started for. A coordinator's Config
+  // that differs fails the run as bad input (exit code 2).
+  std::optional<agents::Config> expected_config;
+  // Print the agent's progress line about once a second on stderr.
+  bool show_progress = false;
   // Set by a signal handler: end now, as a failure.
   const std::atomic<bool>* interrupted = nullptr;
 };
@@ -46,6 +41,6 @@ struct NodeResult {
 
 // Runs until the agent is done, the run is stopped, or something fails. A coordinator that
 // fails tells everyone to stop, with the reason.
-NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& options);
+NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& options);
 
-}  // namespace swarmform::agents
+}  // namespace swarmform::node

@@ -1,11 +1,13 @@
-#include "swarmform/agents/node.hpp"
+#include "swarmform/node/loop.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <map>
-#include <thread>
 
-namespace swarmform::agents {
+namespace swarmform::node {
+
+using agents::Role;
 
 namespace {
 
@@ -13,21 +15,38 @@ using Wall = std::chrono::steady_clock;
 
 double seconds(Wall::duration d) { return std::chrono::duration<double>(d).count(); }
 
+// The agent's progress line, once a second, on one line of a terminal or a line each in a log.
+class Progress {
+ public:
+  explicit Progress(bool on) : on_(on), tty_(isatty(STDERR_FILENO)) {}
+  ~Progress() {
+    if (on_ && tty_ && printed_) fmt::print(stderr, "\r{:70}\r", "");
+  }
+  void show(const agents::Agent& agent, Wall::time_point now) {
+    if (!on_ || now - last_ < std::chrono::seconds(1)) return;
+    last_ = now;
+    std::string line = agent.progress();
+    if (line.empty()) return;
+    // A pacing step that did not move since the last line: say what it waits for.
+    const int step = agent.pacing_step().value_or(0);
+    if (step > 0 && step == last_step_) line += "  waiting for " + agent.waiting_for();
+    last_step_ = step;
+    printed_ = true;
+    if (tty_)
+      fmt::print(stderr, "\r{:70}", line);
+    else
+      fmt::print(stderr, "{}\n", line);
+  }
+
+ private:
+  bool on_, tty_, printed_ = false;
+  Wall::time_point last_{};
+  int last_step_ = 0;
+};
+
 }  // namespace
 
-std::string role_name(Role role) {
-  switch (role) {
-    case Role::kCoordinator:
-      return "coordinator";
-    case Role::kGroupAgent:
-      return "group agent";
-    case Role::kRobotAgent:
-      return "robot agent";
-  }
-  return "unknown role";
-}
-
-NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
+NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o) {
   const auto t0 = Wall::now();
   const bool coordinator = o.role == Role::kCoordinator;
   std::map<std::pair<int, int>, Wall::time_point> last_heard;  // (role, id) -> when
@@ -38,13 +57,14 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
   auto next_tick = t0 + tick_period;
   int watched_step = -1;
   auto step_since = t0;
+  Progress progress(o.show_progress);
   NodeResult result;
 
   auto fail = [&](std::string why) {
     result.ok = false;
     result.failure = std::move(why);
     if (coordinator) {  // everyone stops, and knows why
-      Control stop;
+      agents::Control stop;
       stop.stop = true;
       stop.failure = result.failure;
       bus.publish(stop);
@@ -59,26 +79,24 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
         return fail(fmt::format("{} {} interrupted", role_name(o.role), o.id));
       const auto now = Wall::now();
       if (now >= next_beat) {
-        bus.publish(Heartbeat{o.role, o.id, agent.last_step(), ++beats});
+        bus.publish(agents::Heartbeat{o.role, o.id, agent.last_step(), ++beats});
         next_beat = now + o.heartbeat_period;
-        if (o.tick) o.tick();
+        progress.show(agent, now);
         for (const auto& [who, when] : last_heard)
           if (now - when > o.lost_after)
             return fail(fmt::format("{} {} lost: silent for {:.1f} s (killed, stopped or cut off)",
                                     role_name(static_cast<Role>(who.first)), who.second,
                                     seconds(now - when)));
-        if (coordinator && o.started && !o.started() && now - t0 > o.start_timeout)
-          return fail(fmt::format("the run did not start within {:.0f} s: still waiting for {}",
-                                  seconds(o.start_timeout),
-                                  o.waiting_for ? o.waiting_for() : "its peers"));
-        if (o.step) {
-          if (const int k = o.step(); k != watched_step) {
-            watched_step = k;
+        if (const auto k = agent.pacing_step()) {
+          if (*k == 0 && now - t0 > o.start_timeout)
+            return fail(fmt::format("the run did not start within {:.0f} s: still waiting for {}",
+                                    seconds(o.start_timeout), agent.waiting_for()));
+          if (*k != watched_step) {
+            watched_step = *k;
             step_since = now;
-          } else if (k > 0 && now - step_since > o.stuck_after) {
+          } else if (*k > 0 && now - step_since > o.stuck_after) {
             return fail(fmt::format("stuck: no progress for {:.0f} s, still waiting for {}",
-                                    seconds(now - step_since),
-                                    o.waiting_for ? o.waiting_for() : "its peers"));
+                                    seconds(now - step_since), agent.waiting_for()));
           }
         }
         if (!coordinator && !heard_coordinator && now - t0 > o.start_timeout)
@@ -96,16 +114,16 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
         bus.wait(std::chrono::duration_cast<std::chrono::milliseconds>(
             left + std::chrono::microseconds(999)));
       for (const auto& m : bus.receive()) {
-        if (const auto* h = std::get_if<Heartbeat>(&m)) {
+        if (const auto* h = std::get_if<agents::Heartbeat>(&m)) {
           // Robot and group agents watch the coordinator; the coordinator watches everyone.
           if (coordinator || h->role == Role::kCoordinator)
             last_heard[{static_cast<int>(h->role), h->id}] = Wall::now();
           heard_coordinator = heard_coordinator || h->role == Role::kCoordinator;
           continue;
         }
-        if (const auto* c = std::get_if<Config>(&m)) {
-          if (o.check_config) {
-            if (auto why = o.check_config(*c); !why.empty()) {
+        if (const auto* c = std::get_if<agents::Config>(&m)) {
+          if (o.expected_config) {
+            if (auto why = agents::config_mismatch(*c, *o.expected_config); !why.empty()) {
               result.bad_input = true;
               result.failure = std::move(why);
               return result;
@@ -113,7 +131,7 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
           }
           continue;
         }
-        if (const auto* c = std::get_if<Control>(&m)) {
+        if (const auto* c = std::get_if<agents::Control>(&m)) {
           heard_coordinator = true;
           if (c->stop && !c->failure.empty()) {
             const std::string mine = agent.waiting_for();
@@ -133,4 +151,4 @@ NodeResult run_node(Agent& agent, Bus& bus, const NodeOptions& o) {
   return result;
 }
 
-}  // namespace swarmform::agents
+}  // namespace swarmform::node

@@ -1,0 +1,87 @@
+// What every role of a distributed run is: a message-driven state machine with no DDS in it.
+// The executables in coordinator/, group_agent/ and robot_agent/ feed one from the DDS bus
+// (node/loop.hpp), the tests from a MemoryHub. Each role calls the same step functions as the
+// reference simulator (core/step.hpp), so a lock-step run reproduces `swarmform sim` exactly.
+#pragma once
+
+#include <chrono>
+#include <climits>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "swarmform/agents/messages.hpp"
+
+namespace swarmform::agents {
+
+class Agent {
+ public:
+  virtual ~Agent() = default;
+  // Hand it what arrived; it returns what it says.
+  virtual std::vector<Message> handle(const Message& m) = 0;
+  virtual std::vector<Message> start() { return {}; }
+  bool done() const { return done_; }
+
+  // For the process loop and its messages:
+  // what it waits for now ("step 4: robot agent 5"), for messages about a stuck run;
+  virtual std::string waiting_for() const { return ""; }
+  // the last step it finished, for its heartbeat;
+  virtual int last_step() const { return 0; }
+  // the process that paces the run (the coordinator): the step it waits for, 0 before the
+  // run started; the loop fails a run that does not start or stops moving;
+  virtual std::optional<int> pacing_step() const { return std::nullopt; }
+  // a line of progress output, printed about once a second ("" for none).
+  virtual std::string progress() const { return ""; }
+
+  // The realtime clock: tick() is due every tick_period() of wall time (zero: never).
+  virtual std::chrono::microseconds tick_period() const { return std::chrono::microseconds(0); }
+  virtual std::vector<Message> tick() { return {}; }
+
+ protected:
+  bool done_ = false;
+};
+
+// Which (step, sender) samples were handled: DDS may deliver a sample twice (a reader that
+// matches late gets the writer's history), and each must count once.
+class SeenOnce {
+ public:
+  bool first(int step, int sender) { return seen_.insert({step, sender}).second; }
+  bool has(int step, int sender) const { return seen_.count({step, sender}) > 0; }
+  void forget_before(int step) { seen_.erase(seen_.begin(), seen_.lower_bound({step, INT_MIN})); }
+
+ private:
+  std::set<std::pair<int, int>> seen_;
+};
+
+// The States of each step as they come in from the robot agents, gathered by robot id.
+class StepStates {
+ public:
+  explicit StepStates(std::size_t robots) : n_(robots) {}
+  void add(const States& s);
+  void put(int step, std::vector<MovingDisk> states, Points goals);  // a whole step at once
+  bool complete(int step) const;
+  std::size_t count(int step) const;
+  // Takes a complete step out: every robot's state after it, and the goal each headed for.
+  std::pair<std::vector<MovingDisk>, Points> take(int step);
+
+ private:
+  struct Step {
+    std::vector<MovingDisk> states;
+    Points goals;
+    std::size_t count = 0;
+  };
+  std::size_t n_;
+  std::map<int, Step> steps_;
+};
+
+// A States sample from another process: sizes agree and every robot id exists; throws
+// std::runtime_error otherwise.
+void check_states(const States& s, std::size_t robots);
+
+// Realtime: every dt of wall time; lock step: never.
+std::chrono::microseconds realtime_period(double dt, Clock clock);
+
+}  // namespace swarmform::agents

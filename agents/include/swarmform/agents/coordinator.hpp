@@ -1,0 +1,83 @@
+// The coordinator of a distributed run: waits for every robot's Hello, groups them, records
+// every step as `swarmform sim` does, and stops the run when the formation is complete or the
+// step limit is reached. The group agents pace the lock step; the coordinator only judges.
+#pragma once
+
+#include <chrono>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarmform/agents/agent.hpp"
+#include "swarmform/sim.hpp"
+#include "swarmform/step.hpp"
+
+namespace swarmform::agents {
+
+struct CoordinatorOptions {
+  bool record_trajectory = true;  // keep every step's states for trajectory.csv
+};
+
+class Coordinator : public Agent {
+ public:
+  Coordinator(const Scenario& scenario, std::uint64_t seed, Method method, Clock clock,
+              CoordinatorOptions options = {});
+  std::vector<Message> handle(const Message& m) override;
+  std::string waiting_for() const override;
+  int last_step() const override { return step_ > 0 ? step_ - 1 : 0; }
+  std::optional<int> pacing_step() const override { return step_; }
+  std::string progress() const override;
+  std::chrono::microseconds tick_period() const override;
+  std::vector<Message> tick() override;
+
+  // After done(): the plan and the run, as `swarmform sim` reports them.
+  const Plan& plan() const { return plan_; }
+  const SimResult& result() const { return result_; }
+  int step() const { return step_; }  // the step it waits for; 0 before the grouping
+  // When the steps began: everything before is discovery, grouping and planning.
+  std::optional<std::chrono::steady_clock::time_point> started_at() const { return started_at_; }
+  int at_goal_count() const { return verdict_.at_goal_count; }
+
+ private:
+  std::vector<Message> on_hello(const Hello& hello);
+  void on_plan(const PlanMsg& plan);
+  // After step_: record it, judge it, and stop the run or wait for the next.
+  std::vector<Message> finish_step(const std::vector<MovingDisk>& after, const Points& goals);
+
+  const Scenario& scenario_;
+  std::uint64_t seed_;
+  Method method_;
+  Clock clock_;
+  CoordinatorOptions options_;
+  std::size_t n_;
+  // Before the run: who is here.
+  Points starts_;
+  std::vector<char> present_;
+  std::size_t present_count_ = 0;
+  std::map<int, std::vector<int>> agents_;  // robot agent -> its robots
+  // The run.
+  Plan plan_;
+  std::map<int, PlanMsg> plans_;  // group agents that reported their plan
+  int step_ = 0;
+  std::optional<std::chrono::steady_clock::time_point> started_at_;
+  std::optional<StepJudge> judge_;
+  StepJudge::Verdict verdict_;      // on the last step
+  std::vector<MovingDisk> current_;  // every robot after the last step
+  SimResult result_;
+
+  // Lock step: each step's States gathered until complete.
+  struct Lockstep {
+    explicit Lockstep(std::size_t n) : states(n) {}
+    StepStates states;
+    SeenOnce seen;
+  } lock_;
+  // Realtime: the latest state and goal of every robot, judged every dt.
+  struct Realtime {
+    std::map<int, int> latest_step;  // robot agent -> its latest step
+    std::vector<MovingDisk> states;
+    Points goals;
+  } live_;
+};
+
+}  // namespace swarmform::agents

@@ -1,0 +1,146 @@
+#include "swarmform/agents/coordinator.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+namespace swarmform::agents {
+
+Coordinator::Coordinator(const Scenario& scenario, std::uint64_t seed, Method method, Clock clock,
+                         CoordinatorOptions options)
+    : scenario_(scenario),
+      seed_(seed),
+      method_(method),
+      clock_(clock),
+      options_(options),
+      n_(static_cast<std::size_t>(scenario.robots.count)),
+      starts_(n_, Vec2::Zero()),
+      present_(n_, 0),
+      lock_(n_) {}
+
+std::vector<Message> Coordinator::handle(const Message& m) {
+  if (const auto* hello = std::get_if<Hello>(&m)) return on_hello(*hello);
+  if (const auto* plan = std::get_if<PlanMsg>(&m)) {
+    on_plan(*plan);
+    return {};
+  }
+  const auto* s = std::get_if<States>(&m);
+  if (!s || step_ == 0 || done_ || s->step == 0) return {};
+  check_states(*s, n_);
+  if (clock_ == Clock::kRealtime) {
+    if (s->step <= live_.latest_step[s->agent]) return {};
+    live_.latest_step[s->agent] = s->step;
+    for (std::size_t i = 0; i < s->robots.size(); ++i) {
+      live_.states[static_cast<std::size_t>(s->robots[i])] = s->states[i];
+      live_.goals[static_cast<std::size_t>(s->robots[i])] = s->goals[i];
+    }
+    return {};
+  }
+  if (s->step < step_ || !lock_.seen.first(s->step, s->agent)) return {};
+  lock_.states.add(*s);
+  std::vector<Message> out;
+  while (!done_ && lock_.states.complete(step_)) {
+    const auto [after, goals] = lock_.states.take(step_);
+    lock_.seen.forget_before(step_ + 1);
+    for (auto& msg : finish_step(after, goals)) out.push_back(std::move(msg));
+  }
+  return out;
+}
+
+// Everyone is here: group (the paper's Section III) and tell everyone; the group agents plan
+// and start the steps.
+std::vector<Message> Coordinator::on_hello(const Hello& hello) {
+  if (hello.robots.size() != hello.starts.size())
+    throw std::runtime_error("malformed Hello message");
+  agents_[hello.agent] = hello.robots;
+  for (std::size_t i = 0; i < hello.robots.size(); ++i) {
+    const auto id = static_cast<std::size_t>(hello.robots[i]);
+    if (id >= n_)
+      throw std::runtime_error(fmt::format("robot agent {} hosts robot {}, but the scenario has {}",
+                                           hello.agent, id, n_));
+    if (!present_[id]) ++present_count_;
+    present_[id] = 1;
+    starts_[id] = hello.starts[i];
+  }
+  if (present_count_ < n_ || step_ > 0) return {};
+  plan_ = make_plan(scenario_, starts_, seed_, method_);
+  begin_run(result_, scenario_, plan_, options_.record_trajectory);
+  current_.assign(n_, MovingDisk{});
+  for (std::size_t i = 0; i < n_; ++i) current_[i].position = starts_[i];
+  live_.states = current_;
+  live_.goals = result_.goal;
+  judge_.emplace(scenario_, ControllerParams::from(scenario_));
+  step_ = 1;
+  started_at_ = std::chrono::steady_clock::now();
+  return {GroupingMsg{plan_.group_of_robot(), starts_}};
+}
+
+void Coordinator::on_plan(const PlanMsg& plan) {
+  if (step_ == 0) return;  // not from this run: nobody can plan before the grouping
+  if (plan.group < 0 || static_cast<std::size_t>(plan.group) >= plan_.groups.size())
+    throw std::runtime_error(fmt::format("a plan from group agent {}, but this run has {} group(s)",
+                                         plan.group, plan_.groups.size()));
+  if (plan.goals != plan_.groups[static_cast<std::size_t>(plan.group)].goals)
+    throw std::runtime_error(
+        fmt::format("group agent {} planned other goals than the coordinator", plan.group));
+  plans_[plan.group] = plan;
+}
+
+std::vector<Message> Coordinator::finish_step(const std::vector<MovingDisk>& after,
+                                              const Points& goals) {
+  record_step(result_, scenario_, current_, after, goals, step_, options_.record_trajectory);
+  verdict_ = judge_->judge(step_, after, goals);
+  current_ = after;
+  if (!verdict_.formed && !verdict_.limit) {
+    ++step_;
+    return {};
+  }
+  done_ = true;
+  end_run(result_, current_, verdict_, scenario_.controller.dt);
+  Control stop;
+  stop.step = step_ + 1;
+  stop.stop = true;
+  stop.formed = verdict_.formed;
+  return {stop};
+}
+
+std::string Coordinator::waiting_for() const {
+  if (step_ == 0) {
+    std::string missing;
+    int shown = 0, count = 0;
+    for (std::size_t i = 0; i < n_; ++i)
+      if (!present_[i]) {
+        ++count;
+        if (shown++ < 8) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
+      }
+    return fmt::format("a Hello from {} robot(s): {}{}", count, missing, count > 8 ? ", ..." : "");
+  }
+  std::string missing;
+  for (const auto& [agent, robots] : agents_)
+    if (!lock_.seen.has(step_, agent))
+      missing += fmt::format("{}robot agent {}", missing.empty() ? "" : ", ", agent);
+  for (std::size_t g = 0; g < plan_.groups.size(); ++g)
+    if (!plans_.count(static_cast<int>(g)))
+      missing += fmt::format("{}the plan of group agent {}", missing.empty() ? "" : ", ", g);
+  return fmt::format("step {}: {}", step_, missing.empty() ? "nothing" : missing);
+}
+
+std::string Coordinator::progress() const {
+  if (step_ == 0) return fmt::format("coordinator: waiting for {}", waiting_for());
+  return fmt::format("coordinator: step {:>6}  {:>5}/{} robots at their goals", step_,
+                     verdict_.at_goal_count, n_);
+}
+
+// ---------------------------------------------------------------------------- realtime
+
+std::chrono::microseconds Coordinator::tick_period() const {
+  return realtime_period(scenario_.controller.dt, clock_);
+}
+
+// Every dt, the latest state of every robot is the swarm after step_.
+std::vector<Message> Coordinator::tick() {
+  if (done_ || step_ == 0) return {};
+  return finish_step(live_.states, live_.goals);
+}
+
+}  // namespace swarmform::agents

@@ -1,0 +1,61 @@
+// The command line of the three processes of a run, in one place: what `swarmform run` and
+// `swarmform launch` write (to_argv) and what coordinator, group_agent and robot_agent parse
+// (add_process_options), so the two cannot drift apart.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarmform/agents/messages.hpp"
+#include "swarmform/run_spec.hpp"
+
+namespace swarmform::node {
+
+// --name VALUE into an enum of core/run_spec.hpp; a bad value is an InputError naming the
+// option and the choices, thrown while parsing.
+template <class E>
+CLI::Option* add_enum_option(CLI::App& app, const std::string& name, E& value,
+                             const std::string& help) {
+  return app.add_option_function<std::string>(
+      name,
+      [&value, name](const std::string& text) {
+        value = parse_enum<E>(text, "command line", name);
+      },
+      help + " (" + choices<E>() + "; default " + std::string(to_string(value)) + ")");
+}
+
+struct ProcessArgs {
+  // Every role.
+  std::string scenario;
+  std::optional<std::uint64_t> seed;  // default: the scenario's
+  Method method = Method::kGrouped;
+  Clock clock = Clock::kLockstep;
+  Vendor dds = Vendor::kCycloneDds;
+  int domain = 0;
+  std::string address = "127.0.0.1";
+  std::vector<std::string> peers;  // empty: the address itself
+  int max_participants = 100;
+  double lost_after_s = 2.0;
+  double start_timeout_s = 30.0;
+  // The coordinator's output folder ("": ./out/<scenario name>).
+  std::string out;
+  // A group agent's group.
+  int group = 0;
+  // A robot agent's robots ("0-31", "4", "0-3,8") and its id (default: its first robot).
+  std::string robots;
+  std::optional<int> agent;
+};
+
+// The options of `role` on `app`, bound to `args`. A bad choice (--dds rti) is an InputError
+// naming the option, thrown while parsing.
+void add_process_options(CLI::App& app, ProcessArgs& args, agents::Role role);
+
+// The argv of `program` (a path) playing `role` with `args`: parsed back by
+// add_process_options, it gives `args` again.
+std::vector<std::string> to_argv(const std::string& program, const ProcessArgs& args,
+                                 agents::Role role);
+
+}  // namespace swarmform::node

@@ -1,0 +1,92 @@
+#include "swarmform/node/options.hpp"
+
+#include <fmt/format.h>
+
+namespace swarmform::node {
+
+namespace {
+
+using agents::Role;
+
+std::string join(const std::vector<std::string>& parts) {
+  std::string text;
+  for (const auto& p : parts) text += (text.empty() ? "" : ",") + p;
+  return text;
+}
+
+}  // namespace
+
+void add_process_options(CLI::App& app, ProcessArgs& a, Role role) {
+  app.add_option("--scenario", a.scenario,
+                 "scenario file (YAML); every process of a run names the same")
+      ->required();
+  app.add_option("--seed", a.seed, "seed of the random starts (default: the scenario's)");
+  add_enum_option(app, "--method", a.method, "the method");
+  add_enum_option(app, "--clock", a.clock, "the clock; every process of a run the same");
+  add_enum_option(app, "--dds", a.dds, "this process's DDS");
+  app.add_option("--domain", a.domain, fmt::format("DDS domain id, 0..{}", kMaxDomain));
+  app.add_option("--address", a.address,
+                 "this host's address on the swarm network (default 127.0.0.1)");
+  app.add_option("--peers", a.peers, "addresses of the hosts to discover (default: --address)")
+      ->delimiter(',');
+  app.add_option("--max-participants", a.max_participants,
+                 fmt::format("DDS participants per host to probe, 1..{} (default 100)",
+                             kMaxParticipantsPerHost));
+  app.add_option("--lost-after", a.lost_after_s,
+                 "seconds of silence after which a peer is lost (default 2)");
+  app.add_option("--start-timeout", a.start_timeout_s,
+                 "seconds for everyone to show up (default 30)");
+  switch (role) {
+    case Role::kCoordinator:
+      app.add_option("--out", a.out, "output folder (default ./out/<scenario name>)");
+      break;
+    case Role::kGroupAgent:
+      app.add_option("--group", a.group,
+                     "which group (0-based; one per pattern, or 0 for --method whole)")
+          ->required();
+      break;
+    case Role::kRobotAgent:
+      app.add_option("--robots", a.robots, "the robots it hosts: 0-31, 4 or 0-3,8")->required();
+      app.add_option("--agent", a.agent, "its id among the robot agents (default: its first robot)");
+      break;
+  }
+}
+
+std::vector<std::string> to_argv(const std::string& program, const ProcessArgs& a, Role role) {
+  std::vector<std::string> v{program,
+                             "--scenario",
+                             a.scenario,
+                             "--method",
+                             std::string(to_string(a.method)),
+                             "--clock",
+                             std::string(to_string(a.clock)),
+                             "--dds",
+                             std::string(to_string(a.dds)),
+                             "--domain",
+                             std::to_string(a.domain),
+                             "--address",
+                             a.address,
+                             "--max-participants",
+                             std::to_string(a.max_participants),
+                             "--lost-after",
+                             fmt::format("{}", a.lost_after_s),
+                             "--start-timeout",
+                             fmt::format("{}", a.start_timeout_s)};
+  if (a.seed) v.insert(v.end(), {"--seed", std::to_string(*a.seed)});
+  if (!a.peers.empty()) v.insert(v.end(), {"--peers", join(a.peers)});
+  switch (role) {
+    case Role::kCoordinator:
+      if (!a.out.empty()) v.insert(v.end(), {"--out", a.out});
+      break;
+    case Role::kGroupAgent:
+      v.insert(v.end(), {"--group", std::to_string(a.group)});
+      break;
+    case Role::kRobotAgent:
+      v.insert(v.end(), {"--robots", a.robots});
+      if (a.agent) v.insert(v.end(), {"--agent", std::to_string(*a.agent)});
+      break;
+  }
+  return v;
+}
+
+}  // namespace swarmform::node

@@ -1,0 +1,95 @@
+#include "swarmform/node/process.hpp"
+
+#include <fmt/format.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "swarmform/error.hpp"
+
+namespace swarmform::node {
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void process_on_signal(int) { g_interrupted.store(true); }
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError(path, "--scenario", "cannot read the file");
+  std::stringstream text;
+  text << f.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+agents::Config Process::config() const {
+  return {scenario.name, scenario_text, seed, method, clock};
+}
+
+Process resolve(const ProcessArgs& a) {
+  Process p;
+  p.scenario_text = read_text(a.scenario);
+  p.scenario = parse_scenario(p.scenario_text, a.scenario);
+  p.seed = a.seed.value_or(p.scenario.robots.seed);
+  p.method = a.method;
+  p.clock = a.clock;
+  p.vendor = a.dds;
+  p.domain = a.domain;
+  if (auto why = domain_problem(a.domain); !why.empty())
+    throw InputError("command line", "--domain", why);
+  p.network.address = a.address;
+  p.network.peers = a.peers.empty() ? std::vector<std::string>{a.address} : a.peers;
+  p.network.max_participants_per_host = a.max_participants;
+  if (auto why = network_problem(p.network); !why.empty())
+    throw InputError("command line", "--address, --peers or --max-participants", why);
+  if (!(a.lost_after_s >= 0.5 && a.lost_after_s <= 600))
+    throw InputError("command line", "--lost-after", "must be 0.5..600 seconds");
+  if (!(a.start_timeout_s >= 1 && a.start_timeout_s <= 3600))
+    throw InputError("command line", "--start-timeout", "must be 1..3600 seconds");
+  return p;
+}
+
+NodeOptions node_options(const ProcessArgs& a, const Process& p, agents::Role role, int id) {
+  std::signal(SIGINT, process_on_signal);
+  std::signal(SIGTERM, process_on_signal);
+  NodeOptions n;
+  n.role = role;
+  n.id = id;
+  n.lost_after = std::chrono::milliseconds(static_cast<int>(a.lost_after_s * 1000));
+  n.start_timeout = std::chrono::milliseconds(static_cast<int>(a.start_timeout_s * 1000));
+  n.interrupted = &g_interrupted;
+  if (role != agents::Role::kCoordinator) n.expected_config = p.config();
+  return n;
+}
+
+void exit_now(int code) {
+  std::fflush(nullptr);
+  std::_Exit(code);
+}
+
+int guarded_main(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  auto report = [&](const std::exception& e) {
+    fmt::print(stderr, "{}: error: {}\n", app.get_name(), e.what());
+    return exit_code_of(e);
+  };
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitDone : kExitBadInput;
+  } catch (const std::exception& e) {  // an option's own check (InputError)
+    return report(e);
+  }
+  try {
+    return body();
+  } catch (const std::exception& e) {  // never a crash: say what went wrong
+    return report(e);
+  }
+}
+
+}  // namespace swarmform::node

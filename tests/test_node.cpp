@@ -1,0 +1,83 @@
+// The command line of the three processes is written and parsed in one place: what
+// `swarmform run` writes (to_argv) parses back (add_process_options) to the same arguments.
+#include <gtest/gtest.h>
+
+#include "swarmform/error.hpp"
+#include "swarmform/node/options.hpp"
+
+namespace swarmform::node {
+namespace {
+
+using agents::Role;
+
+ProcessArgs parse(const std::vector<std::string>& argv, Role role) {
+  CLI::App app{"test", "test"};
+  ProcessArgs a;
+  add_process_options(app, a, role);
+  std::vector<const char*> c;
+  for (const auto& s : argv) c.push_back(s.c_str());
+  app.parse(static_cast<int>(c.size()), c.data());
+  return a;
+}
+
+void expect_same(const ProcessArgs& x, const ProcessArgs& y) {
+  EXPECT_EQ(x.scenario, y.scenario);
+  EXPECT_EQ(x.seed, y.seed);
+  EXPECT_EQ(x.method, y.method);
+  EXPECT_EQ(x.clock, y.clock);
+  EXPECT_EQ(x.dds, y.dds);
+  EXPECT_EQ(x.domain, y.domain);
+  EXPECT_EQ(x.address, y.address);
+  EXPECT_EQ(x.peers, y.peers);
+  EXPECT_EQ(x.max_participants, y.max_participants);
+  EXPECT_EQ(x.lost_after_s, y.lost_after_s);
+  EXPECT_EQ(x.start_timeout_s, y.start_timeout_s);
+  EXPECT_EQ(x.out, y.out);
+  EXPECT_EQ(x.group, y.group);
+  EXPECT_EQ(x.robots, y.robots);
+  EXPECT_EQ(x.agent, y.agent);
+}
+
+TEST(Node, WrittenArgumentsParseBackForEveryRole) {
+  ProcessArgs a;
+  a.scenario = "/x/zzu.yaml";
+  a.seed = 1234567890123ull;
+  a.method = Method::kWhole;
+  a.clock = Clock::kRealtime;
+  a.dds = Vendor::kFastDds;
+  a.domain = 17;
+  a.address = "10.1.0.2";
+  a.peers = {"10.1.0.1", "10.1.0.2"};
+  a.max_participants = 40;
+  a.lost_after_s = 2.5;
+  a.start_timeout_s = 12;
+  ProcessArgs c = a;
+  c.out = "/tmp/out dir";
+  expect_same(parse(to_argv("coordinator", c, Role::kCoordinator), Role::kCoordinator), c);
+  ProcessArgs g = a;
+  g.group = 2;
+  expect_same(parse(to_argv("group_agent", g, Role::kGroupAgent), Role::kGroupAgent), g);
+  ProcessArgs r = a;
+  r.robots = "0-3,8";
+  r.agent = 5;
+  expect_same(parse(to_argv("robot_agent", r, Role::kRobotAgent), Role::kRobotAgent), r);
+  ProcessArgs defaults;
+  defaults.scenario = "s.yaml";
+  defaults.robots = "1";
+  expect_same(parse(to_argv("robot_agent", defaults, Role::kRobotAgent), Role::kRobotAgent),
+              defaults);
+}
+
+TEST(Node, BadChoiceNamesTheOption) {
+  try {
+    parse({"robot_agent", "--scenario", "s.yaml", "--robots", "1", "--dds", "rti"},
+          Role::kRobotAgent);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "--dds");
+    EXPECT_EQ(e.problem(), "'rti': use fastdds or cyclonedds");
+  }
+}
+
+}  // namespace
+}  // namespace swarmform::node

@@ -17,7 +17,9 @@ static void plan(benchmark::State& state, const char* name, Method method) {
 
 static void BM_PlanZzuGrouped(benchmark::State& s) { plan(s, "zzu.yaml", Method::kGrouped); }
 static void BM_PlanZzuWhole(benchmark::State& s) { plan(s, "zzu.yaml", Method::kWhole); }
-static void BM_PlanUncc600Grouped(benchmark::State& s) { plan(s, "uncc600.yaml", Method::kGrouped); }
+static void BM_PlanUncc600Grouped(benchmark::State& s) {
+  plan(s, "uncc600.yaml", Method::kGrouped);
+}
 static void BM_PlanUncc600Whole(benchmark::State& s) { plan(s, "uncc600.yaml", Method::kWhole); }
 BENCHMARK(BM_PlanZzuGrouped)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlanZzuWhole)->Unit(benchmark::kMillisecond);

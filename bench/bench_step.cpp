@@ -1,11 +1,12 @@
 // Time per controller step as the swarm grows: N robots in groups of 100 (N / 100 letters),
-// random starts at ZZU's density (the smallest swarms get room for a letter), planned once, then 60 steps of Algorithm 2 timed (re-assign
-// every group, preferred velocities, ORCA for every robot, integrate), on every core.
-// Also the ZZU formation end to end and the antipodal circle of RVO2's Circle example size.
-// Run: build/bin/bench_step
+// random starts at ZZU's density (the smallest swarms get room for a letter), planned once, then 60
+// steps of Algorithm 2 timed (re-assign every group, preferred velocities, ORCA for every robot,
+// integrate), on every core. Also the ZZU formation end to end and the antipodal circle of RVO2's
+// Circle example size. Run: build/bin/bench_step
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <thread>
 
 #include "swarmform/glyphs.hpp"
@@ -50,18 +51,21 @@ int main() {
       SimOptions o;
       o.record_trajectory = false;
       const SimResult r = simulate(s, plan, o);
-      walls.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      walls.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       steps = r.steps;
     }
-    fmt::print("ZZU formation in one process (plan + {} steps, seed 1): median {:.2f} ms over 15 runs\n\n", steps,
-               median_of(walls));
+    fmt::print(
+        "ZZU formation in one process (plan + {} steps, seed 1): median {:.2f} ms over 15 runs\n\n",
+        steps, median_of(walls));
   }
   fmt::print("{:>7} {:>7} {:>12} {:>14}\n", "robots", "groups", "plan [ms]", "step [ms]");
   for (int n : {100, 300, 1000, 3000, 10000}) {
     const Scenario s = swarm(n);
     const auto t0 = std::chrono::steady_clock::now();
     const Plan plan = make_plan(s, 1, Method::kGrouped);
-    const double plan_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double plan_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     std::vector<double> per_step;
     for (int rep = 0; rep < 3; ++rep) {
       SimOptions o;
@@ -77,7 +81,9 @@ int main() {
     SimOptions o;
     o.record_trajectory = false;
     const SimResult r = simulate(s, plan, o);
-    fmt::print("\ncircle250 (RVO2 Circle size): {} steps, formed {}, {:.3f} ms per step, makespan {:.1f} s\n", r.steps,
-               r.formed ? "yes" : "no", r.wall_time_s * 1e3 / r.steps, r.sim_time_s);
+    fmt::print(
+        "\ncircle250 (RVO2 Circle size): {} steps, formed {}, {:.3f} ms per step, makespan {:.1f} "
+        "s\n",
+        r.steps, r.formed ? "yes" : "no", r.wall_time_s * 1e3 / r.steps, r.sim_time_s);
   }
 }

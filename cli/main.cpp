@@ -14,13 +14,13 @@
 
 #include "run.hpp"
 #include "swarmform/error.hpp"
+#include "swarmform/node/options.hpp"
+#include "swarmform/node/process.hpp"
 #include "swarmform/output.hpp"
 #include "swarmform/planner.hpp"
 #include "swarmform/render.hpp"
 #include "swarmform/scenario.hpp"
 #include "swarmform/sim.hpp"
-#include "swarmform/node/options.hpp"
-#include "swarmform/node/process.hpp"
 #include "swarmform/trials.hpp"
 
 namespace fs = std::filesystem;
@@ -108,6 +108,7 @@ int run_trials(const TrialsOptions& o) {
   write_trials_csv((dir / "trials.csv").string(), records);
   render_trials(summary, dir.string());
 
+  const std::string whole(to_string(Method::kWhole)), grouped(to_string(Method::kGrouped));
   fmt::print("{}: {} trials (seeds {}..{}), {} robots\n", s.name, o.trials, first,
              first + o.trials - 1, s.robots.count);
   fmt::print("  {:<28} {:>22} {:>22}\n", "", "without grouping", "grouping-based");
@@ -117,21 +118,20 @@ int run_trials(const TrialsOptions& o) {
       return fmt::format("{:.3f} +- {:.3f}", summary[m][key]["mean"].get<double>() * scale,
                          summary[m][key]["std"].get<double>() * scale);
     };
-    fmt::print("  {:<28} {:>22} {:>22}\n", label, cell("whole"), cell("grouped"));
+    fmt::print("  {:<28} {:>22} {:>22}\n", label, cell(whole.c_str()), cell(grouped.c_str()));
   };
   row("compute time [ms]", "wall_time_s", 1e3);
   row("makespan [s]", "sim_time_s", 1);
   row("total distance L", "total_distance", 1);
   row("path efficiency", "path_efficiency", 1);
   fmt::print("  {:<28} {:>22} {:>22}\n", "formed",
-             fmt::format("{}/{}", summary["whole"]["formed"].get<int>(), o.trials),
-             fmt::format("{}/{}", summary["grouped"]["formed"].get<int>(), o.trials));
-  fmt::print("  {:<28} {:>22} {:>22}\n", "violations", summary["whole"]["violations"].get<int>(),
-             summary["grouped"]["violations"].get<int>());
+             fmt::format("{}/{}", summary[whole]["formed"].get<int>(), o.trials),
+             fmt::format("{}/{}", summary[grouped]["formed"].get<int>(), o.trials));
+  fmt::print("  {:<28} {:>22} {:>22}\n", "violations", summary[whole]["violations"].get<int>(),
+             summary[grouped]["violations"].get<int>());
   fmt::print("  wrote {} and {}\n", (dir / "summary.json").string(), (dir / "trials.csv").string());
-  const bool all = summary["whole"]["formed"] == o.trials &&
-                   summary["grouped"]["formed"] == o.trials &&
-                   summary["whole"]["violations"] == 0 && summary["grouped"]["violations"] == 0;
+  const bool all = summary[whole]["formed"] == o.trials && summary[grouped]["formed"] == o.trials &&
+                   summary[whole]["violations"] == 0 && summary[grouped]["violations"] == 0;
   return all ? kExitDone : kExitNotFormed;
 }
 

@@ -64,9 +64,9 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
   node::add_enum_option(*cmd, "--clock", o.spec.clock,
                         "lockstep: every step waits for its inputs (the result of sim); "
                         "realtime: robots move every dt of wall time on the latest data");
-  cmd->add_option("--domain", o.spec.domain,
-                  fmt::format("DDS domain id, 0..{} (default 0); one per concurrent run",
-                              kMaxDomain));
+  cmd->add_option(
+      "--domain", o.spec.domain,
+      fmt::format("DDS domain id, 0..{} (default 0); one per concurrent run", kMaxDomain));
   cmd->add_option("--out", o.out, "output folder (default ./out/<scenario name>)");
   cmd->add_flag("--verbose", o.verbose, "say when each process ends");
 }
@@ -99,8 +99,8 @@ int run_distributed(const RunOptions& o) {
   std::vector<launch::ProcessSpec> procs;
   node::ProcessArgs c = args();
   c.out = dir.string();
-  procs.push_back({"coordinator", node::to_argv(program(Role::kCoordinator), c,
-                                                Role::kCoordinator), true, ""});
+  procs.push_back(
+      {"coordinator", node::to_argv(program(Role::kCoordinator), c, Role::kCoordinator), true, ""});
   for (int g = 0; g < groups; ++g) {
     node::ProcessArgs a = args();
     a.group = g;

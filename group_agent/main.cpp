@@ -21,13 +21,14 @@ int main(int argc, char** argv) {
       throw InputError(
           "command line", "--group",
           fmt::format("{} is not a group: this run has groups 0..{}", group, groups - 1));
-    auto bus_options = transport::BusOptions::for_role(agents::Role::kGroupAgent, fmt::format("group_agent {}", group), p.vendor,
-                                                         p.domain, p.network);
+    auto bus_options = transport::BusOptions::for_role(agents::Role::kGroupAgent,
+                                                       fmt::format("group_agent {}", group),
+                                                       p.vendor, p.domain, p.network);
     bus_options.group = group;
     auto bus = transport::open_bus(bus_options);
     agents::GroupAgent agent(p.scenario, p.seed, p.method, group, p.clock);
-    const node::NodeResult r = node::run_node(
-        agent, *bus, node::node_options(args, p, agents::Role::kGroupAgent, group));
+    const node::NodeResult r =
+        node::run_node(agent, *bus, node::node_options(args, p, agents::Role::kGroupAgent, group));
     if (!r.ok) fmt::print(stderr, "group_agent {}: {}\n", group, r.failure);
     return r.ok ? kExitDone : r.bad_input ? kExitBadInput : kExitNotFormed;
   }));

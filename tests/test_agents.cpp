@@ -1,8 +1,8 @@
 // The distributed protocol in one process: coordinator, group agents and robot agents as
 // separate state machines over an in-memory bus must reproduce `swarmform sim` exactly.
-#include "swarmform/agents/in_process.hpp"
-
 #include <gtest/gtest.h>
+
+#include "swarmform/agents/in_process.hpp"
 
 using namespace swarmform;
 
@@ -19,8 +19,10 @@ void expect_same(const SimResult& a, const SimResult& b) {
   ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
   for (std::size_t k = 0; k < a.trajectory.size(); ++k)
     for (std::size_t i = 0; i < a.trajectory[k].size(); ++i) {
-      ASSERT_EQ(a.trajectory[k][i].position, b.trajectory[k][i].position) << "step " << k << " robot " << i;
-      ASSERT_EQ(a.trajectory[k][i].velocity, b.trajectory[k][i].velocity) << "step " << k << " robot " << i;
+      ASSERT_EQ(a.trajectory[k][i].position, b.trajectory[k][i].position)
+          << "step " << k << " robot " << i;
+      ASSERT_EQ(a.trajectory[k][i].velocity, b.trajectory[k][i].velocity)
+          << "step " << k << " robot " << i;
     }
   EXPECT_EQ(a.total_distance, b.total_distance);
   EXPECT_EQ(a.goal, b.goal);
@@ -32,7 +34,8 @@ TEST(Agents, InProcessProtocolReproducesSimBitForBit) {
   const Scenario s = scenario("zzu.yaml");
   for (std::uint64_t seed : {1, 3}) {
     for (int per_agent : {1, 8, 32}) {
-      SCOPED_TRACE(testing::Message() << "seed " << seed << ", " << per_agent << " robots per agent");
+      SCOPED_TRACE(testing::Message()
+                   << "seed " << seed << ", " << per_agent << " robots per agent");
       const auto run = agents::run_in_process(s, seed, Method::kGrouped, per_agent);
       const SimResult sim = simulate(s, make_plan(s, seed, Method::kGrouped));
       expect_same(run.result, sim);
@@ -43,7 +46,8 @@ TEST(Agents, InProcessProtocolReproducesSimBitForBit) {
 
 TEST(Agents, WholeMethodAndFixedGoalsToo) {
   const Scenario zzu = scenario("zzu.yaml");
-  expect_same(agents::run_in_process(zzu, 2, Method::kWhole, 4).result, simulate(zzu, make_plan(zzu, 2, Method::kWhole)));
+  expect_same(agents::run_in_process(zzu, 2, Method::kWhole, 4).result,
+              simulate(zzu, make_plan(zzu, 2, Method::kWhole)));
   const Scenario swap = scenario("tests/crossing4.yaml");
   expect_same(agents::run_in_process(swap, 1, Method::kGrouped, 1).result,
               simulate(swap, make_plan(swap, 1, Method::kGrouped)));

@@ -54,7 +54,8 @@ TEST(Cli, PlanWritesPlanJson) {
   for (const char* key : {"grouping_time_s", "pattern_time_s"}) EXPECT_GE(j[key].get<double>(), 0);
   std::size_t robots = 0;
   for (const auto& g : j["groups"]) {
-    for (const char* key : {"id", "pattern", "robots", "goals", "pattern_points", "alpha", "offset", "cost"})
+    for (const char* key :
+         {"id", "pattern", "robots", "goals", "pattern_points", "alpha", "offset", "cost"})
       EXPECT_TRUE(g.contains(key)) << key;
     EXPECT_EQ(g["robots"].size(), g["goals"].size());
     robots += g["robots"].size();
@@ -83,7 +84,8 @@ TEST(Cli, BadInputExitsTwoWithAMessage) {
                                      "patterns: [{glyph: I, robots: 2}]\n";
   Result r = run("plan " + (dir / "bad.yaml").string() + " --out " + dir.string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.output.find("bad.yaml: robots.radius: must be greater than 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml: robots.radius: must be greater than 0"), std::string::npos)
+      << r.output;
 
   r = run("plan " + (dir / "missing.yaml").string());
   EXPECT_EQ(r.code, 2);
@@ -111,12 +113,14 @@ TEST(Cli, SimWritesReportAndTrajectory) {
   EXPECT_NE(r.output.find("formed yes"), std::string::npos) << r.output;
   std::ifstream f(out / "report.json");
   const auto j = nlohmann::json::parse(f);
-  for (const char* key : {"formed", "steps", "sim_time_s", "wall_time_s", "total_distance", "min_robot_distance",
-                          "min_obstacle_clearance", "robots", "groups", "starts"})
+  for (const char* key :
+       {"formed", "steps", "sim_time_s", "wall_time_s", "total_distance", "min_robot_distance",
+        "min_obstacle_clearance", "robots", "groups", "starts"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j["formed"].get<bool>());
   ASSERT_EQ(j["robots"].size(), 8u);
-  for (const char* key : {"id", "group", "start", "goal", "final", "distance"}) EXPECT_TRUE(j["robots"][0].contains(key));
+  for (const char* key : {"id", "group", "start", "goal", "final", "distance"})
+    EXPECT_TRUE(j["robots"][0].contains(key));
   std::ifstream csv(out / "trajectory.csv");
   std::string line;
   std::getline(csv, line);
@@ -137,7 +141,8 @@ TEST(Cli, SimThatCannotFinishExitsOne) {
 
 TEST(Cli, TrialsWriteSummaryAndCsv) {
   const fs::path out = temp_dir("trials");
-  const Result r = run("trials " + scenario("tests/tiny.yaml") + " --trials 3 --out " + out.string());
+  const Result r =
+      run("trials " + scenario("tests/tiny.yaml") + " --trials 3 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("total distance L"), std::string::npos) << r.output;
   std::ifstream f(out / "summary.json");
@@ -153,7 +158,7 @@ TEST(Cli, TrialsWriteSummaryAndCsv) {
   std::string line;
   int rows = -1;
   while (std::getline(csv, line)) ++rows;
-  EXPECT_EQ(rows, 6);  // 3 seeds x 2 methods
+  EXPECT_EQ(rows, 6);                                               // 3 seeds x 2 methods
   EXPECT_EQ(run("trials " + scenario("tests/tiny.yaml")).code, 2);  // --trials is required
   fs::remove_all(out);
 }
@@ -162,9 +167,10 @@ TEST(Cli, DegenerateInputsGiveCleanErrorsNotNan) {
   const fs::path dir = temp_dir("degenerate");
   fs::create_directories(dir);
   // Two patterns of no width: the whole layout must still keep them apart (finite goals).
-  std::ofstream(dir / "lines.yaml") << "name: lines\nworkspace: {min: [0, 0], max: [30, 30]}\n"
-                                       "robots: {count: 4, radius: 0.5, start: {random: {seed: 2}}}\n"
-                                       "patterns: [{points: [[0, 0], [0, 1]]}, {points: [[0, 0], [0, 1]]}]\n";
+  std::ofstream(dir / "lines.yaml")
+      << "name: lines\nworkspace: {min: [0, 0], max: [30, 30]}\n"
+         "robots: {count: 4, radius: 0.5, start: {random: {seed: 2}}}\n"
+         "patterns: [{points: [[0, 0], [0, 1]]}, {points: [[0, 0], [0, 1]]}]\n";
   Result r = run("plan " + (dir / "lines.yaml").string() + " --method whole --out " + dir.string());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(r.output.find("nan"), std::string::npos) << r.output;
@@ -178,10 +184,12 @@ TEST(Cli, DegenerateInputsGiveCleanErrorsNotNan) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("solver.letter_gap: must be at least"), std::string::npos) << r.output;
   // Trials where starts cannot be placed: every run reports it, nothing aborts.
-  std::ofstream(dir / "crowded.yaml") << "name: crowded\nworkspace: {min: [0, 0], max: [9, 9]}\n"
-                                         "robots: {count: 30, radius: 0.8, start: {random: {seed: 1}}}\n"
-                                         "patterns: [{glyph: O, robots: 30}]\n";
-  r = run("trials " + (dir / "crowded.yaml").string() + " --trials 2 --threads 2 --out " + dir.string());
+  std::ofstream(dir / "crowded.yaml")
+      << "name: crowded\nworkspace: {min: [0, 0], max: [9, 9]}\n"
+         "robots: {count: 30, radius: 0.8, start: {random: {seed: 1}}}\n"
+         "patterns: [{glyph: O, robots: 30}]\n";
+  r = run("trials " + (dir / "crowded.yaml").string() + " --trials 2 --threads 2 --out " +
+          dir.string());
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("0/2"), std::string::npos) << r.output;
   fs::remove_all(dir);

@@ -1,11 +1,10 @@
-#include "swarmform/grouping.hpp"
-
 #include <gtest/gtest.h>
 
 #include <functional>
 #include <limits>
 
 #include "swarmform/assignment.hpp"
+#include "swarmform/grouping.hpp"
 #include "swarmform/rng.hpp"
 
 using namespace swarmform;
@@ -116,7 +115,8 @@ TEST(Transport, SeededPricesGiveTheSameOptimum) {
     // The returned prices certify the result: each point sits in a cheapest group under them.
     for (int i = 0; i < n; ++i)
       for (int h = 0; h < k; ++h)
-        EXPECT_LE((p[i] - c[group[i]]).squaredNorm() + prices[group[i]], (p[i] - c[h]).squaredNorm() + prices[h] + 1e-9);
+        EXPECT_LE((p[i] - c[group[i]]).squaredNorm() + prices[group[i]],
+                  (p[i] - c[h]).squaredNorm() + prices[h] + 1e-9);
   }
 }
 

@@ -1,10 +1,9 @@
-#include "swarmform/orca.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
+#include "swarmform/orca.hpp"
 #include "swarmform/rng.hpp"
 
 using namespace swarmform;
@@ -45,8 +44,10 @@ OrcaParams params() {
 TEST(VelocityLens, ProjectionMatchesBruteForce) {
   Rng rng(31);
   for (int trial = 0; trial < 40; ++trial) {
-    VelocityLens lens{Vec2::Zero(), 2.0, Vec2(rng.uniform(-2, 2), rng.uniform(-2, 2)), rng.uniform(0.05, 3)};
-    if (lens.center_b.norm() > 2) lens.center_b *= 1.9 / lens.center_b.norm();  // v inside the speed disk
+    VelocityLens lens{Vec2::Zero(), 2.0, Vec2(rng.uniform(-2, 2), rng.uniform(-2, 2)),
+                      rng.uniform(0.05, 3)};
+    if (lens.center_b.norm() > 2)
+      lens.center_b *= 1.9 / lens.center_b.norm();  // v inside the speed disk
     const Vec2 v(rng.uniform(-5, 5), rng.uniform(-5, 5));
     const Vec2 got = lens.project(v);
     EXPECT_TRUE(lens.contains(got, 1e-12));
@@ -101,16 +102,20 @@ TEST(Orca, TwoRobotsChoosingReciprocallyDoNotCollideWithinTheHorizon) {
   Rng rng(33);
   int checked = 0;
   for (int trial = 0; trial < 500; ++trial) {
-    std::vector<MovingDisk> robots{{Vec2(0, 0), Vec2(rng.uniform(-1.4, 1.4), rng.uniform(-1.4, 1.4))},
-                                   {Vec2(rng.uniform(1.2, 4), rng.uniform(-2, 2)),
-                                    Vec2(rng.uniform(-1.4, 1.4), rng.uniform(-1.4, 1.4))}};
+    std::vector<MovingDisk> robots{
+        {Vec2(0, 0), Vec2(rng.uniform(-1.4, 1.4), rng.uniform(-1.4, 1.4))},
+        {Vec2(rng.uniform(1.2, 4), rng.uniform(-2, 2)),
+         Vec2(rng.uniform(-1.4, 1.4), rng.uniform(-1.4, 1.4))}};
     if ((robots[1].position - robots[0].position).norm() < 1.05) continue;
-    const Vec2 va = orca_velocity(0, robots, {1}, {}, Vec2(rng.uniform(-2, 2), rng.uniform(-2, 2)), p);
-    const Vec2 vb = orca_velocity(1, robots, {0}, {}, Vec2(rng.uniform(-2, 2), rng.uniform(-2, 2)), p);
+    const Vec2 va =
+        orca_velocity(0, robots, {1}, {}, Vec2(rng.uniform(-2, 2), rng.uniform(-2, 2)), p);
+    const Vec2 vb =
+        orca_velocity(1, robots, {0}, {}, Vec2(rng.uniform(-2, 2), rng.uniform(-2, 2)), p);
     double least = std::numeric_limits<double>::infinity();
     for (int k = 0; k <= 100; ++k) {
       const double t = p.time_horizon * k / 100;
-      least = std::min(least, ((robots[1].position + vb * t) - (robots[0].position + va * t)).norm());
+      least =
+          std::min(least, ((robots[1].position + vb * t) - (robots[0].position + va * t)).norm());
     }
     EXPECT_GE(least, 2 * p.radius - 1e-6) << trial;
     ++checked;
@@ -121,7 +126,8 @@ TEST(Orca, TwoRobotsChoosingReciprocallyDoNotCollideWithinTheHorizon) {
 TEST(NeighborGrid, FindsTheNearestInIdOrder) {
   Rng rng(34);
   std::vector<MovingDisk> robots;
-  for (int i = 0; i < 300; ++i) robots.push_back({Vec2(rng.uniform(0, 50), rng.uniform(0, 50)), Vec2::Zero()});
+  for (int i = 0; i < 300; ++i)
+    robots.push_back({Vec2(rng.uniform(0, 50), rng.uniform(0, 50)), Vec2::Zero()});
   const NeighborGrid grid(robots, 5.0);
   for (std::size_t self = 0; self < robots.size(); self += 17) {
     const auto got = grid.near(self, 8.0, 6);

@@ -1,5 +1,3 @@
-#include "swarmform/pattern.hpp"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -8,6 +6,7 @@
 #include <numeric>
 
 #include "swarmform/error.hpp"
+#include "swarmform/pattern.hpp"
 #include "swarmform/rng.hpp"
 
 using namespace swarmform;
@@ -72,8 +71,9 @@ double brute_force_pattern(const Points& p, const Points& s, const PatternSettin
     std::vector<std::pair<Eigen::Vector3d, double>> base;
     if (std::isfinite(min_sep)) base.push_back({{1, 0, 0}, 2 * r / min_sep});
     double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-    for (const auto& q : s) xmin = std::min(xmin, q.x()), xmax = std::max(xmax, q.x()),
-                            ymin = std::min(ymin, q.y()), ymax = std::max(ymax, q.y());
+    for (const auto& q : s)
+      xmin = std::min(xmin, q.x()), xmax = std::max(xmax, q.x()), ymin = std::min(ymin, q.y()),
+      ymax = std::max(ymax, q.y());
     base.push_back({{xmin, 1, 0}, st.workspace.min.x() + r});
     base.push_back({{-xmax, -1, 0}, -(st.workspace.max.x() - r)});
     base.push_back({{ymin, 0, 1}, st.workspace.min.y() + r});
@@ -113,7 +113,8 @@ void expect_valid(const PlacedPattern& pp, const GroupTask& t, const PatternSett
     EXPECT_LE(pp.goals[i].x(), st.workspace.max.x() - r + 1e-7);
     EXPECT_GE(pp.goals[i].y(), st.workspace.min.y() + r - 1e-7);
     EXPECT_LE(pp.goals[i].y(), st.workspace.max.y() - r + 1e-7);
-    for (const Disk& o : st.obstacles) EXPECT_GE((pp.goals[i] - o.center).norm(), r + o.radius - 1e-7);
+    for (const Disk& o : st.obstacles)
+      EXPECT_GE((pp.goals[i] - o.center).norm(), r + o.radius - 1e-7);
   }
   EXPECT_NEAR(cost, pp.cost, 1e-7 * std::max(1.0, cost));
   EXPECT_GE(min_pairwise_distance(pp.goals), 2 * r - 1e-7);
@@ -205,8 +206,8 @@ TEST(PlacePatterns, CollidingOptimaAreSeparatedAtLeastCost) {
   EXPECT_NE(layout.rule, LayoutRule::kIndependent);
   EXPECT_GE(layout.cost, independent - 1e-9);
   const Box a = bounding_box(layout.groups[0].goals), b = bounding_box(layout.groups[1].goals);
-  const double gap = std::max({b.min.x() - a.max.x(), a.min.x() - b.max.x(), b.min.y() - a.max.y(),
-                               a.min.y() - b.max.y()});
+  const double gap = std::max(
+      {b.min.x() - a.max.x(), a.min.x() - b.max.x(), b.min.y() - a.max.y(), a.min.y() - b.max.y()});
   EXPECT_GE(gap, st.letter_gap - 1e-7);
   for (int g = 0; g < 2; ++g) expect_valid(layout.groups[g], tasks[g], st);
 
@@ -215,7 +216,10 @@ TEST(PlacePatterns, CollidingOptimaAreSeparatedAtLeastCost) {
   double sampled = std::numeric_limits<double>::infinity();
   for (double shift = 0; shift <= 12; shift += 0.01) {
     for (int dir = 0; dir < 4; ++dir) {
-      const Vec2 unit = dir == 0 ? Vec2(1, 0) : dir == 1 ? Vec2(-1, 0) : dir == 2 ? Vec2(0, 1) : Vec2(0, -1);
+      const Vec2 unit = dir == 0   ? Vec2(1, 0)
+                        : dir == 1 ? Vec2(-1, 0)
+                        : dir == 2 ? Vec2(0, 1)
+                                   : Vec2(0, -1);
       // Both squares at scale 1 (alpha_min), centred on the starts' centroids, pushed apart.
       double cost = 0;
       for (int g = 0; g < 2; ++g) {

@@ -1,9 +1,9 @@
-#include "swarmform/planner.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <set>
+
+#include "swarmform/planner.hpp"
 
 using namespace swarmform;
 
@@ -35,7 +35,8 @@ void check_plan(const Scenario& s, const Plan& plan) {
       const Vec2 s_point = (g.goals[i] - g.offset) / g.alpha;
       std::size_t best = 0;
       for (std::size_t j = 1; j < g.pattern_points.size(); ++j)
-        if ((g.pattern_points[j] - s_point).norm() < (g.pattern_points[best] - s_point).norm()) best = j;
+        if ((g.pattern_points[j] - s_point).norm() < (g.pattern_points[best] - s_point).norm())
+          best = j;
       EXPECT_LT((g.pattern_points[best] - s_point).norm() * g.alpha, 1e-7);
       EXPECT_FALSE(used[best]);
       used[best] = 1;
@@ -91,8 +92,8 @@ TEST(Plan, CollidingGroupsAreSeparated) {
   EXPECT_EQ(plan.layout, LayoutRule::kSeparated);
   check_plan(s, plan);
   const Box a = bounding_box(plan.groups[0].goals), b = bounding_box(plan.groups[1].goals);
-  const double gap = std::max({b.min.x() - a.max.x(), a.min.x() - b.max.x(), b.min.y() - a.max.y(),
-                               a.min.y() - b.max.y()});
+  const double gap = std::max(
+      {b.min.x() - a.max.x(), a.min.x() - b.max.x(), b.min.y() - a.max.y(), a.min.y() - b.max.y()});
   EXPECT_GE(gap, 4 * s.robots.radius - 1e-7);  // the default letter gap
 }
 
@@ -103,8 +104,10 @@ TEST(Plan, DeterministicForSeed) {
     j.erase("pattern_time_s");
     return j;
   };
-  EXPECT_EQ(strip(to_json(make_plan(s, 4, Method::kGrouped))), strip(to_json(make_plan(s, 4, Method::kGrouped))));
-  EXPECT_NE(strip(to_json(make_plan(s, 4, Method::kGrouped))), strip(to_json(make_plan(s, 5, Method::kGrouped))));
+  EXPECT_EQ(strip(to_json(make_plan(s, 4, Method::kGrouped))),
+            strip(to_json(make_plan(s, 4, Method::kGrouped))));
+  EXPECT_NE(strip(to_json(make_plan(s, 4, Method::kGrouped))),
+            strip(to_json(make_plan(s, 5, Method::kGrouped))));
 }
 
 TEST(Plan, WholeLayoutIsLeftToRightAtUnitHeight) {

@@ -1,8 +1,7 @@
-#include "swarmform/qp.hpp"
-
 #include <gtest/gtest.h>
 
 #include "brute_force_qp.hpp"
+#include "swarmform/qp.hpp"
 #include "swarmform/rng.hpp"
 
 using namespace swarmform;
@@ -89,7 +88,8 @@ TEST(Qp, DegenerateDuplicateConstraints) {
 }
 
 // Brute force over every choice of one option per disjunction.
-static std::optional<double> enumerate_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& ds) {
+static std::optional<double> enumerate_miqp(const DiagonalQp& qp,
+                                            const std::vector<Disjunction>& ds) {
   std::optional<double> best;
   std::vector<std::size_t> pick(ds.size(), 0);
   while (true) {
@@ -137,7 +137,9 @@ TEST(Miqp, NodeLimitReportsUnproven) {
   qp.weight = Eigen::Vector2d(1, 1);
   qp.target = Eigen::Vector2d(0.1, 0.2);
   Disjunction d;
-  d.options = {{Eigen::Vector2d(1, 0), 1}, {Eigen::Vector2d(-1, 0), 1}, {Eigen::Vector2d(0, 1), 1},
+  d.options = {{Eigen::Vector2d(1, 0), 1},
+               {Eigen::Vector2d(-1, 0), 1},
+               {Eigen::Vector2d(0, 1), 1},
                {Eigen::Vector2d(0, -1), 1}};
   const auto full = solve_miqp(qp, {d}, 100);
   ASSERT_TRUE(full.feasible);

@@ -1,5 +1,3 @@
-#include "swarmform/render.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,6 +5,7 @@
 #include <sstream>
 
 #include "swarmform/error.hpp"
+#include "swarmform/render.hpp"
 #include "swarmform/sim.hpp"
 
 using namespace swarmform;
@@ -30,7 +29,8 @@ std::vector<Circle> circles(const std::string& svg, const std::string& cls) {
   std::vector<Circle> out;
   const std::string tag = "<circle class=\"" + cls + "\"";
   auto attribute = [&](std::size_t from, const char* name) {
-    const std::size_t at = svg.find(std::string(" ") + name + "=\"", from) + std::string(name).size() + 3;
+    const std::size_t at =
+        svg.find(std::string(" ") + name + "=\"", from) + std::string(name).size() + 3;
     return std::stod(svg.substr(at, svg.find('"', at) - at));
   };
   for (std::size_t at = svg.find(tag); at != std::string::npos; at = svg.find(tag, at + 1))
@@ -41,7 +41,8 @@ std::vector<Circle> circles(const std::string& svg, const std::string& cls) {
 }  // namespace
 
 TEST(Render, SnapshotsDrawEveryRobotAndObstacleInPlace) {
-  const Scenario s = load_scenario(std::string(SWARMFORM_SOURCE_DIR) + "/scenarios/tests/tiny.yaml");
+  const Scenario s =
+      load_scenario(std::string(SWARMFORM_SOURCE_DIR) + "/scenarios/tests/tiny.yaml");
   const Plan plan = make_plan(s, 5, Method::kGrouped);
   const SimResult res = simulate(s, plan);
   const fs::path dir = fs::temp_directory_path() / "swarmform_test_render";
@@ -73,7 +74,8 @@ TEST(Render, SnapshotsDrawEveryRobotAndObstacleInPlace) {
   EXPECT_EQ(circles(slurp(dir / "snapshot_goals.svg"), "goal").size(), 8u);
   const auto final_robots = circles(slurp(dir / "snapshot_final.svg"), "robot");
   ASSERT_EQ(final_robots.size(), 8u);
-  for (std::size_t i = 0; i < 8; ++i) EXPECT_NEAR(final_robots[i].cx, 60 + res.final_position[i].x() * px, 0.01);
+  for (std::size_t i = 0; i < 8; ++i)
+    EXPECT_NEAR(final_robots[i].cx, 60 + res.final_position[i].x() * px, 0.01);
   // The player embeds every frame.
   const std::string player = slurp(dir / "player.html");
   EXPECT_NE(player.find("\"stride\":1"), std::string::npos);
@@ -85,7 +87,8 @@ TEST(Render, SnapshotsDrawEveryRobotAndObstacleInPlace) {
 TEST(Render, TrialsChartHasTwoBarsPerMetric) {
   nlohmann::json summary;
   for (const char* m : {"grouped", "whole"})
-    for (const char* k : {"total_distance", "sim_time_s", "wall_time_s"}) summary[m][k] = {{"mean", 2.0}, {"std", 0.5}};
+    for (const char* k : {"total_distance", "sim_time_s", "wall_time_s"})
+      summary[m][k] = {{"mean", 2.0}, {"std", 0.5}};
   const fs::path dir = fs::temp_directory_path() / "swarmform_test_trials_chart";
   fs::create_directories(dir);
   const std::string svg = slurp(render_trials(summary, dir.string()));

@@ -1,8 +1,8 @@
-#include "swarmform/rng.hpp"
-
 #include <gtest/gtest.h>
 
 #include <vector>
+
+#include "swarmform/rng.hpp"
 
 using swarmform::Rng;
 

@@ -1,10 +1,9 @@
 // The typed run spec: every choice parses from its name and prints back to it, bad names are
 // an InputError naming the field and the choices, and the derived counts are right.
-#include "swarmform/run_spec.hpp"
-
 #include <gtest/gtest.h>
 
 #include "swarmform/error.hpp"
+#include "swarmform/run_spec.hpp"
 #include "swarmform/scenario.hpp"
 
 namespace swarmform {

@@ -1,11 +1,10 @@
-#include "swarmform/scenario.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "swarmform/error.hpp"
+#include "swarmform/scenario.hpp"
 
 using namespace swarmform;
 namespace fs = std::filesystem;
@@ -67,25 +66,33 @@ TEST(Scenario, MalformedInputsNameFieldAndProblem) {
   expect_error(replace(g, "max: [20, 20]", "max: [-1, 20]"), "workspace.max", "greater than");
   expect_error(replace(g, "count: 5", "count: -5"), "robots.count", "between 1 and");
   expect_error(replace(g, "count: 5", "count: 2.5"), "robots.count", "must be an integer");
-  expect_error(replace(g, "count: 5", "count: 6"), "patterns", "need 5 robots in all, but robots.count is 6");
+  expect_error(replace(g, "count: 5", "count: 6"), "patterns",
+               "need 5 robots in all, but robots.count is 6");
   expect_error(replace(g, "radius: 0.5", "radius: .nan"), "robots.radius", "finite");
   expect_error(replace(g, "radius: 0.5", "radius: 0"), "robots.radius", "greater than 0");
   expect_error(replace(g, "radius: 0.5", "radius: fat"), "robots.radius", "must be a number");
   expect_error(replace(g, "radius: 0.5", "radius: 30"), "robots.radius", "does not fit");
-  expect_error(replace(g, "  radius: 0.5\n", "  radius: 0.5\n  speed: 3\n"), "robots.speed", "unknown key");
+  expect_error(replace(g, "  radius: 0.5\n", "  radius: 0.5\n  speed: 3\n"), "robots.speed",
+               "unknown key");
   expect_error(replace(g, "{random: {seed: 3}}", "{random: {seed: 3}, points: [[1, 1]]}"),
                "robots.start", "exactly one of");
-  expect_error(replace(g, "{random: {seed: 3}}", "{random: {seed: -1}}"), "robots.start.random.seed", "between 0");
+  expect_error(replace(g, "{random: {seed: 3}}", "{random: {seed: -1}}"),
+               "robots.start.random.seed", "between 0");
   expect_error(replace(g, "radius: 2}", "radius: -2}"), "obstacles[0].radius", "greater than 0");
-  expect_error(replace(g, "center: [10, 10]", "centre: [10, 10]"), "obstacles[0].centre", "unknown key");
-  expect_error(replace(g, "{glyph: L, robots: 3}", "{glyph: '#', robots: 3}"), "patterns[0].glyph", "not a glyph");
-  expect_error(replace(g, "{glyph: L, robots: 3}", "{glyph: L}"), "patterns[0].robots", "required with 'glyph'");
-  expect_error(replace(g, "{glyph: L, robots: 3}", "{glyph: L, points: [[0, 0]], robots: 3}"), "patterns[0]",
-               "exactly one of");
-  expect_error(replace(g, "[[0, 0], [1, 0]]", "[[0, 0], [0, 0]]"), "patterns[1].points", "the same point");
+  expect_error(replace(g, "center: [10, 10]", "centre: [10, 10]"), "obstacles[0].centre",
+               "unknown key");
+  expect_error(replace(g, "{glyph: L, robots: 3}", "{glyph: '#', robots: 3}"), "patterns[0].glyph",
+               "not a glyph");
+  expect_error(replace(g, "{glyph: L, robots: 3}", "{glyph: L}"), "patterns[0].robots",
+               "required with 'glyph'");
+  expect_error(replace(g, "{glyph: L, robots: 3}", "{glyph: L, points: [[0, 0]], robots: 3}"),
+               "patterns[0]", "exactly one of");
+  expect_error(replace(g, "[[0, 0], [1, 0]]", "[[0, 0], [0, 0]]"), "patterns[1].points",
+               "the same point");
   expect_error(replace(g, "{points: [[0, 0], [1, 0]]}", "{points: [[0, 0], [1, 0]], robots: 3}"),
                "patterns[1].robots", "the pattern has 2 points");
-  expect_error(replace(g, "patterns:\n  - {glyph: L, robots: 3}\n  - {points: [[0, 0], [1, 0]]}\n", "patterns: []\n"),
+  expect_error(replace(g, "patterns:\n  - {glyph: L, robots: 3}\n  - {points: [[0, 0], [1, 0]]}\n",
+                       "patterns: []\n"),
                "patterns", "non-empty list");
   expect_error(g + "controller: {dt: 0}\n", "controller.dt", "greater than 0");
   expect_error(g + "solver: {obstacle_sides: 3}\n", "solver.obstacle_sides", "between 4 and 64");
@@ -93,7 +100,8 @@ TEST(Scenario, MalformedInputsNameFieldAndProblem) {
 }
 
 TEST(Scenario, ExplicitStartsAreChecked) {
-  const std::string g = replace(kGood, "{random: {seed: 3}}", "{points: [[1, 1], [3, 1], [5, 1], [7, 1], [9, 1]]}");
+  const std::string g =
+      replace(kGood, "{random: {seed: 3}}", "{points: [[1, 1], [3, 1], [5, 1], [7, 1], [9, 1]]}");
   EXPECT_NO_THROW(parse_scenario(g, "x.yaml"));
   expect_error(replace(g, "[9, 1]", "[7.5, 1]"), "robots.start", "starts 3 and 4 overlap");
   expect_error(replace(g, "[9, 1]", "[10, 9]"), "robots.start", "overlaps obstacles[0]");
@@ -131,7 +139,8 @@ TEST(Scenario, FilesAreRelativeToTheScenarioAndChecked) {
   fs::create_directories(dir);
   std::ofstream(dir / "goals.csv") << "x,y,letter\n0,0,1\n1,0,1\n5,5,2\n";
   std::ofstream(dir / "bad.csv") << "x,y\n0,zero\n";
-  const std::string g = replace(kGood, "{points: [[0, 0], [1, 0]]}", "{file: goals.csv, column: letter, value: 1}");
+  const std::string g =
+      replace(kGood, "{points: [[0, 0], [1, 0]]}", "{file: goals.csv, column: letter, value: 1}");
   const Scenario s = parse_scenario(g, (dir / "s.yaml").string());
   EXPECT_EQ(s.patterns[1].points.size(), 2u);
   try {
@@ -139,7 +148,8 @@ TEST(Scenario, FilesAreRelativeToTheScenarioAndChecked) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), (dir / "bad.csv").string());
-    EXPECT_NE(std::string(e.what()).find("line 2, column 'y': 'zero' is not a finite number"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("line 2, column 'y': 'zero' is not a finite number"),
+              std::string::npos)
         << e.what();
   }
   try {

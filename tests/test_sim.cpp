@@ -1,9 +1,8 @@
-#include "swarmform/sim.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "swarmform/sim.hpp"
 #include "swarmform/trials.hpp"
 
 using namespace swarmform;
@@ -25,8 +24,10 @@ void check_run(const Scenario& s, const SimResult& res) {
       for (std::size_t j = i + 1; j < now.size(); ++j)
         least_gap = std::min(least_gap, (now[i].position - now[j].position).norm());
       for (const Disk& o : s.obstacles)
-        ASSERT_GE((now[i].position - o.center).norm(), r + o.radius - tol) << "robot " << i << " in an obstacle, step " << k;
-      ASSERT_LE(now[i].velocity.norm(), s.robots.max_speed + tol) << "speed, robot " << i << " step " << k;
+        ASSERT_GE((now[i].position - o.center).norm(), r + o.radius - tol)
+            << "robot " << i << " in an obstacle, step " << k;
+      ASSERT_LE(now[i].velocity.norm(), s.robots.max_speed + tol)
+          << "speed, robot " << i << " step " << k;
       if (k == 0) continue;
       const auto& before = res.trajectory[k - 1][i];
       ASSERT_LE((now[i].velocity - before.velocity).norm(), s.robots.max_accel * dt + tol)
@@ -46,7 +47,8 @@ void check_run(const Scenario& s, const SimResult& res) {
   EXPECT_NEAR(by_robot, res.total_distance, 1e-9 * std::max(1.0, total));
   if (res.formed) {
     for (std::size_t i = 0; i < res.goal.size(); ++i)
-      EXPECT_LE((res.trajectory.back()[i].position - res.goal[i]).norm(), s.controller.goal_tolerance + tol)
+      EXPECT_LE((res.trajectory.back()[i].position - res.goal[i]).norm(),
+                s.controller.goal_tolerance + tol)
           << "robot " << i << " reported formed away from its goal";
   }
 }
@@ -103,7 +105,8 @@ TEST(Sim, AntipodalSwapOfOneHundredRobots) {
   EXPECT_TRUE(res.formed) << res.reason;
   check_run(s, res);
   for (std::size_t i = 0; i < 100; ++i)  // no re-assignment: robot i ends opposite its start
-    EXPECT_LT((res.final_position[i] - (Vec2(86, 86) - res.trajectory[0][i].position)).norm(), 0.06);
+    EXPECT_LT((res.final_position[i] - (Vec2(86, 86) - res.trajectory[0][i].position)).norm(),
+              0.06);
 }
 
 TEST(Sim, StepLimitIsReportedNotFormed) {

@@ -48,7 +48,8 @@ std::vector<Message> GroupAgent::on_grouping(const GroupingMsg& g) {
   controller_.emplace(plan.groups.at(static_cast<std::size_t>(group_)), params);
   std::vector<MovingDisk> start;
   for (const auto& p : g.starts) start.push_back(MovingDisk{p, Vec2::Zero()});
-  std::vector<Message> out{PlanMsg{group_, controller_->group().robots, controller_->group().goals}};
+  std::vector<Message> out{
+      PlanMsg{group_, controller_->group().robots, controller_->group().goals}};
   if (clock_ == Clock::kRealtime) {
     live_.states = std::move(start);
     return out;
@@ -68,8 +69,9 @@ std::string GroupAgent::waiting_for() const {
 Command GroupAgent::command(int k, const std::vector<MovingDisk>& before,
                             const StepJudge::Verdict* verdict) {
   GroupController::Step step = controller_->step(before, verdict, scenario_);
-  return Command{k, group_, controller_->group().robots, std::move(step.preferred),
-                 std::move(step.goals), before};
+  return Command{
+      k,     group_, controller_->group().robots, std::move(step.preferred), std::move(step.goals),
+      before};
 }
 
 // ---------------------------------------------------------------------------- lock step

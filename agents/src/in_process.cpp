@@ -41,9 +41,8 @@ InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method
   Coordinator* coord = coordinator.get();
   agents.emplace_back(std::move(coordinator), hub.endpoint());
   for (int g = 0; g < group_count(scenario, method); ++g)
-    agents.emplace_back(
-        std::make_unique<GroupAgent>(scenario, seed, method, g, Clock::kLockstep),
-        hub.endpoint());
+    agents.emplace_back(std::make_unique<GroupAgent>(scenario, seed, method, g, Clock::kLockstep),
+                        hub.endpoint());
   const int n = scenario.robots.count;
   for (int first = 0, agent = 0; first < n; first += robots_per_agent, ++agent) {
     std::vector<int> ids;

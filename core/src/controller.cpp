@@ -19,8 +19,9 @@ ControllerParams ControllerParams::from(const Scenario& s) {
   c.orca.dt = k.dt;
   c.orca.time_horizon = k.time_horizon;
   c.orca.obstacle_time_horizon = k.obstacle_time_horizon;
-  c.orca.neighbor_dist = k.neighbor_dist > 0 ? k.neighbor_dist
-                                             : 2 * s.robots.max_speed * k.time_horizon + 4 * s.robots.radius;
+  c.orca.neighbor_dist = k.neighbor_dist > 0
+                             ? k.neighbor_dist
+                             : 2 * s.robots.max_speed * k.time_horizon + 4 * s.robots.radius;
   c.orca.max_neighbors = k.max_neighbors;
   // K_c >= V_p tau (the paper), and >= V_p^2 / a so that slowing down near the goal needs no
   // more than the acceleration limit.
@@ -43,7 +44,8 @@ Vec2 heading(const Vec2& p, const Vec2& goal, const std::vector<Disk>& obstacles
   double first_t = 2;
   for (const Disk& o : obstacles) {
     const double reach = o.radius + clearance;
-    if ((o.center - p).dot(to_goal) <= 0) continue;  // behind: moving to the goal moves away from it
+    if ((o.center - p).dot(to_goal) <= 0)
+      continue;  // behind: moving to the goal moves away from it
     const double t = std::clamp((o.center - p).dot(to_goal) / length_sq, 0.0, 1.0);
     if ((p + t * to_goal - o.center).norm() >= reach) continue;
     if ((o.center - p).norm() - reach > lookahead) continue;  // far yet: the paper's straight line
@@ -58,7 +60,8 @@ Vec2 heading(const Vec2& p, const Vec2& goal, const std::vector<Disk>& obstacles
   // Inside the clearance ring: slide along the obstacle; outside: the tangent direction.
   const double beta = d > reach ? std::asin(reach / d) : std::numbers::pi / 2;
   auto turned = [&](double angle) {
-    return Vec2(std::cos(angle) * u.x() - std::sin(angle) * u.y(), std::sin(angle) * u.x() + std::cos(angle) * u.y());
+    return Vec2(std::cos(angle) * u.x() - std::sin(angle) * u.y(),
+                std::sin(angle) * u.x() + std::cos(angle) * u.y());
   };
   const Vec2 left = turned(beta), right = turned(-beta);
   return left.dot(straight) >= right.dot(straight) ? left : right;
@@ -73,9 +76,9 @@ Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const std::vecto
   if (dist == 0) return Vec2::Zero();
   const double clearance = params.orca.radius;
   const Vec2 direction =
-      params.steer_around
-          ? heading(position, goal, obstacles, clearance, 2 * params.orca.max_speed * params.orca.obstacle_time_horizon)
-          : Vec2(to_goal / dist);
+      params.steer_around ? heading(position, goal, obstacles, clearance,
+                                    2 * params.orca.max_speed * params.orca.obstacle_time_horizon)
+                          : Vec2(to_goal / dist);
   return params.orca.max_speed * std::min(1.0, dist / params.gain_distance) * direction;
 }
 
@@ -88,7 +91,8 @@ GroupCommand group_step(const Points& positions, const Points& goals, const Assi
     for (Eigen::Index i = 0; i < n; ++i)
       for (Eigen::Index j = 0; j < n; ++j)
         // Equivalent to the pseudo-cost -p.q (see pattern.cpp) and better conditioned.
-        cost(i, j) = (positions[static_cast<std::size_t>(i)] - goals[static_cast<std::size_t>(j)]).squaredNorm();
+        cost(i, j) = (positions[static_cast<std::size_t>(i)] - goals[static_cast<std::size_t>(j)])
+                         .squaredNorm();
     cmd.assignment = warm ? solve_assignment(cost, *warm) : solve_assignment(cost);
   } else {
     cmd.assignment = *warm;
@@ -118,7 +122,8 @@ MovingDisk robot_step(std::size_t self, int step, const std::vector<MovingDisk>&
   return next;
 }
 
-bool StallMonitor::update(int step, double remaining, int stall_steps, double max_speed, double dt) {
+bool StallMonitor::update(int step, double remaining, int stall_steps, double max_speed,
+                          double dt) {
   const double window_gain = 0.25 * max_speed * dt * stall_steps;
   if (remaining < best_remaining * 0.95 || remaining < best_remaining - window_gain) {
     best_remaining = remaining;
@@ -134,21 +139,23 @@ bool StallMonitor::update(int step, double remaining, int stall_steps, double ma
   return false;
 }
 
-Vec2 break_symmetry(std::size_t robot, const Vec2& preferred, bool at_goal, bool near_unfinished, int stalls,
-                    double max_speed) {
+Vec2 break_symmetry(std::size_t robot, const Vec2& preferred, bool at_goal, bool near_unfinished,
+                    int stalls, double max_speed) {
   Rng rng((static_cast<std::uint64_t>(stalls) << 32) ^ robot);
   const double angle = rng.uniform(-1, 1) * std::numbers::pi / 3;
   const double scale = rng.uniform(-0.5, 1.0);
   if (!at_goal) {
     const double c = std::cos(angle), s = std::sin(angle);
-    return scale * Vec2(c * preferred.x() - s * preferred.y(), s * preferred.x() + c * preferred.y());
+    return scale *
+           Vec2(c * preferred.x() - s * preferred.y(), s * preferred.x() + c * preferred.y());
   }
   if (!near_unfinished) return preferred;
   const double side = rng.uniform(0, 2 * std::numbers::pi);
   return preferred + 0.25 * max_speed * Vec2(std::cos(side), std::sin(side));
 }
 
-std::vector<char> parked_near_unfinished(const std::vector<MovingDisk>& states, const std::vector<char>& at_goal,
+std::vector<char> parked_near_unfinished(const std::vector<MovingDisk>& states,
+                                         const std::vector<char>& at_goal,
                                          const ControllerParams& params) {
   const double near = 3 * params.orca.radius * 2;
   const NeighborGrid around(states, near);

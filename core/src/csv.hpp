@@ -10,7 +10,7 @@ namespace swarmform {
 struct CsvTable {
   std::vector<std::string> header;
   std::vector<std::vector<double>> rows;
-  std::vector<int> line_of_row;  // 1-based line in the file
+  std::vector<int> line_of_row;               // 1-based line in the file
   int column(const std::string& name) const;  // -1 if absent
 };
 

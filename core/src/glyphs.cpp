@@ -5,11 +5,11 @@
 #include "swarmform/glyphs.hpp"
 
 #include <algorithm>
-#include <optional>
 #include <array>
 #include <cstddef>
 #include <cstdio>
 #include <iterator>
+#include <optional>
 #include <stdexcept>
 #include <string>
 

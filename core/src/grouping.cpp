@@ -31,8 +31,7 @@ std::vector<int> transport_assign(const Points& points, const Points& centroids,
                                   const std::vector<int>& sizes, std::vector<double>* prices) {
   const int n = static_cast<int>(points.size());
   const int k = static_cast<int>(centroids.size());
-  if (static_cast<int>(sizes.size()) != k ||
-      std::accumulate(sizes.begin(), sizes.end(), 0) != n)
+  if (static_cast<int>(sizes.size()) != k || std::accumulate(sizes.begin(), sizes.end(), 0) != n)
     throw std::invalid_argument("transport_assign: group sizes must add up to the point count");
   std::vector<double> cost(static_cast<std::size_t>(n) * k);
   auto c = [&](int r, int g) -> double& { return cost[static_cast<std::size_t>(r) * k + g]; };
@@ -43,9 +42,12 @@ std::vector<int> transport_assign(const Points& points, const Points& centroids,
   std::vector<unsigned> stamp(n, 0);
   // Robot r in g: c(r,g) + price[g] <= c(r,h) + price[h]. Before any robot is placed there is
   // no residual edge, so any prices are valid to start from.
-  std::vector<double> price = prices && static_cast<int>(prices->size()) == k ? *prices : std::vector<double>(k, 0);
+  std::vector<double> price =
+      prices && static_cast<int>(prices->size()) == k ? *prices : std::vector<double>(k, 0);
   std::vector<MoveHeap> heaps(static_cast<std::size_t>(k) * k);
-  auto heap = [&](int from, int to) -> MoveHeap& { return heaps[static_cast<std::size_t>(from) * k + to]; };
+  auto heap = [&](int from, int to) -> MoveHeap& {
+    return heaps[static_cast<std::size_t>(from) * k + to];
+  };
   // The heaps of group g are built only when a search first leaves g (most robots go straight
   // to a group with room, and then no heap is ever needed), and kept up to date after that.
   std::vector<char> built(k, 0);
@@ -68,7 +70,8 @@ std::vector<int> transport_assign(const Points& points, const Points& centroids,
   };
   auto best_move = [&](int from, int to) -> const Move* {
     MoveHeap& hp = heap(from, to);
-    while (!hp.empty() && (group[hp.top().robot] != from || hp.top().stamp != stamp[hp.top().robot]))
+    while (!hp.empty() &&
+           (group[hp.top().robot] != from || hp.top().stamp != stamp[hp.top().robot]))
       hp.pop();
     return hp.empty() ? nullptr : &hp.top();
   };
@@ -138,7 +141,8 @@ Points centroids_of(const Points& points, const std::vector<int>& group, int k) 
 
 double objective_of(const Points& points, const std::vector<int>& group, const Points& centroids) {
   double sum = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) sum += (points[i] - centroids[group[i]]).squaredNorm();
+  for (std::size_t i = 0; i < points.size(); ++i)
+    sum += (points[i] - centroids[group[i]]).squaredNorm();
   return sum;
 }
 
@@ -164,7 +168,8 @@ struct Run {
 };
 
 // Lloyd iterations with the exact transportation step, from the given centroids.
-Run kmeans(const Points& starts, Points centroids, const std::vector<int>& sizes, int max_iterations) {
+Run kmeans(const Points& starts, Points centroids, const std::vector<int>& sizes,
+           int max_iterations) {
   const int k = static_cast<int>(sizes.size());
   Run run;
   run.centroids = std::move(centroids);
@@ -229,7 +234,8 @@ Grouping group_robots(const Points& starts, const std::vector<int>& sizes,
     std::vector<int> by_x = same;
     std::sort(by_x.begin(), by_x.end(), [&](int a, int b) {
       const Vec2 &ca = best.centroids[a], &cb = best.centroids[b];
-      return ca.x() < cb.x() || (ca.x() == cb.x() && (ca.y() < cb.y() || (ca.y() == cb.y() && a < b)));
+      return ca.x() < cb.x() ||
+             (ca.x() == cb.x() && (ca.y() < cb.y() || (ca.y() == cb.y() && a < b)));
     });
     for (std::size_t i = 0; i < same.size(); ++i) relabel[by_x[i]] = same[i];
   }

@@ -39,8 +39,10 @@ bool clip_to_disk(const Line& line, const Vec2& center, double radius, double* l
 int circle_crossings(const VelocityLens& l, Vec2 out[2]) {
   const Vec2 d = l.center_b - l.center_a;
   const double dist = d.norm();
-  if (dist < kEps || dist > l.radius_a + l.radius_b || dist < std::abs(l.radius_a - l.radius_b)) return 0;
-  const double along = (l.radius_a * l.radius_a - l.radius_b * l.radius_b + dist * dist) / (2 * dist);
+  if (dist < kEps || dist > l.radius_a + l.radius_b || dist < std::abs(l.radius_a - l.radius_b))
+    return 0;
+  const double along =
+      (l.radius_a * l.radius_a - l.radius_b * l.radius_b + dist * dist) / (2 * dist);
   const double h = std::sqrt(std::max(0.0, l.radius_a * l.radius_a - along * along));
   const Vec2 unit = d / dist, mid = l.center_a + along * unit, perp(-unit.y(), unit.x());
   out[0] = mid + h * perp;
@@ -70,7 +72,8 @@ Vec2 support(const VelocityLens& l, const Vec2& u) {
 bool program1(const std::vector<Line>& lines, std::size_t i, const VelocityLens& lens,
               const Vec2& opt, bool direction_opt, Vec2* result) {
   const Line& line = lines[i];
-  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  double lo = -std::numeric_limits<double>::infinity(),
+         hi = std::numeric_limits<double>::infinity();
   if (!clip_to_disk(line, lens.center_a, lens.radius_a, &lo, &hi)) return false;
   if (!clip_to_disk(line, lens.center_b, lens.radius_b, &lo, &hi)) return false;
   for (std::size_t j = 0; j < i; ++j) {
@@ -81,13 +84,17 @@ bool program1(const std::vector<Line>& lines, std::size_t i, const VelocityLens&
       continue;
     }
     const double t = numerator / denominator;
-    if (denominator >= 0) hi = std::min(hi, t);
-    else lo = std::max(lo, t);
+    if (denominator >= 0)
+      hi = std::min(hi, t);
+    else
+      lo = std::max(lo, t);
     if (lo > hi) return false;
   }
   double t;
-  if (direction_opt) t = opt.dot(line.direction) > 0 ? hi : lo;
-  else t = std::clamp(line.direction.dot(opt - line.point), lo, hi);
+  if (direction_opt)
+    t = opt.dot(line.direction) > 0 ? hi : lo;
+  else
+    t = std::clamp(line.direction.dot(opt - line.point), lo, hi);
   *result = line.point + t * line.direction;
   return true;
 }
@@ -124,8 +131,9 @@ void program3(const std::vector<Line>& lines, std::size_t hard, std::size_t begi
         if (lines[i].direction.dot(lines[j].direction) > 0) continue;  // same direction
         line.point = 0.5 * (lines[i].point + lines[j].point);
       } else {
-        line.point = lines[i].point +
-                     (det(lines[j].direction, lines[i].point - lines[j].point) / d) * lines[i].direction;
+        line.point =
+            lines[i].point +
+            (det(lines[j].direction, lines[i].point - lines[j].point) / d) * lines[i].direction;
       }
       line.direction = (lines[j].direction - lines[i].direction).normalized();
       projected.push_back(line);
@@ -171,10 +179,12 @@ Line orca_line(const Vec2& pos, const Vec2& vel, const Vec2& other_pos, const Ve
       const double leg = std::sqrt(dist_sq - r_sq);
       if (det(rel_pos, w) > 0) {
         line.direction = Vec2(rel_pos.x() * leg - rel_pos.y() * combined_radius,
-                              rel_pos.x() * combined_radius + rel_pos.y() * leg) / dist_sq;
+                              rel_pos.x() * combined_radius + rel_pos.y() * leg) /
+                         dist_sq;
       } else {
         line.direction = -Vec2(rel_pos.x() * leg + rel_pos.y() * combined_radius,
-                               -rel_pos.x() * combined_radius + rel_pos.y() * leg) / dist_sq;
+                               -rel_pos.x() * combined_radius + rel_pos.y() * leg) /
+                         dist_sq;
       }
       u = rel_vel.dot(line.direction) * line.direction - rel_vel;
     }
@@ -219,8 +229,8 @@ Vec2 orca_velocity(std::size_t self, const std::vector<MovingDisk>& robots,
     const double reach = p.radius + o.radius;
     // Only obstacles that could be reached within the horizon matter.
     if ((o.center - me.position).norm() - reach > p.max_speed * p.obstacle_time_horizon) continue;
-    lines.push_back(orca_line(me.position, me.velocity, o.center, Vec2::Zero(), reach, contact + o.radius,
-                              p.obstacle_time_horizon, p.dt, 1.0, true));
+    lines.push_back(orca_line(me.position, me.velocity, o.center, Vec2::Zero(), reach,
+                              contact + o.radius, p.obstacle_time_horizon, p.dt, 1.0, true));
   }
   const std::size_t obstacle_lines = lines.size();
   // Two half-planes per neighbour: "no contact within one step" (hard when the program is
@@ -228,8 +238,8 @@ Vec2 orca_velocity(std::size_t self, const std::vector<MovingDisk>& robots,
   // "no contact within the time horizon" (given up gracefully when the lens is too small).
   for (int j : neighbors) {
     const MovingDisk& other = robots[static_cast<std::size_t>(j)];
-    lines.push_back(orca_line(me.position, me.velocity, other.position, other.velocity,
-                              2 * contact, 2 * contact, p.dt, p.dt, 0.5, false));
+    lines.push_back(orca_line(me.position, me.velocity, other.position, other.velocity, 2 * contact,
+                              2 * contact, p.dt, p.dt, 0.5, false));
   }
   const std::size_t hard = lines.size();
   for (int j : neighbors) {
@@ -280,7 +290,8 @@ NeighborGrid::NeighborGrid(const std::vector<MovingDisk>& robots, double cell)
   items_.resize(robots.size());
   std::vector<int> fill(start_.begin(), start_.end() - 1);
   for (std::size_t i = 0; i < robots.size(); ++i)
-    items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_index[i])]++)] = static_cast<int>(i);
+    items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_index[i])]++)] =
+        static_cast<int>(i);
 }
 
 long NeighborGrid::cell_of(const Vec2& p, long* cx, long* cy) const {
@@ -299,7 +310,8 @@ std::vector<int> NeighborGrid::near(std::size_t self, double range, int max_coun
   for (long x = std::max(0L, cx - reach); x <= std::min(nx_ - 1, cx + reach); ++x) {
     for (long y = std::max(0L, cy - reach); y <= std::min(ny_ - 1, cy + reach); ++y) {
       const long c = x * ny_ + y;
-      for (int k = start_[static_cast<std::size_t>(c)]; k < start_[static_cast<std::size_t>(c) + 1]; ++k) {
+      for (int k = start_[static_cast<std::size_t>(c)]; k < start_[static_cast<std::size_t>(c) + 1];
+           ++k) {
         const int j = items_[static_cast<std::size_t>(k)];
         if (static_cast<std::size_t>(j) == self) continue;
         const double d = (robots[static_cast<std::size_t>(j)].position - me).squaredNorm();

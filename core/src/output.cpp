@@ -37,8 +37,8 @@ void write_run_files(const fs::path& dir, const Scenario& s, const Plan& plan, c
 
 void draw_run(const fs::path& dir) { render_run(read_run(dir.string()), dir.string()); }
 
-void print_run_summary(const fs::path& dir, const Scenario& s, const Plan& plan,
-                       const SimResult& r, std::uint64_t seed, double wall_time_s) {
+void print_run_summary(const fs::path& dir, const Scenario& s, const Plan& plan, const SimResult& r,
+                       std::uint64_t seed, double wall_time_s) {
   fmt::print("{}: {} robots, {} group(s), method {}, seed {}\n", s.name, s.robots.count,
              plan.groups.size(), to_string(plan.method), seed);
   fmt::print("  formed {}  steps {}  makespan {:.2f} s  total distance {:.2f}\n",

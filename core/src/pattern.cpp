@@ -1,8 +1,9 @@
 #include "swarmform/pattern.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <future>
 #include <numbers>
 
@@ -27,9 +28,12 @@ PatternSettings PatternSettings::from(const Scenario& s) {
 
 const char* to_string(LayoutRule rule) {
   switch (rule) {
-    case LayoutRule::kIndependent: return "independent";
-    case LayoutRule::kSeparated: return "separated";
-    case LayoutRule::kReadingOrder: return "reading-order";
+    case LayoutRule::kIndependent:
+      return "independent";
+    case LayoutRule::kSeparated:
+      return "separated";
+    case LayoutRule::kReadingOrder:
+      return "reading-order";
   }
   return "?";
 }
@@ -73,7 +77,8 @@ GroupModel model_group(const GroupTask& task, const PatternSettings& settings) {
   CostMatrix cost(n, n);
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j < n; ++j)
-      cost(i, j) = (task.starts[static_cast<std::size_t>(i)] - mean_p - l * g.centred[static_cast<std::size_t>(j)])
+      cost(i, j) = (task.starts[static_cast<std::size_t>(i)] - mean_p -
+                    l * g.centred[static_cast<std::size_t>(j)])
                        .squaredNorm();
   g.point_of_robot = solve_assignment(cost).row_to_col;
 
@@ -81,7 +86,8 @@ GroupModel model_group(const GroupTask& task, const PatternSettings& settings) {
   Vec2 sum{0, 0};
   for (Eigen::Index i = 0; i < n; ++i) {
     const Vec2& p = task.starts[static_cast<std::size_t>(i)];
-    const Vec2& s = g.centred[static_cast<std::size_t>(g.point_of_robot[static_cast<std::size_t>(i)])];
+    const Vec2& s =
+        g.centred[static_cast<std::size_t>(g.point_of_robot[static_cast<std::size_t>(i)])];
     correlation += p.dot(s);
     square_sum += p.squaredNorm();
     sum += p;
@@ -94,7 +100,8 @@ GroupModel model_group(const GroupTask& task, const PatternSettings& settings) {
     g.constant = square_sum - static_cast<double>(n) * g.c0.squaredNorm();
   } else {
     g.alpha0 = correlation / g.spread;
-    g.constant = square_sum - g.spread * g.alpha0 * g.alpha0 - static_cast<double>(n) * g.c0.squaredNorm();
+    g.constant =
+        square_sum - g.spread * g.alpha0 * g.alpha0 - static_cast<double>(n) * g.c0.squaredNorm();
   }
   const double closest = min_pairwise_distance(task.pattern);
   if (!(closest > 0))
@@ -105,9 +112,12 @@ GroupModel model_group(const GroupTask& task, const PatternSettings& settings) {
 }
 
 // Variables of group k in the joint vector: alpha, cx, cy.
-Eigen::Index var(std::size_t group, int which) { return static_cast<Eigen::Index>(3 * group) + which; }
+Eigen::Index var(std::size_t group, int which) {
+  return static_cast<Eigen::Index>(3 * group) + which;
+}
 
-LinearConstraint constraint(Eigen::Index n, std::initializer_list<std::pair<Eigen::Index, double>> terms,
+LinearConstraint constraint(Eigen::Index n,
+                            std::initializer_list<std::pair<Eigen::Index, double>> terms,
                             double rhs) {
   LinearConstraint c{Eigen::VectorXd::Zero(n), rhs};
   for (const auto& [i, v] : terms) c.a(i) += v;
@@ -154,9 +164,9 @@ JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings&
         for (int e = 0; e < sides; ++e) {
           const double angle = 2 * std::numbers::pi * e / sides;
           const Vec2 normal(std::cos(angle), std::sin(angle));
-          d.options.push_back(
-              constraint(n, {{a, normal.dot(s)}, {cx, normal.x()}, {cy, normal.y()}},
-                         reach + normal.dot(o.center)));
+          d.options.push_back(constraint(n,
+                                         {{a, normal.dot(s)}, {cx, normal.x()}, {cy, normal.y()}},
+                                         reach + normal.dot(o.center)));
         }
         jp.disjunctions.push_back(std::move(d));
       }
@@ -184,7 +194,8 @@ PlacedPattern place(const GroupModel& g, const Eigen::VectorXd& x, std::size_t k
   const Vec2 centre(x(var(k, 1)), x(var(k, 2)));
   p.offset = centre - p.alpha * g.mean;
   for (std::size_t i = 0; i < g.point_of_robot.size(); ++i) {
-    const Vec2 goal = p.alpha * g.task->pattern[static_cast<std::size_t>(g.point_of_robot[i])] + p.offset;
+    const Vec2 goal =
+        p.alpha * g.task->pattern[static_cast<std::size_t>(g.point_of_robot[i])] + p.offset;
     p.goals.push_back(goal);
     p.cost += (goal - g.task->starts[i]).squaredNorm();
   }
@@ -203,7 +214,8 @@ std::vector<PlacedPattern> solve_joint(const std::vector<GroupModel>& groups, Jo
         settings.max_nodes));
   if (!r.feasible) return {};
   std::vector<PlacedPattern> placed;
-  for (std::size_t k = 0; k < groups.size(); ++k) placed.push_back(place(groups[k], r.solution.x, k, r));
+  for (std::size_t k = 0; k < groups.size(); ++k)
+    placed.push_back(place(groups[k], r.solution.x, k, r));
   return placed;
 }
 
@@ -244,7 +256,8 @@ PlacedPattern fixed_pattern(const GroupModel& g, const PatternSettings& settings
   const GroupTask& t = *g.task;
   PlacedPattern p;
   if (t.keep_order) {
-    for (std::size_t i = 0; i < t.pattern.size(); ++i) p.point_of_robot.push_back(static_cast<int>(i));
+    for (std::size_t i = 0; i < t.pattern.size(); ++i)
+      p.point_of_robot.push_back(static_cast<int>(i));
   } else {
     p.point_of_robot = g.point_of_robot;
   }
@@ -255,18 +268,20 @@ PlacedPattern fixed_pattern(const GroupModel& g, const PatternSettings& settings
     const bool inside = goal.x() >= ws.min.x() + r && goal.x() <= ws.max.x() - r &&
                         goal.y() >= ws.min.y() + r && goal.y() <= ws.max.y() - r;
     if (!inside)
-      throw InfeasibleError(fmt::format("fixed pattern {}: point ({}, {}) is not inside the workspace by the robot radius",
-                                        t.label, goal.x(), goal.y()));
+      throw InfeasibleError(fmt::format(
+          "fixed pattern {}: point ({}, {}) is not inside the workspace by the robot radius",
+          t.label, goal.x(), goal.y()));
     for (const Disk& o : settings.obstacles)
       if ((goal - o.center).norm() < settings.avoid() + o.radius)
-        throw InfeasibleError(fmt::format("fixed pattern {}: point ({}, {}) overlaps an obstacle", t.label,
-                                          goal.x(), goal.y()));
+        throw InfeasibleError(fmt::format("fixed pattern {}: point ({}, {}) overlaps an obstacle",
+                                          t.label, goal.x(), goal.y()));
     p.goals.push_back(goal);
     p.cost += (goal - t.starts[i]).squaredNorm();
   }
   if (min_pairwise_distance(t.pattern) < 2 * settings.avoid())
     throw InfeasibleError(fmt::format(
-        "fixed pattern {}: two points are closer than 2 * radius * (1 + controller.safety_margin)", t.label));
+        "fixed pattern {}: two points are closer than 2 * radius * (1 + controller.safety_margin)",
+        t.label));
   return p;
 }
 
@@ -286,21 +301,24 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
   // thread costs more than the solve).
   std::size_t robots = 0;
   for (const auto& t : tasks) robots += t.starts.size();
-  const auto policy = groups.size() > 1 && robots >= 200 ? std::launch::async : std::launch::deferred;
+  const auto policy =
+      groups.size() > 1 && robots >= 200 ? std::launch::async : std::launch::deferred;
   std::vector<std::future<PlacedPattern>> solving;
   for (const auto& g : groups)
     solving.push_back(std::async(policy, [&settings, &g] { return place_one(g, settings); }));
   for (auto& f : solving) layout.groups.push_back(f.get());
   layout.cost = total_cost(layout.groups);
   if (tasks.size() < 2) return layout;
-  const bool any_fixed = std::any_of(tasks.begin(), tasks.end(), [](const GroupTask& t) { return t.fixed; });
+  const bool any_fixed =
+      std::any_of(tasks.begin(), tasks.end(), [](const GroupTask& t) { return t.fixed; });
   if (any_fixed) {
     // Fixed goals stay where the user put them; they must keep clear of every other goal.
     Points all;
     for (const auto& p : layout.groups) all.insert(all.end(), p.goals.begin(), p.goals.end());
     if (min_pairwise_distance(all) < 2 * settings.avoid() - 1e-9)
       throw InfeasibleError(
-          "with fixed patterns, goals of different groups come closer than 2 * radius * (1 + controller.safety_margin)");
+          "with fixed patterns, goals of different groups come closer than 2 * radius * (1 + "
+          "controller.safety_margin)");
     return layout;
   }
 
@@ -317,8 +335,8 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
     for (std::size_t i = 0; i < groups.size(); ++i)
       for (std::size_t j = i + 1; j < groups.size(); ++j)
         if (component[i] != component[j] &&
-            gap_between(bounding_box(layout.groups[i].goals), bounding_box(layout.groups[j].goals)) <
-                settings.letter_gap - 1e-7) {
+            gap_between(bounding_box(layout.groups[i].goals),
+                        bounding_box(layout.groups[j].goals)) < settings.letter_gap - 1e-7) {
           const int from = component[j], to = component[i];
           for (int& c : component)
             if (c == from) c = to;
@@ -354,7 +372,8 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
             "the patterns fit one by one but not together: no placement keeps every two of them "
             "{:.4g} apart inside the workspace",
             settings.letter_gap));
-      for (std::size_t a = 0; a < members.size(); ++a) layout.groups[members[a]] = std::move(placed[a]);
+      for (std::size_t a = 0; a < members.size(); ++a)
+        layout.groups[members[a]] = std::move(placed[a]);
     }
     layout.rule = LayoutRule::kSeparated;
   }

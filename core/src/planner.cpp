@@ -16,7 +16,8 @@ double Plan::total_cost() const {
 Points Plan::goal_of_robot() const {
   Points goals(starts.size(), Vec2::Zero());
   for (const auto& g : groups)
-    for (std::size_t i = 0; i < g.robots.size(); ++i) goals[static_cast<std::size_t>(g.robots[i])] = g.goals[i];
+    for (std::size_t i = 0; i < g.robots.size(); ++i)
+      goals[static_cast<std::size_t>(g.robots[i])] = g.goals[i];
   return goals;
 }
 
@@ -77,7 +78,8 @@ PlannedGroup planned(int id, int pattern, std::vector<int> robots, Points patter
 std::vector<int> group_starts(const Scenario& scenario, const Points& starts, std::uint64_t seed,
                               double* objective) {
   const Grouping grouping =
-      group_robots(starts, scenario.pattern_sizes(), GroupingOptions{seed, scenario.solver.grouping_restarts, 200});
+      group_robots(starts, scenario.pattern_sizes(),
+                   GroupingOptions{seed, scenario.solver.grouping_restarts, 200});
   if (objective) *objective = grouping.objective;
   return grouping.group_of;
 }
@@ -95,7 +97,8 @@ Plan plan_groups(const Scenario& scenario, const Points& starts, std::uint64_t s
   if (method == Method::kWhole) {
     for (const auto& p : scenario.patterns)
       if (p.fixed)
-        throw InputError(scenario.file, "patterns", "--method whole needs every pattern with placement 'optimal'");
+        throw InputError(scenario.file, "patterns",
+                         "--method whole needs every pattern with placement 'optimal'");
     std::vector<int> point_pattern;
     GroupTask task{plan.starts, whole_layout(scenario.patterns, &point_pattern), "whole"};
     const PlacedPattern placed = optimal_pattern(task, settings);
@@ -113,7 +116,10 @@ Plan plan_groups(const Scenario& scenario, const Points& starts, std::uint64_t s
     robots[static_cast<std::size_t>(group_of[i])].push_back(static_cast<int>(i));
   std::vector<GroupTask> tasks;
   for (std::size_t g = 0; g < k; ++g) {
-    GroupTask t{{}, scenario.patterns[g].points, scenario.patterns[g].label, scenario.patterns[g].fixed,
+    GroupTask t{{},
+                scenario.patterns[g].points,
+                scenario.patterns[g].label,
+                scenario.patterns[g].fixed,
                 scenario.patterns[g].fixed && !scenario.controller.reassign};
     for (int r : robots[g]) t.starts.push_back(plan.starts[static_cast<std::size_t>(r)]);
     tasks.push_back(std::move(t));

@@ -1,6 +1,7 @@
 #include "player_html.hpp"
 
 #include <fmt/format.h>
+
 #include <nlohmann/json.hpp>
 
 namespace swarmform {
@@ -125,7 +126,8 @@ std::string player_html(const RunRecord& run) {
   d["group_of"] = run.group_of;
   d["metrics"] = run.metrics;
   auto obstacles = nlohmann::json::array();
-  for (const auto& o : run.obstacles) obstacles.push_back({{"center", {o.center.x(), o.center.y()}}, {"radius", o.radius}});
+  for (const auto& o : run.obstacles)
+    obstacles.push_back({{"center", {o.center.x(), o.center.y()}}, {"radius", o.radius}});
   d["obstacles"] = obstacles;
   auto goals = nlohmann::json::array();
   auto colours = nlohmann::json::array();
@@ -143,7 +145,8 @@ std::string player_html(const RunRecord& run) {
     if (k) frames += ",";
     frames += "[";
     for (std::size_t i = 0; i < n; ++i)
-      frames += fmt::format("{}{:.3f},{:.3f}", i ? "," : "", run.frames[k][i].x(), run.frames[k][i].y());
+      frames +=
+          fmt::format("{}{:.3f},{:.3f}", i ? "," : "", run.frames[k][i].x(), run.frames[k][i].y());
     frames += "]";
   }
   frames += "]";
@@ -151,7 +154,8 @@ std::string player_html(const RunRecord& run) {
   std::string data = d.dump();
   data.replace(data.find("\"__FRAMES__\""), 12, frames);
   // The JSON sits inside <script>: keep "</" from closing it.
-  for (std::size_t at = 0; (at = data.find("</", at)) != std::string::npos; at += 3) data.replace(at, 2, "<\\/");
+  for (std::size_t at = 0; (at = data.find("</", at)) != std::string::npos; at += 3)
+    data.replace(at, 2, "<\\/");
   std::string page = kPage;
   page.replace(page.find("__DATA__"), 8, data);
   return page;

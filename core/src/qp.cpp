@@ -33,7 +33,8 @@ class ConstraintPool {
     const Eigen::VectorXd scaled = (c.a.array() * inv_sqrt_w_).matrix();
     const double norm = scaled.norm();
     const double rhs = c.b - c.a.dot(qp_.target);
-    if (!std::isfinite(rhs) || !std::isfinite(norm)) throw std::invalid_argument("QP constraint is not finite");
+    if (!std::isfinite(rhs) || !std::isfinite(norm))
+      throw std::invalid_argument("QP constraint is not finite");
     if (norm == 0) return rhs > kFeasibilityTolerance ? kNeverTrue : kAlwaysTrue;
     g_.push_back(scaled / norm);
     h_.push_back(rhs / norm);
@@ -104,7 +105,8 @@ bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualStat
       const double zz = z.squaredNorm();
       const bool primal_step = zz > 1e-20;
       if (!primal_step && drop < 0) return false;
-      const double t2 = primal_step ? -pool.slack(p, s.y) / zz : std::numeric_limits<double>::infinity();
+      const double t2 =
+          primal_step ? -pool.slack(p, s.y) / zz : std::numeric_limits<double>::infinity();
       const double t = std::min(t1, t2);
       if (primal_step) s.y += t * z;
       for (Eigen::Index j = 0; j < k; ++j) s.u[j] = std::max(0.0, s.u[j] - t * r(j));
@@ -121,7 +123,8 @@ bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualStat
 }
 
 // The base constraints of a QP in a pool; nullopt if one is a zero row that can never hold.
-std::optional<std::vector<int>> add_all(ConstraintPool& pool, const std::vector<LinearConstraint>& cs) {
+std::optional<std::vector<int>> add_all(ConstraintPool& pool,
+                                        const std::vector<LinearConstraint>& cs) {
   std::vector<int> set;
   for (const auto& c : cs) {
     const int k = pool.add(c);

@@ -17,8 +17,7 @@ E parse_enum(std::string_view text, const std::string& file, const std::string& 
 template Method parse_enum<Method>(std::string_view, const std::string&, const std::string&);
 template Clock parse_enum<Clock>(std::string_view, const std::string&, const std::string&);
 template Vendor parse_enum<Vendor>(std::string_view, const std::string&, const std::string&);
-template VendorMix parse_enum<VendorMix>(std::string_view, const std::string&,
-                                         const std::string&);
+template VendorMix parse_enum<VendorMix>(std::string_view, const std::string&, const std::string&);
 
 int group_count(const Scenario& scenario, Method method) {
   return method == Method::kWhole ? 1 : static_cast<int>(scenario.patterns.size());

@@ -1,9 +1,10 @@
 #include "swarmform/sim.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <fstream>
 #include <limits>
 
@@ -84,9 +85,9 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
   for (const auto& g : plan.groups) groups.emplace_back(g, params);
   std::vector<int> everyone(n);
   for (std::size_t i = 0; i < n; ++i) everyone[i] = static_cast<int>(i);
-  const int threads =
-      options.threads > 0 ? options.threads
-      : n >= 256          ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
+  const int threads = options.threads > 0 ? options.threads
+                      : n >= 256
+                          ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
                           : 1;
   ThreadPool pool(threads);
   Points preferred(n, Vec2::Zero()), goals = res.goal;
@@ -136,10 +137,12 @@ nlohmann::json report_json(const Scenario& scenario, const Plan& plan, const Sim
   j["sim_time_s"] = res.sim_time_s;
   j["wall_time_s"] = res.wall_time_s;
   j["total_distance"] = res.total_distance;
-  j["min_robot_distance"] =
-      std::isfinite(res.min_robot_distance) ? nlohmann::json(res.min_robot_distance) : nlohmann::json();
-  j["min_obstacle_clearance"] =
-      std::isfinite(res.min_obstacle_clearance) ? nlohmann::json(res.min_obstacle_clearance) : nlohmann::json();
+  j["min_robot_distance"] = std::isfinite(res.min_robot_distance)
+                                ? nlohmann::json(res.min_robot_distance)
+                                : nlohmann::json();
+  j["min_obstacle_clearance"] = std::isfinite(res.min_obstacle_clearance)
+                                    ? nlohmann::json(res.min_obstacle_clearance)
+                                    : nlohmann::json();
   j["max_speed"] = res.max_speed;
   j["max_accel"] = res.max_accel;
   j["stalls"] = res.stalls;
@@ -164,8 +167,9 @@ void write_trajectory_csv(const std::string& path, const SimResult& res, double 
   for (std::size_t k = 0; k < res.trajectory.size(); ++k) {
     for (std::size_t i = 0; i < res.trajectory[k].size(); ++i) {
       const auto& s = res.trajectory[k][i];
-      line = fmt::format("{},{:.6g},{},{},{:.17g},{:.17g},{:.17g},{:.17g}\n", k, k * dt, i, res.group_of[i],
-                         s.position.x(), s.position.y(), s.velocity.x(), s.velocity.y());
+      line = fmt::format("{},{:.6g},{},{},{:.17g},{:.17g},{:.17g},{:.17g}\n", k, k * dt, i,
+                         res.group_of[i], s.position.x(), s.position.y(), s.velocity.x(),
+                         s.velocity.y());
       f << line;
     }
   }

@@ -28,9 +28,9 @@ StepJudge::Verdict StepJudge::judge(int step, const std::vector<MovingDisk>& sta
   v.stalls = stall_.stalls;
   if (step >= scenario_.controller.max_steps) {
     v.limit = true;
-    v.reason = fmt::format("step limit {} reached with {} of {} robots at their goals ({} stalls)",
-                           scenario_.controller.max_steps, v.at_goal_count, states.size(),
-                           v.stalls);
+    v.reason =
+        fmt::format("step limit {} reached with {} of {} robots at their goals ({} stalls)",
+                    scenario_.controller.max_steps, v.at_goal_count, states.size(), v.stalls);
     return v;
   }
   v.breaking = stall_.breaking(step + 1);
@@ -48,8 +48,7 @@ GroupController::GroupController(PlannedGroup group, const ControllerParams& par
 }
 
 GroupController::Step GroupController::step(const std::vector<MovingDisk>& before,
-                                            const StepJudge::Verdict* v,
-                                            const Scenario& scenario) {
+                                            const StepJudge::Verdict* v, const Scenario& scenario) {
   Points positions;
   positions.reserve(group_.robots.size());
   for (int id : group_.robots) positions.push_back(before[static_cast<std::size_t>(id)].position);

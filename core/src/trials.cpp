@@ -1,9 +1,10 @@
 #include "swarmform/trials.hpp"
 
+#include <fmt/format.h>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <fstream>
 #include <mutex>
 #include <thread>
@@ -44,7 +45,8 @@ TrialRecord one_trial(const Scenario& s, std::uint64_t seed, Method method) {
     t.max_accel = r.max_accel;
     const double tol = 1e-9;
     t.violations = (r.min_robot_distance < 2 * s.robots.radius - tol) +
-                   (r.min_obstacle_clearance < -tol) + (r.max_speed > s.robots.max_speed * (1 + tol)) +
+                   (r.min_obstacle_clearance < -tol) +
+                   (r.max_speed > s.robots.max_speed * (1 + tol)) +
                    (r.max_accel > s.robots.max_accel * (1 + 1e-6));
   } catch (const std::exception& e) {  // one bad seed must not end the whole batch
     t.reason = e.what();
@@ -74,8 +76,10 @@ std::vector<TrialRecord> run_trials(const Scenario& scenario, std::uint64_t firs
   std::mutex report;
   auto worker = [&] {
     for (int k; (k = next++) < total;) {
-      const auto seed = first_seed + static_cast<std::uint64_t>(k / static_cast<int>(methods.size()));
-      records[static_cast<std::size_t>(k)] = one_trial(scenario, seed, methods[static_cast<std::size_t>(k) % methods.size()]);
+      const auto seed =
+          first_seed + static_cast<std::uint64_t>(k / static_cast<int>(methods.size()));
+      records[static_cast<std::size_t>(k)] =
+          one_trial(scenario, seed, methods[static_cast<std::size_t>(k) % methods.size()]);
       const int finished = ++done;
       if (progress) {
         std::lock_guard lock(report);
@@ -109,13 +113,13 @@ nlohmann::json trials_summary(const std::vector<TrialRecord>& records) {
     }
     if (trials == 0) continue;
     j[std::string(to_string(m))] = {{"trials", trials},
-                       {"formed", formed},
-                       {"violations", violations},
-                       {"total_distance", stats(dist)},
-                       {"sim_time_s", stats(sim)},
-                       {"wall_time_s", stats(wall)},
-                       {"path_efficiency", stats(eff)},
-                       {"makespan_per_longest_straight_s", stats(makespan_ratio)}};
+                                    {"formed", formed},
+                                    {"violations", violations},
+                                    {"total_distance", stats(dist)},
+                                    {"sim_time_s", stats(sim)},
+                                    {"wall_time_s", stats(wall)},
+                                    {"path_efficiency", stats(eff)},
+                                    {"makespan_per_longest_straight_s", stats(makespan_ratio)}};
   }
   return j;
 }
@@ -124,12 +128,14 @@ void write_trials_csv(const std::string& path, const std::vector<TrialRecord>& r
   std::ofstream f(path);
   if (!f) throw InputError(path, "--out", "cannot write the file");
   f << "seed,method,formed,steps,makespan_s,total_distance,straight_distance,longest_straight,"
-       "compute_time_s,plan_time_s,min_robot_distance,min_obstacle_clearance,max_speed,max_accel,violations\n";
+       "compute_time_s,plan_time_s,min_robot_distance,min_obstacle_clearance,max_speed,max_accel,"
+       "violations\n";
   for (const auto& t : records)
-    f << fmt::format("{},{},{},{},{:.6g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", t.seed,
-                     to_string(t.method), t.formed ? 1 : 0, t.steps, t.makespan_s, t.total_distance,
-                     t.straight_distance, t.longest_straight, t.compute_time_s, t.plan_time_s,
-                     t.min_robot_distance, t.min_obstacle_clearance, t.max_speed, t.max_accel, t.violations);
+    f << fmt::format(
+        "{},{},{},{},{:.6g},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n",
+        t.seed, to_string(t.method), t.formed ? 1 : 0, t.steps, t.makespan_s, t.total_distance,
+        t.straight_distance, t.longest_straight, t.compute_time_s, t.plan_time_s,
+        t.min_robot_distance, t.min_obstacle_clearance, t.max_speed, t.max_accel, t.violations);
 }
 
 }  // namespace swarmform

@@ -47,7 +47,8 @@ void add_process_options(CLI::App& app, ProcessArgs& a, Role role) {
       break;
     case Role::kRobotAgent:
       app.add_option("--robots", a.robots, "the robots it hosts: 0-31, 4 or 0-3,8")->required();
-      app.add_option("--agent", a.agent, "its id among the robot agents (default: its first robot)");
+      app.add_option("--agent", a.agent,
+                     "its id among the robot agents (default: its first robot)");
       break;
   }
 }

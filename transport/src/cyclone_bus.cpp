@@ -1,7 +1,8 @@
 // The Cyclone DDS 0.10 bus, over its C API. The domain is created in code with an XML text
 // before any participant (so CYCLONEDDS_URI and defaults are never read): one interface,
 // multicast off, unicast peers, automatic participant indices up to a limit, a 6 s lease
-// (cleanup only: loss is the heartbeats' job), and XCDR1, the only representation Fast DDS 2.9 speaks.
+// (cleanup only: loss is the heartbeats' job), and XCDR1, the only representation Fast DDS 2.9
+// speaks.
 #include <fmt/format.h>
 
 #include <map>

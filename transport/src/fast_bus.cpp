@@ -1,7 +1,7 @@
 // The Fast DDS 2.9 bus. Everything is configured in code, no XML: UDPv4 on one interface
 // only (builtin transports, and with them shared memory, are off), unicast discovery with
-// explicit peers, a 6 s participant lease (cleanup only), explicit resource limits and a 100 ms heartbeat.
-// docs/dds-notes.md says why each setting is there.
+// explicit peers, a 6 s participant lease (cleanup only), explicit resource limits and a 100 ms
+// heartbeat. docs/dds-notes.md says why each setting is there.
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fmt/format.h>
@@ -69,8 +69,8 @@ void to_wire(const a::Config& m, w::RunConfig& o) {
   o.clock(enum_to_wire(m.clock));
 }
 a::Config from_wire(const w::RunConfig& o) {
-  return {o.scenario_name(), o.scenario_yaml(), o.seed(), enum_from_wire<Method>(o.method(), "method"),
-          enum_from_wire<Clock>(o.clock(), "clock")};
+  return {o.scenario_name(), o.scenario_yaml(), o.seed(),
+          enum_from_wire<Method>(o.method(), "method"), enum_from_wire<Clock>(o.clock(), "clock")};
 }
 
 void to_wire(const a::Hello& m, w::Hello& o) {

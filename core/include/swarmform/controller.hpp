@@ -66,18 +66,19 @@ struct StallMonitor {
   bool breaking(int step) const { return step <= breaking_until; }
 };
 
+// Per robot: parked at its goal (at_goal) within three avoidance diameters of a robot that is
+// not: the robots that step aside during symmetry breaking.
+std::vector<char> parked_near_unfinished(const std::vector<MovingDisk>& states,
+                                         const std::vector<char>& at_goal,
+                                         const ControllerParams& params);
+
 // Symmetry breaking of one robot's preferred velocity during a stall, with factors drawn from
 // (robot id, stall count): a robot not at its goal turns its preferred velocity by its own
 // angle in [-60, 60] degrees and scales it by [-0.5, 1] (a third back off); a robot parked at
 // its goal next to an unfinished one (`near_unfinished`) steps aside at up to V_p / 4 in a
 // direction of its own. Symmetric stand-offs (a ring closing on its centre, a robot stuck
 // behind a parked one) then no longer mirror or block each other.
-// Per robot: parked at its goal (at_goal) within three avoidance diameters of a robot that is
-// not: the robots that step aside during symmetry breaking.
-std::vector<char> parked_near_unfinished(const std::vector<MovingDisk>& states, const std::vector<char>& at_goal,
-                                         const ControllerParams& params);
-
-Vec2 break_symmetry(std::size_t robot, const Vec2& preferred, bool at_goal, bool near_unfinished, int stalls,
-                    double max_speed);
+Vec2 break_symmetry(std::size_t robot, const Vec2& preferred, bool at_goal, bool near_unfinished,
+                    int stalls, double max_speed);
 
 }  // namespace swarmform

@@ -26,9 +26,9 @@ class InfeasibleError : public std::runtime_error {
 };
 
 // The exit codes of every program (docs/design.md).
-inline constexpr int kExitDone = 0;         // the formation was completed (or the work done)
-inline constexpr int kExitNotFormed = 1;    // it was not: step limit, a process lost, ...
-inline constexpr int kExitBadInput = 2;     // bad input or usage; the message names the field
+inline constexpr int kExitDone = 0;           // the formation was completed (or the work done)
+inline constexpr int kExitNotFormed = 1;      // it was not: step limit, a process lost, ...
+inline constexpr int kExitBadInput = 2;       // bad input or usage; the message names the field
 inline constexpr int kExitInterrupted = 130;  // Ctrl-C
 
 // What a failure escaping a program means: bad input (InputError, InfeasibleError) is

@@ -15,7 +15,8 @@ namespace swarmform {
 // returns the final ones: prices from the previous K-means step make most augmenting paths
 // trivial. Any seed gives the same optimal cost.
 std::vector<int> transport_assign(const Points& points, const Points& centroids,
-                                  const std::vector<int>& sizes, std::vector<double>* prices = nullptr);
+                                  const std::vector<int>& sizes,
+                                  std::vector<double>* prices = nullptr);
 
 struct Grouping {
   std::vector<int> group_of;  // per robot

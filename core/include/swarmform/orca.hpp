@@ -11,15 +11,15 @@
 namespace swarmform {
 
 struct OrcaParams {
-  double radius = 1;             // the robots' radius used for avoidance (with any margin)
-  double contact_radius = 0;     // the true radius, for the one-step no-contact lines (0: radius)
-  double max_speed = 2;          // V_p
-  double max_accel = 4;          // a
-  double dt = 0.05;              // tau
-  double time_horizon = 2;       // for other robots [s]
+  double radius = 1;          // the robots' radius used for avoidance (with any margin)
+  double contact_radius = 0;  // the true radius, for the one-step no-contact lines (0: radius)
+  double max_speed = 2;       // V_p
+  double max_accel = 4;       // a
+  double dt = 0.05;           // tau
+  double time_horizon = 2;    // for other robots [s]
   double obstacle_time_horizon = 2;
-  double neighbor_dist = 10;     // robots farther than this are ignored
-  int max_neighbors = 16;        // the nearest this many, then taken in id order
+  double neighbor_dist = 10;  // robots farther than this are ignored
+  int max_neighbors = 16;     // the nearest this many, then taken in id order
 };
 
 struct MovingDisk {

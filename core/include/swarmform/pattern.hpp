@@ -30,7 +30,7 @@ struct PatternSettings {
 struct GroupTask {
   Points starts;
   Points pattern;
-  std::string label;  // names the pattern in messages
+  std::string label;        // names the pattern in messages
   bool fixed = false;       // goals exactly at `pattern` (alpha 1, offset 0)
   bool keep_order = false;  // fixed only: robot k takes point k (no assignment)
 };

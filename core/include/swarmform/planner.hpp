@@ -14,10 +14,10 @@ namespace swarmform {
 
 struct PlannedGroup {
   int id = 0;
-  int pattern = 0;          // index into the scenario's patterns; -1 for the whole method
-  std::vector<int> robots;  // ascending robot ids
-  Points goals;             // goals[i] belongs to robots[i]
-  Points pattern_points;    // S before scaling and translation
+  int pattern = 0;                 // index into the scenario's patterns; -1 for the whole method
+  std::vector<int> robots;         // ascending robot ids
+  Points goals;                    // goals[i] belongs to robots[i]
+  Points pattern_points;           // S before scaling and translation
   std::vector<int> point_pattern;  // whole method: which scenario pattern each point is from
   double alpha = 1;
   Vec2 offset{0, 0};

@@ -19,11 +19,11 @@ struct RunRecord {
   double dt = 0.05;
   double goal_tolerance = 0.05;
   std::vector<Disk> obstacles;
-  std::vector<int> group_of;            // per robot
-  std::vector<Points> group_goals;      // the goal set of each group
-  Points final_goal;                    // per robot, the goal held at the end
-  std::vector<Points> frames;           // frames[k][i]: robot i at step k
-  nlohmann::json metrics;               // formed, steps, makespan, distances...
+  std::vector<int> group_of;        // per robot
+  std::vector<Points> group_goals;  // the goal set of each group
+  Points final_goal;                // per robot, the goal held at the end
+  std::vector<Points> frames;       // frames[k][i]: robot i at step k
+  nlohmann::json metrics;           // formed, steps, makespan, distances...
 };
 
 // Reads report.json and trajectory.csv of `dir`; throws InputError naming the file.

@@ -54,7 +54,9 @@ std::string choices() {
   const auto& names = EnumNames<E>::names;
   std::string text;
   for (std::size_t i = 0; i < names.size(); ++i)
-    text += std::string(i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") +
+    text += std::string(i == 0                  ? ""
+                        : i + 1 == names.size() ? " or "
+                                                : ", ") +
             std::string(names[i]);
   return text;
 }

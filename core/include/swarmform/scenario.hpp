@@ -18,8 +18,8 @@ struct ObstacleModel {
 };
 
 struct PatternSpec {
-  std::string label;   // "Z", "points", "goals.csv:pattern=0", for messages and reports
-  Points points;       // the desired pattern S (font units or file units)
+  std::string label;  // "Z", "points", "goals.csv:pattern=0", for messages and reports
+  Points points;      // the desired pattern S (font units or file units)
   // Fixed: the goals are exactly `points` (no scale or offset), and with re-assignment off
   // the k-th robot of the group keeps point k.
   bool fixed = false;
@@ -37,17 +37,17 @@ struct RobotsSpec {
 };
 
 struct ControllerSpec {
-  double dt = 0.05;               // tau [s]
-  double goal_tolerance = 0.05;   // a robot is at its goal within this distance
+  double dt = 0.05;              // tau [s]
+  double goal_tolerance = 0.05;  // a robot is at its goal within this distance
   int max_steps = 20000;
-  double time_horizon = 1;        // ORCA horizon for robots [s]
+  double time_horizon = 1;  // ORCA horizon for robots [s]
   double obstacle_time_horizon = 1;
-  double neighbor_dist = 0;       // 0: 2 V_p * time_horizon + 4 r
+  double neighbor_dist = 0;  // 0: 2 V_p * time_horizon + 4 r
   int max_neighbors = 16;
-  double safety_margin = 0.1;     // ORCA avoids with radius r (1 + margin)
-  double gain_distance = 0;       // K_c of eq. (19); raised to max(V_p tau, V_p^2 / a)
-  bool reassign = true;           // re-assign goals every step
-  int stall_steps = 100;          // no progress for this many steps is a stall
+  double safety_margin = 0.1;  // ORCA avoids with radius r (1 + margin)
+  double gain_distance = 0;    // K_c of eq. (19); raised to max(V_p tau, V_p^2 / a)
+  bool reassign = true;        // re-assign goals every step
+  int stall_steps = 100;       // no progress for this many steps is a stall
 };
 
 struct SolverSpec {

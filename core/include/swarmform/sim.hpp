@@ -27,8 +27,8 @@ struct SimResult {
   int steps = 0;
   double sim_time_s = 0, wall_time_s = 0;
   double total_distance = 0;
-  double min_robot_distance = 0;      // least centre-to-centre distance at any step
-  double min_obstacle_clearance = 0;  // least surface gap to an obstacle at any step
+  double min_robot_distance = 0;        // least centre-to-centre distance at any step
+  double min_obstacle_clearance = 0;    // least surface gap to an obstacle at any step
   double max_speed = 0, max_accel = 0;  // largest |v| and |v(k) - v(k-1)| / tau seen
   int stalls = 0;                       // times the symmetry-breaking rule was applied
   std::vector<int> group_of;            // per robot

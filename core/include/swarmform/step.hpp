@@ -27,9 +27,9 @@ class StepJudge {
     bool limit = false;   // the step limit reached unformed; `reason` says so
     std::string reason;
     int at_goal_count = 0;
-    std::vector<char> at_goal;  // per robot
-    int stalls = 0;             // stalls declared so far
-    bool breaking = false;      // break the stall during the next step
+    std::vector<char> at_goal;          // per robot
+    int stalls = 0;                     // stalls declared so far
+    bool breaking = false;              // break the stall during the next step
     std::vector<char> near_unfinished;  // for the next step, when breaking
   };
   // After `step`: every robot's state and the goal it headed for during the step.

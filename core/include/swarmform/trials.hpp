@@ -19,8 +19,8 @@ struct TrialRecord {
   int steps = 0;
   double compute_time_s = 0;  // plan + controller wall time
   double plan_time_s = 0;
-  double makespan_s = 0;      // steps * tau
-  double total_distance = 0;  // L
+  double makespan_s = 0;         // steps * tau
+  double total_distance = 0;     // L
   double straight_distance = 0;  // sum of |start - final goal|
   double longest_straight = 0;   // max of |start - final goal|
   double min_robot_distance = 0, min_obstacle_clearance = 0, max_speed = 0, max_accel = 0;

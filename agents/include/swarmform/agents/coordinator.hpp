@@ -62,7 +62,7 @@ class Coordinator : public Agent {
   int step_ = 0;
   std::optional<std::chrono::steady_clock::time_point> started_at_;
   std::optional<StepJudge> judge_;
-  StepJudge::Verdict verdict_;      // on the last step
+  StepJudge::Verdict verdict_;       // on the last step
   std::vector<MovingDisk> current_;  // every robot after the last step
   SimResult result_;
 

@@ -4,3 +4,8 @@ add_library(swarmform_agents STATIC src/messages.cpp src/agent.cpp src/coordinat
             src/group_agent.cpp src/robot_agent.cpp src/in_process.cpp)
 target_include_directories(swarmform_agents PUBLIC include)
 target_link_libraries(swarmform_agents PUBLIC swarmform_core PRIVATE fmt::fmt)
+# GCC 12 reports moves of the Message variant as "maybe uninitialized" (a known false positive
+# of its flow analysis on std::variant); every other warning stays an error.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(swarmform_agents PRIVATE -Wno-maybe-uninitialized)
+endif()

@@ -7,9 +7,12 @@
 
 #include "swarmform/error.hpp"
 #include "swarmform/launch/launcher.hpp"
+#include "swarmform/launch/layout.hpp"
 #include "swarmform/launch/plan.hpp"
 #include "swarmform/node/options.hpp"
 #include "swarmform/output.hpp"
+#include "swarmform/parse.hpp"
+#include "swarmform/planner.hpp"
 #include "swarmform/scenario.hpp"
 
 namespace swarmform::cli {
@@ -86,7 +89,14 @@ int run_distributed(const RunOptions& o) {
   fs::create_directories(logs);
 
   const int groups = group_count(s, o.spec.method);
-  const int robot_agents = (n + per_agent - 1) / per_agent;
+  // The coordinator's grouping, made here too (it is deterministic) to lay out the robot agents.
+  const Points starts = make_starts(s, seed);
+  const std::vector<int> group_of = per_agent > 1 && o.spec.method == Method::kGrouped
+                                        ? group_starts(s, starts, seed)
+                                        : std::vector<int>(n, 0);
+  const std::vector<std::vector<int>> layout =
+      launch::robot_agent_layout(starts, group_of, per_agent);
+  const int robot_agents = static_cast<int>(layout.size());
   node::ProcessArgs common = common_args(o.scenario, seed, o.spec);
   // Probing fewer participant indices than the default is less discovery traffic, and faster.
   common.max_participants = std::min(kMaxParticipantsPerHost, 1 + groups + robot_agents + 8);
@@ -109,11 +119,10 @@ int run_distributed(const RunOptions& o) {
                      (logs / fmt::format("group_agent_{}.log", g)).string()});
   }
   for (int agent = 0; agent < robot_agents; ++agent) {
-    const int first = agent * per_agent, last = std::min(n, first + per_agent) - 1;
     node::ProcessArgs a = args();
-    a.robots = fmt::format("{}-{}", first, last);
+    a.robots = format_id_ranges(layout[static_cast<std::size_t>(agent)]);
     a.agent = agent;
-    procs.push_back({fmt::format("robot_agent {} (robots {}-{})", agent, first, last),
+    procs.push_back({fmt::format("robot_agent {} (robots {})", agent, a.robots),
                      node::to_argv(program(Role::kRobotAgent), a, Role::kRobotAgent), false,
                      (logs / fmt::format("robot_agent_{}.log", agent)).string()});
   }

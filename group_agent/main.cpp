@@ -1,5 +1,5 @@
-// A group agent of a distributed run: plans its group's optimal pattern once the grouping
-// is in, then steers its robots every step.
+// A group agent of a distributed run: takes its group's optimal pattern from the grouping,
+// then steers its robots every step.
 #include <fmt/format.h>
 
 #include "swarmform/agents/group_agent.hpp"
@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
                                                        p.vendor, p.domain, p.network);
     bus_options.group = group;
     auto bus = transport::open_bus(bus_options);
-    agents::GroupAgent agent(p.scenario, p.seed, p.method, group, p.clock);
+    agents::GroupAgent agent(p.scenario, group, p.clock);
     const node::NodeResult r =
         node::run_node(agent, *bus, node::node_options(args, p, agents::Role::kGroupAgent, group));
     if (!r.ok) fmt::print(stderr, "group_agent {}: {}\n", group, r.failure);

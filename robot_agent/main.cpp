@@ -29,8 +29,9 @@ int main(int argc, char** argv) {
     const Points all = make_starts(p.scenario, p.seed);
     Points starts;
     for (int i : ids) starts.push_back(all[static_cast<std::size_t>(i)]);
-    auto bus_options = transport::BusOptions::for_role(
-        agents::Role::kRobotAgent, "robot_agent " + args.robots, p.vendor, p.domain, p.network);
+    auto bus_options = transport::BusOptions::for_role(agents::Role::kRobotAgent,
+                                                       fmt::format("robot_agent {}", id), p.vendor,
+                                                       p.domain, p.network);
     bus_options.robots = ids;
     auto bus = transport::open_bus(bus_options);
     agents::RobotAgent agent(p.scenario, id, ids, starts, p.clock);

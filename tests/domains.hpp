@@ -18,4 +18,5 @@ inline constexpr int kRealtime = 118;
 inline constexpr int kInterrupt = 119;
 inline constexpr int kNoLeak = 120;      // tests/no_leak_test.sh
 inline constexpr int kNamespaces = 121;  // deploy/test_namespaces.sh
+inline constexpr int kManyCells = 122;
 }  // namespace swarmform::test_domain

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "swarmform/agents/in_process.hpp"
+#include "swarmform/cells.hpp"
 
 using namespace swarmform;
 
@@ -59,4 +60,20 @@ TEST(Agents, StepLimitEndsTheRun) {
   EXPECT_FALSE(run.result.formed);
   EXPECT_EQ(run.result.steps, 10);
   EXPECT_NE(run.result.reason.find("step limit 10"), std::string::npos);
+}
+
+TEST(Agents, ManyCellsStillReproduceSimBitForBit) {
+  // 600 robots: the robot agents hear each other by cell, not through the coordinator. Short
+  // stall windows make the stall breaking (which looks at neighbours' goals) run too.
+  Scenario s = scenario("uncc600.yaml");
+  s.controller.max_steps = 300;
+  s.controller.stall_steps = 20;
+  const CellGrid cells(s, step_reach(ControllerParams::from(s)));
+  ASSERT_GT(cells.count(), 1);
+  const SimResult sim = simulate(s, make_plan(s, 1, Method::kGrouped));
+  ASSERT_GT(sim.stalls, 0) << "the test must cover the stall breaking";
+  for (int per_agent : {75, 600}) {
+    SCOPED_TRACE(testing::Message() << per_agent << " robots per agent");
+    expect_same(agents::run_in_process(s, 1, Method::kGrouped, per_agent).result, sim);
+  }
 }

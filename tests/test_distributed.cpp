@@ -106,6 +106,23 @@ TEST(Distributed, WholeMethodIsBitIdenticalToSim) {
   expect_same_as_sim("cyclonedds", td::kWhole, "--robots-per-agent 8 --method whole");
 }
 
+// 600 robots: robot agents hear each other by cell (not through the coordinator), each
+// hosts robots of one group, and the stall breaking runs; mixed vendors, still bit for bit.
+TEST(Distributed, ManyCellsRunIsBitIdenticalToSim) {
+  const std::string scen = "tests/uncc600_short.yaml";
+  const fs::path dir = temp_dir("run_cells");
+  const Result r = shell(cli() + " run " + scenario(scen) + " --dds mixed --domain " +
+                         std::to_string(td::kManyCells) + " --out " + dir.string());
+  EXPECT_EQ(r.code, 1) << r.output;  // the step limit, by design of the scenario
+  EXPECT_NE(r.output.find("step limit 300"), std::string::npos) << r.output;
+  const fs::path sim = temp_dir("sim_cells");
+  const Result s = shell(cli() + " sim " + scenario(scen) + " --out " + sim.string());
+  EXPECT_EQ(s.output.find("(0 stalls)"), std::string::npos) << "the stall breaking must run";
+  EXPECT_TRUE(read(dir / "trajectory.csv") == read(sim / "trajectory.csv"))
+      << "the distributed trajectory differs from swarmform sim's";
+  EXPECT_EQ(processes_on_domain(td::kManyCells), 0) << "processes left behind";
+}
+
 // The realtime clock: robots move every dt of wall time on the latest data they have. The
 // formation must still complete, and no two robots may ever overlap.
 TEST(Distributed, RealtimeClockFormsZzuWithoutOverlaps) {

@@ -20,17 +20,22 @@ std::vector<a::Message> samples() {
   c.step = 7;
   c.stop = true;
   c.failure = "robot agent 2 lost";
-  return {a::Config{"zzu", "name: zzu\n", 42ull << 33, Method::kWhole, Clock::kRealtime},
+  return {a::Config{"zzu", "name: zzu\n", 42ull << 33, Method::kWhole, Clock::kRealtime, ""},
           a::Hello{3, {5, 6}, {{1.5, -2}, {3, 4.25}}},
-          a::GroupingMsg{{0, 1, 1}, {{0, 0}, {1, 1}, {2, 2}}},
-          a::PlanMsg{1, {1, 2}, {{7, 8}, {9, 10}}},
-          c,
-          a::Command{9, 2, {4}, {{0.125, -0.5}}, {{30, 40}}, {MovingDisk{{1, 2}, {3, 4}}}},
+          a::GroupingMsg{{0, 1, 1}, {{0, 0}, {1, 1}, {2, 2}}, {{3, 3}, {4, 4}, {5, 5}}},
+          a::PlanMsg{1, {1, 2}, {{7, 8}, {9, 10}}}, c, a::Command{9, 2, {4}, {{30, 40}}},
+          // The three copies of a robot agent's states: the coordinator's, group 2's, cell 3's.
           a::States{11,
                     3,
                     {5, 6},
                     {MovingDisk{{1, 2}, {3, 4}}, MovingDisk{{-1, -2}, {1e-300, 0.1}}},
-                    {{7, 8}, {9, 10}}},
+                    {{7, 8}, {9, 10}},
+                    -1,
+                    -1},
+          a::States{12, 3, {5}, {MovingDisk{{1, 2}, {3, 4}}}, {{7, 8}}, 2, -1},
+          a::States{13, 3, {6}, {MovingDisk{{-1, -2}, {1e-300, 0.1}}}, {{9, 10}}, -1, 3},
+          a::Verdict{
+              14, true, StepMode{true, 5}, {0, 7, 1}, {2}, {MovingDisk{{5, 6}, {7, 8}}}, {{1, 2}}},
           a::Heartbeat{a::Role::kGroupAgent, 2, 17, 123456789012ull}};
 }
 
@@ -46,7 +51,7 @@ bool same(const a::Message& x, const a::Message& y) {
         else if constexpr (std::is_same_v<T, a::Hello>)
           return l.agent == r.agent && l.robots == r.robots && l.starts == r.starts;
         else if constexpr (std::is_same_v<T, a::GroupingMsg>)
-          return l.group_of == r.group_of && l.starts == r.starts;
+          return l.group_of == r.group_of && l.starts == r.starts && l.goals == r.goals;
         else if constexpr (std::is_same_v<T, a::PlanMsg>)
           return l.group == r.group && l.robots == r.robots && l.goals == r.goals;
         else if constexpr (std::is_same_v<T, a::Control>)
@@ -54,20 +59,26 @@ bool same(const a::Message& x, const a::Message& y) {
                  l.failure == r.failure;
         else if constexpr (std::is_same_v<T, a::Command>)
           return l.step == r.step && l.group == r.group && l.robots == r.robots &&
-                 l.preferred == r.preferred && l.goals == r.goals &&
-                 l.states.size() == r.states.size() &&
-                 l.states[0].position == r.states[0].position &&
+                 l.goals == r.goals;
+        else if constexpr (std::is_same_v<T, a::Verdict>)
+          return l.step == r.step && l.last == r.last && l.next.breaking == r.next.breaking &&
+                 l.next.stalls == r.next.stalls && l.cell_counts == r.cell_counts &&
+                 l.robots == r.robots && l.goals == r.goals && l.states.size() == 1 &&
+                 r.states.size() == 1 && l.states[0].position == r.states[0].position &&
                  l.states[0].velocity == r.states[0].velocity;
         else if constexpr (std::is_same_v<T, a::States>) {
           if (l.step != r.step || l.agent != r.agent || l.robots != r.robots ||
-              l.states.size() != r.states.size() || l.goals != r.goals)
+              l.states.size() != r.states.size() || l.goals != r.goals || l.group != r.group ||
+              l.cell != r.cell)
             return false;
           for (std::size_t i = 0; i < l.states.size(); ++i)
             if (l.states[i].position != r.states[i].position ||
                 l.states[i].velocity != r.states[i].velocity)
               return false;
           return true;
-        } else
+        } else if constexpr (std::is_same_v<T, a::Interest>)
+          return false;  // never sent
+        else
           return l.role == r.role && l.id == r.id && l.step == r.step && l.beat == r.beat;
       },
       x);
@@ -86,7 +97,8 @@ BusOptions options(Vendor vendor, int domain, NetworkSpec network = {}) {
 void expect_carried(Vendor from_vendor, Vendor to_vendor, int domain) {
   auto from = open_bus(options(from_vendor, domain));
   auto to = open_bus(options(to_vendor, domain));
-  to->follow_group(2);  // commands have a topic per group
+  to->follow_group(2);            // commands and group states have a topic per group
+  to->publish(a::Interest{{3}});  // cells too: this opens the reader
   const auto sent = samples();
   for (std::size_t i = 0; i + 1 < sent.size(); ++i) from->publish(sent[i]);
   std::vector<a::Message> got;

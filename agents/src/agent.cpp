@@ -6,35 +6,34 @@
 
 namespace swarmform::agents {
 
-void StepStates::add(const States& s) {
-  Step& step = steps_[s.step];
-  if (step.states.empty()) {
-    step.states.assign(n_, MovingDisk{});
-    step.goals.assign(n_, Vec2::Zero());
-  }
-  for (std::size_t i = 0; i < s.robots.size(); ++i) {
-    step.states[static_cast<std::size_t>(s.robots[i])] = s.states[i];
-    step.goals[static_cast<std::size_t>(s.robots[i])] = s.goals[i];
-  }
-  step.count += s.robots.size();
+void StepStates::add(int step, const std::vector<int>& robots,
+                     const std::vector<MovingDisk>& states, const Points& goals) {
+  Step& s = steps_[step];
+  s.robots.insert(s.robots.end(), robots.begin(), robots.end());
+  s.states.insert(s.states.end(), states.begin(), states.end());
+  s.goals.insert(s.goals.end(), goals.begin(), goals.end());
 }
-
-void StepStates::put(int step, std::vector<MovingDisk> states, Points goals) {
-  const std::size_t count = states.size();
-  steps_[step] = Step{std::move(states), std::move(goals), count};
-}
-
-bool StepStates::complete(int step) const { return count(step) >= n_; }
 
 std::size_t StepStates::count(int step) const {
   const auto it = steps_.find(step);
-  return it == steps_.end() ? 0 : it->second.count;
+  return it == steps_.end() ? 0 : it->second.robots.size();
 }
 
-std::pair<std::vector<MovingDisk>, Points> StepStates::take(int step) {
-  auto node = steps_.extract(step);
-  return {std::move(node.mapped().states), std::move(node.mapped().goals)};
+void StepStates::take(int step, std::vector<MovingDisk>& states, Points& goals,
+                      std::vector<int>* ids) {
+  const auto it = steps_.find(step);
+  if (it == steps_.end()) return;
+  const Step& s = it->second;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const auto id = static_cast<std::size_t>(s.robots[i]);
+    states[id] = s.states[i];
+    goals[id] = s.goals[i];
+  }
+  if (ids) ids->insert(ids->end(), s.robots.begin(), s.robots.end());
+  steps_.erase(it);
 }
+
+void StepStates::forget_before(int step) { steps_.erase(steps_.begin(), steps_.lower_bound(step)); }
 
 void check_states(const States& s, std::size_t robots) {
   if (s.robots.size() != s.states.size() || (s.step > 0 && s.goals.size() != s.robots.size()))

@@ -16,7 +16,7 @@ Coordinator::Coordinator(const Scenario& scenario, std::uint64_t seed, Method me
       n_(static_cast<std::size_t>(scenario.robots.count)),
       starts_(n_, Vec2::Zero()),
       present_(n_, 0),
-      lock_(n_) {}
+      cells_(scenario, step_reach(ControllerParams::from(scenario))) {}
 
 std::vector<Message> Coordinator::handle(const Message& m) {
   if (const auto* hello = std::get_if<Hello>(&m)) return on_hello(*hello);
@@ -25,7 +25,8 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     return {};
   }
   const auto* s = std::get_if<States>(&m);
-  if (!s || step_ == 0 || done_ || s->step == 0) return {};
+  if (!s || s->group >= 0 || s->cell >= 0) return {};  // copies for others
+  if (step_ == 0 || done_ || s->step == 0) return {};
   check_states(*s, n_);
   if (clock_ == Clock::kRealtime) {
     if (s->step <= live_.latest_step[s->agent]) return {};
@@ -37,12 +38,12 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     return {};
   }
   if (s->step < step_ || !lock_.seen.first(s->step, s->agent)) return {};
-  lock_.states.add(*s);
+  lock_.states.add(s->step, s->robots, s->states, s->goals);
   std::vector<Message> out;
-  while (!done_ && lock_.states.complete(step_)) {
-    const auto [after, goals] = lock_.states.take(step_);
+  while (!done_ && lock_.states.count(step_) >= n_) {
+    lock_.states.take(step_, lock_.after, lock_.goals);
     lock_.seen.forget_before(step_ + 1);
-    for (auto& msg : finish_step(after, goals)) out.push_back(std::move(msg));
+    for (auto& msg : finish_step(lock_.after, lock_.goals)) out.push_back(std::move(msg));
   }
   return out;
 }
@@ -67,12 +68,12 @@ std::vector<Message> Coordinator::on_hello(const Hello& hello) {
   begin_run(result_, scenario_, plan_, options_.record_trajectory);
   current_.assign(n_, MovingDisk{});
   for (std::size_t i = 0; i < n_; ++i) current_[i].position = starts_[i];
-  live_.states = current_;
-  live_.goals = result_.goal;
-  judge_.emplace(scenario_, ControllerParams::from(scenario_));
+  live_.states = lock_.after = current_;
+  live_.goals = lock_.goals = result_.goal;
+  judge_.emplace(scenario_);
   step_ = 1;
   started_at_ = std::chrono::steady_clock::now();
-  return {GroupingMsg{plan_.group_of_robot(), starts_}};
+  return {GroupingMsg{plan_.group_of_robot(), starts_, plan_.goal_of_robot()}};
 }
 
 void Coordinator::on_plan(const PlanMsg& plan) {
@@ -88,12 +89,17 @@ void Coordinator::on_plan(const PlanMsg& plan) {
 
 std::vector<Message> Coordinator::finish_step(const std::vector<MovingDisk>& after,
                                               const Points& goals) {
-  record_step(result_, scenario_, current_, after, goals, step_, options_.record_trajectory);
   verdict_ = judge_->judge(step_, after, goals);
+  std::vector<Message> out;
+  // Lock step: the robot agents wait for it. Realtime: only a single cell needs it, for the
+  // states it carries.
+  if (clock_ == Clock::kLockstep || cells_.count() == 1)
+    out.push_back(verdict_message(after, goals));
+  record_step(result_, scenario_, current_, after, goals, step_, options_.record_trajectory);
   current_ = after;
   if (!verdict_.formed && !verdict_.limit) {
     ++step_;
-    return {};
+    return out;
   }
   done_ = true;
   end_run(result_, current_, verdict_, scenario_.controller.dt);
@@ -101,7 +107,28 @@ std::vector<Message> Coordinator::finish_step(const std::vector<MovingDisk>& aft
   stop.step = step_ + 1;
   stop.stop = true;
   stop.formed = verdict_.formed;
-  return {stop};
+  out.push_back(stop);
+  return out;
+}
+
+Verdict Coordinator::verdict_message(const std::vector<MovingDisk>& after,
+                                     const Points& goals) const {
+  Verdict v;
+  v.step = step_;
+  v.last = verdict_.formed || verdict_.limit;
+  v.next = verdict_.next;
+  if (clock_ == Clock::kRealtime) v.next = StepMode{};  // realtime runs do not break stalls
+  if (cells_.count() == 1) {
+    v.states = after;
+    v.goals = goals;
+    v.robots.resize(n_);
+    for (std::size_t i = 0; i < n_; ++i) v.robots[i] = static_cast<int>(i);
+  } else {
+    v.cell_counts.assign(static_cast<std::size_t>(cells_.count()), 0);
+    for (const auto& r : after)
+      ++v.cell_counts[static_cast<std::size_t>(cells_.cell_of(r.position))];
+  }
+  return v;
 }
 
 std::string Coordinator::waiting_for() const {

@@ -6,15 +6,11 @@
 
 namespace swarmform::agents {
 
-GroupAgent::GroupAgent(const Scenario& scenario, std::uint64_t seed, Method method, int group,
-                       Clock clock)
+GroupAgent::GroupAgent(const Scenario& scenario, int group, Clock clock)
     : scenario_(scenario),
-      seed_(seed),
-      method_(method),
       group_(group),
       clock_(clock),
-      n_(static_cast<std::size_t>(scenario.robots.count)),
-      lock_(n_) {}
+      n_(static_cast<std::size_t>(scenario.robots.count)) {}
 
 std::vector<Message> GroupAgent::handle(const Message& m) {
   if (const auto* g = std::get_if<GroupingMsg>(&m)) return on_grouping(*g);
@@ -23,75 +19,61 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
     return {};
   }
   const auto* s = std::get_if<States>(&m);
-  if (!s || s->step == 0) return {};
+  if (!s || s->group != group_ || s->step == 0 || !controller_) return {};
   check_states(*s, n_);
   if (clock_ == Clock::kRealtime) {
-    if (live_.states.empty() || s->step <= live_.latest_step[s->agent]) return {};
+    if (s->step <= live_.latest_step[s->agent]) return {};
     live_.latest_step[s->agent] = s->step;
     for (std::size_t i = 0; i < s->robots.size(); ++i)
-      live_.states[static_cast<std::size_t>(s->robots[i])] = s->states[i];
+      before_[static_cast<std::size_t>(s->robots[i])] = s->states[i];
     return {};
   }
   if (s->step < next_ - 1 || !lock_.seen.first(s->step, s->agent)) return {};
-  lock_.states.add(*s);
+  lock_.states.add(s->step, s->robots, s->states, s->goals);
   return try_step();
 }
 
 std::vector<Message> GroupAgent::on_grouping(const GroupingMsg& g) {
   if (controller_) return {};
-  if (g.starts.size() != n_ || g.group_of.size() != n_)
+  if (g.starts.size() != n_ || g.group_of.size() != n_ || g.goals.size() != n_)
     throw std::runtime_error("malformed Grouping message");
-  // Every group agent plans every group (deterministic, so they all agree, and the rule that
-  // keeps letters apart needs them all) and keeps its own.
-  const Plan plan = plan_groups(scenario_, g.starts, seed_, method_, g.group_of);
-  const ControllerParams params = ControllerParams::from(scenario_);
-  controller_.emplace(plan.groups.at(static_cast<std::size_t>(group_)), params);
-  std::vector<MovingDisk> start;
-  for (const auto& p : g.starts) start.push_back(MovingDisk{p, Vec2::Zero()});
+  PlannedGroup mine;  // its robots in ascending id order, each with its planned goal
+  mine.id = group_;
+  for (std::size_t i = 0; i < n_; ++i)
+    if (g.group_of[i] == group_) {
+      mine.robots.push_back(static_cast<int>(i));
+      mine.goals.push_back(g.goals[i]);
+    }
+  if (mine.robots.empty()) throw std::runtime_error("the grouping gives this group no robot");
+  controller_.emplace(std::move(mine), ControllerParams::from(scenario_));
+  for (const auto& p : g.starts) before_.push_back(MovingDisk{p, Vec2::Zero()});
+  before_goals_ = g.starts;
   std::vector<Message> out{
       PlanMsg{group_, controller_->group().robots, controller_->group().goals}};
-  if (clock_ == Clock::kRealtime) {
-    live_.states = std::move(start);
-    return out;
-  }
-  lock_.judge.emplace(scenario_, params);
-  lock_.states.put(0, std::move(start), g.starts);  // step 0: the starts
-  for (auto& c : try_step()) out.push_back(std::move(c));
+  if (clock_ == Clock::kLockstep) out.push_back(command(next_++));  // step 1: from the starts
   return out;
 }
 
 std::string GroupAgent::waiting_for() const {
   if (!controller_) return "the grouping";
   return fmt::format("step {}: states of step {} for {} of {} robots", next_, next_ - 1,
-                     lock_.states.count(next_ - 1), n_);
+                     lock_.states.count(next_ - 1), controller_->group().robots.size());
 }
 
-Command GroupAgent::command(int k, const std::vector<MovingDisk>& before,
-                            const StepJudge::Verdict* verdict) {
-  GroupController::Step step = controller_->step(before, verdict, scenario_);
-  return Command{
-      k,     group_, controller_->group().robots, std::move(step.preferred), std::move(step.goals),
-      before};
+Command GroupAgent::command(int k) {
+  return Command{k, group_, controller_->group().robots, controller_->step(before_)};
 }
 
 // ---------------------------------------------------------------------------- lock step
 
-// Command{k} once every robot's state after step k-1 is in, judged as the coordinator judges
-// it (formed, the step limit, a stall to break).
+// Command{k} once each of its robots' states after step k-1 is in. The coordinator judges the
+// step; a command after the last one is never used.
 std::vector<Message> GroupAgent::try_step() {
   std::vector<Message> out;
-  while (controller_ && !done_ && next_ > 0 && lock_.states.complete(next_ - 1)) {
-    const int k = next_;
-    const auto [before, goals] = lock_.states.take(k - 1);
-    std::optional<StepJudge::Verdict> v;
-    if (k > 1) v = lock_.judge->judge(k - 1, before, goals);
-    lock_.seen.forget_before(k);
-    if (v && (v->formed || v->limit)) {  // the coordinator stops the run after this step
-      next_ = -1;
-      break;
-    }
-    out.push_back(command(k, before, v ? &*v : nullptr));
-    ++next_;
+  while (!done_ && lock_.states.count(next_ - 1) >= controller_->group().robots.size()) {
+    lock_.states.take(next_ - 1, before_, before_goals_);
+    lock_.seen.forget_before(next_);
+    out.push_back(command(next_++));
   }
   return out;
 }
@@ -102,10 +84,10 @@ std::chrono::microseconds GroupAgent::tick_period() const {
   return realtime_period(scenario_.controller.dt, clock_);
 }
 
-// Every dt, commands from the latest state of every robot (no stall breaking).
+// Every dt, commands from the latest state of each of its robots.
 std::vector<Message> GroupAgent::tick() {
   if (!controller_ || done_) return {};
-  return {command(next_++, live_.states, nullptr)};
+  return {command(next_++)};
 }
 
 }  // namespace swarmform::agents

@@ -14,6 +14,7 @@ class MemoryEndpoint : public Bus {
   explicit MemoryEndpoint(MemoryHub& hub) : hub_(hub) { hub_.inboxes_.push_back(&inbox_); }
   ~MemoryEndpoint() override { std::erase(hub_.inboxes_, &inbox_); }
   void publish(const Message& m) override {
+    if (std::holds_alternative<Interest>(m)) return;  // every endpoint hears everything
     for (auto* box : hub_.inboxes_)
       if (box != &inbox_) box->push_back(m);
   }
@@ -41,7 +42,7 @@ InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method
   Coordinator* coord = coordinator.get();
   agents.emplace_back(std::move(coordinator), hub.endpoint());
   for (int g = 0; g < group_count(scenario, method); ++g)
-    agents.emplace_back(std::make_unique<GroupAgent>(scenario, seed, method, g, Clock::kLockstep),
+    agents.emplace_back(std::make_unique<GroupAgent>(scenario, g, Clock::kLockstep),
                         hub.endpoint());
   const int n = scenario.robots.count;
   for (int first = 0, agent = 0; first < n; first += robots_per_agent, ++agent) {

@@ -17,6 +17,11 @@ std::string role_name(Role role) {
 }
 
 std::string config_mismatch(const Config& theirs, const Config& mine) {
+  if (!theirs.unknown.empty())
+    return fmt::format(
+        "the coordinator runs scenario '{}' with {}, which this build does not know; give every "
+        "process the same build",
+        theirs.scenario_name, theirs.unknown);
   if (theirs.scenario_yaml == mine.scenario_yaml && theirs.seed == mine.seed &&
       theirs.method == mine.method && theirs.clock == mine.clock)
     return "";

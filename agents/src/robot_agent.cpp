@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <stdexcept>
+#include <utility>
 
 namespace swarmform::agents {
 
@@ -14,85 +15,203 @@ RobotAgent::RobotAgent(const Scenario& scenario, int agent, std::vector<int> rob
       starts_(std::move(starts)),
       clock_(clock),
       params_(ControllerParams::from(scenario)),
-      n_(static_cast<std::size_t>(scenario.robots.count)) {
+      n_(static_cast<std::size_t>(scenario.robots.count)),
+      cells_(scenario, step_reach(params_)) {
   for (std::size_t j = 0; j < robots_.size(); ++j) slot_[robots_[j]] = j;
-  for (const auto& p : starts_) live_.mine.push_back(MovingDisk{p, Vec2::Zero()});
-  live_.preferred.assign(robots_.size(), Vec2::Zero());
   live_.goals = starts_;
 }
 
 std::vector<Message> RobotAgent::start() { return {Hello{agent_, robots_, starts_}}; }
 
 std::vector<Message> RobotAgent::handle(const Message& m) {
-  if (const auto* g = std::get_if<GroupingMsg>(&m)) {
-    if (!groups_.empty()) return {};
-    if (g->group_of.size() != n_) throw std::runtime_error("malformed Grouping message");
-    for (int id : robots_) groups_.insert(g->group_of[static_cast<std::size_t>(id)]);
-    return clock_ == Clock::kLockstep ? try_step() : std::vector<Message>{};
-  }
+  if (const auto* g = std::get_if<GroupingMsg>(&m)) return on_grouping(*g);
   if (const auto* c = std::get_if<Control>(&m)) {
     if (c->stop) done_ = true;
     return {};
   }
-  const auto* c = std::get_if<Command>(&m);
-  if (!c) return {};
-  if (c->robots.size() != c->preferred.size() || c->robots.size() != c->goals.size() ||
-      c->states.size() != n_)
-    throw std::runtime_error("malformed Command message");
-  if (!groups_.empty() && !groups_.count(c->group)) return {};
-  if (clock_ == Clock::kRealtime) {
-    if (!live_.swarm || c->step > live_.swarm_step) {  // a newer view of the swarm
-      live_.swarm = c->states;
-      live_.swarm_step = c->step;
-    }
-    take_command(*c, live_.preferred, live_.goals);
+  if (group_of_.empty()) {  // DDS may deliver a command or a neighbour before the grouping
+    early_.push_back(m);
     return {};
   }
-  if (c->step < step_ || !lock_.seen.first(c->step, c->group)) return {};
-  PendingStep& pending = lock_.steps[c->step];
-  if (pending.groups_heard++ == 0) {
-    pending.before = c->states;
-    pending.preferred.assign(robots_.size(), Vec2::Zero());
-    pending.goals = starts_;
+  if (const auto* c = std::get_if<Command>(&m)) {
+    if (c->robots.size() != c->goals.size()) throw std::runtime_error("malformed Command message");
+    if (!groups_.count(c->group)) return {};
+    on_command(*c);
+  } else if (const auto* s = std::get_if<States>(&m)) {
+    if (s->cell < 0 || s->agent == agent_) return {};  // copies for others; my own
+    check_states(*s, n_);
+    on_neighbours(*s);
+  } else if (const auto* v = std::get_if<Verdict>(&m)) {
+    if (v->robots.size() != v->states.size() || v->robots.size() != v->goals.size())
+      throw std::runtime_error("malformed Verdict message");
+    if (clock_ == Clock::kRealtime)
+      take_latest(v->robots, v->states, v->goals, v->step);
+    else if (v->step >= step_ - 1)
+      lock_.verdicts.emplace(v->step, *v);
   }
-  take_command(*c, pending.preferred, pending.goals);
-  return try_step();
+  return clock_ == Clock::kLockstep ? try_step() : std::vector<Message>{};
 }
 
-void RobotAgent::take_command(const Command& c, Points& preferred, Points& goals) const {
-  for (std::size_t i = 0; i < c.robots.size(); ++i)
-    if (const auto it = slot_.find(c.robots[i]); it != slot_.end()) {
-      preferred[it->second] = c.preferred[i];
-      goals[it->second] = c.goals[i];
+std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
+  if (!group_of_.empty()) return {};
+  if (g.group_of.size() != n_ || g.starts.size() != n_)
+    throw std::runtime_error("malformed Grouping message");
+  for (int id : robots_) {
+    group_of_.push_back(g.group_of[static_cast<std::size_t>(id)]);
+    groups_.insert(group_of_.back());
+  }
+  // Step 1 starts from the starts, which the grouping gives for every robot.
+  for (const auto& p : g.starts) before_.push_back(MovingDisk{p, Vec2::Zero()});
+  before_goals_ = g.starts;
+  known_.resize(n_);
+  for (std::size_t i = 0; i < n_; ++i) known_[i] = static_cast<int>(i);
+  live_.step_of.assign(n_, 0);
+  std::vector<Message> out;
+  if (cells_.count() > 1) {
+    interest_ = cells_of_interest();
+    out.push_back(Interest{interest_});
+  }
+  for (const auto& m : std::exchange(early_, {}))
+    for (auto& o : handle(m)) out.push_back(std::move(o));
+  if (clock_ == Clock::kLockstep)
+    for (auto& m : try_step()) out.push_back(std::move(m));
+  return out;
+}
+
+void RobotAgent::on_command(const Command& c) {
+  auto take = [&](Points& goals) {
+    for (std::size_t i = 0; i < c.robots.size(); ++i)
+      if (const auto it = slot_.find(c.robots[i]); it != slot_.end())
+        goals[it->second] = c.goals[i];
+  };
+  if (clock_ == Clock::kRealtime) return take(live_.goals);
+  if (c.step < step_ || !lock_.seen_commands.first(c.step, c.group)) return;
+  PendingCommands& p = lock_.commands[c.step];
+  if (p.groups_heard++ == 0) p.goals = starts_;
+  take(p.goals);
+}
+
+void RobotAgent::on_neighbours(const States& s) {
+  if (s.cell >= cells_.count()) throw std::runtime_error("States names an unknown cell");
+  if (clock_ == Clock::kRealtime) return take_latest(s.robots, s.states, s.goals, s.step);
+  if (s.step < step_ - 1 || !lock_.seen_cells.first(s.step, s.agent * cells_.count() + s.cell))
+    return;
+  lock_.neighbours.add(s.step, s.robots, s.states, s.goals);
+  auto& heard = lock_.heard[s.step];
+  heard.resize(static_cast<std::size_t>(cells_.count()), 0);
+  heard[static_cast<std::size_t>(s.cell)] += static_cast<int>(s.robots.size());
+}
+
+std::vector<int> RobotAgent::cells_of_interest() const {
+  std::vector<char> near;
+  for (int id : robots_)
+    cells_.cells_near(before_[static_cast<std::size_t>(id)].position, step_reach(params_), near);
+  std::vector<int> cells;
+  for (std::size_t c = 0; c < near.size(); ++c)
+    if (near[c]) cells.push_back(static_cast<int>(c));
+  return cells;
+}
+
+std::vector<Message> RobotAgent::step_mine(const Points& goals, StepMode mode) {
+  const RobotStepInput in{before_, before_goals_, known_, mode};
+  const std::vector<MovingDisk> after = step_robots(robots_, goals, step_, in, scenario_, params_);
+  for (std::size_t j = 0; j < robots_.size(); ++j) {
+    before_[static_cast<std::size_t>(robots_[j])] = after[j];
+    before_goals_[static_cast<std::size_t>(robots_[j])] = goals[j];
+  }
+  std::vector<Message> out;
+  out.push_back(States{step_, agent_, robots_, after, goals, -1, -1});  // the coordinator's
+  auto copy = [&](auto belongs, int group, int cell) {
+    States s{step_, agent_, {}, {}, {}, group, cell};
+    for (std::size_t j = 0; j < robots_.size(); ++j)
+      if (belongs(j)) {
+        s.robots.push_back(robots_[j]);
+        s.states.push_back(after[j]);
+        s.goals.push_back(goals[j]);
+      }
+    out.push_back(std::move(s));
+  };
+  for (int g : groups_) copy([&](std::size_t j) { return group_of_[j] == g; }, g, -1);
+  if (cells_.count() > 1) {
+    std::set<int> mine;
+    for (const auto& a : after) mine.insert(cells_.cell_of(a.position));
+    for (int c : mine)
+      copy([&](std::size_t j) { return cells_.cell_of(after[j].position) == c; }, -1, c);
+    if (auto cells = cells_of_interest(); cells != interest_) {
+      interest_ = std::move(cells);
+      out.push_back(Interest{interest_});
     }
-}
-
-States RobotAgent::step_mine(const std::vector<MovingDisk>& before, const Points& preferred,
-                             const Points& goals) {
-  States s{step_, agent_, robots_, {}, goals};
-  s.states = step_robots(robots_, step_, before, preferred, scenario_.obstacles, params_);
+  }
   ++step_;
-  return s;
+  return out;
 }
 
 std::string RobotAgent::waiting_for() const {
-  if (groups_.empty()) return "the grouping";
-  const auto it = lock_.steps.find(step_);
-  return fmt::format("step {}: commands of {} of {} group(s)", step_,
-                     it == lock_.steps.end() ? 0 : it->second.groups_heard, groups_.size());
+  if (group_of_.empty()) return "the grouping";
+  const auto it = lock_.commands.find(step_);
+  std::string what =
+      fmt::format("step {}: commands of {} of {} group(s)", step_,
+                  it == lock_.commands.end() ? 0 : it->second.groups_heard, groups_.size());
+  if (step_ > 1 && !lock_.verdicts.count(step_ - 1))
+    what += fmt::format(", the verdict on step {}", step_ - 1);
+  return what;
 }
 
 // ---------------------------------------------------------------------------- lock step
 
-// Step k once every group of my robots has sent Command{k}.
+bool RobotAgent::heard_every_neighbour(int step, const Verdict& v) const {
+  if (cells_.count() == 1) return true;  // the verdict carries every state
+  if (v.cell_counts.size() != static_cast<std::size_t>(cells_.count()))
+    throw std::runtime_error("malformed Verdict message: cell counts");
+  std::vector<int> mine(v.cell_counts.size(), 0);
+  for (int id : robots_)
+    ++mine[static_cast<std::size_t>(
+        cells_.cell_of(before_[static_cast<std::size_t>(id)].position))];
+  const auto it = lock_.heard.find(step);
+  for (int c : interest_) {
+    const int heard = it == lock_.heard.end() ? 0 : it->second[static_cast<std::size_t>(c)];
+    if (heard < v.cell_counts[static_cast<std::size_t>(c)] - mine[static_cast<std::size_t>(c)])
+      return false;
+  }
+  return true;
+}
+
+// Step k once every group of my robots has sent Command{k} and, after step 1, the verdict on
+// step k-1 and every neighbour's state after it are in.
 std::vector<Message> RobotAgent::try_step() {
   std::vector<Message> out;
-  while (!done_ && !groups_.empty()) {
-    const auto it = lock_.steps.find(step_);
-    if (it == lock_.steps.end() || it->second.groups_heard < groups_.size()) break;
-    out.emplace_back(step_mine(it->second.before, it->second.preferred, it->second.goals));
-    lock_.steps.erase(it);
-    lock_.seen.forget_before(step_);
+  while (!done_) {
+    const auto cmd = lock_.commands.find(step_);
+    if (cmd == lock_.commands.end() || cmd->second.groups_heard < groups_.size()) break;
+    StepMode mode;
+    if (step_ > 1) {
+      const auto v = lock_.verdicts.find(step_ - 1);
+      if (v == lock_.verdicts.end()) break;
+      if (v->second.last) {  // the coordinator stops the run
+        done_ = true;
+        break;
+      }
+      if (!heard_every_neighbour(step_ - 1, v->second)) break;
+      mode = v->second.next;
+      // The neighbours: every robot after step k-1, or those of my cells, and mine, exact.
+      known_ = robots_;
+      if (cells_.count() == 1) {
+        StepStates all;
+        all.add(v->second.step, v->second.robots, v->second.states, v->second.goals);
+        known_.clear();
+        all.take(v->second.step, before_, before_goals_, &known_);
+      } else {
+        lock_.neighbours.take(step_ - 1, before_, before_goals_, &known_);
+      }
+      lock_.verdicts.erase(v);
+    }
+    const Points goals = std::move(cmd->second.goals);
+    lock_.commands.erase(cmd);
+    lock_.seen_commands.forget_before(step_ + 1);
+    lock_.neighbours.forget_before(step_);
+    lock_.heard.erase(lock_.heard.begin(), lock_.heard.lower_bound(step_));
+    lock_.seen_cells.forget_before(step_);
+    for (auto& m : step_mine(goals, mode)) out.push_back(std::move(m));
   }
   return out;
 }
@@ -103,15 +222,25 @@ std::chrono::microseconds RobotAgent::tick_period() const {
   return realtime_period(scenario_.controller.dt, clock_);
 }
 
-// One step of my robots with what I know now.
+void RobotAgent::take_latest(const std::vector<int>& robots, const std::vector<MovingDisk>& states,
+                             const Points& goals, int step) {
+  if (live_.step_of.empty()) return;
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const auto id = static_cast<std::size_t>(robots[i]);
+    if (slot_.count(robots[i]) || step <= live_.step_of[id]) continue;  // mine are exact
+    live_.step_of[id] = step;
+    before_[id] = states[i];
+    before_goals_[id] = goals[i];
+  }
+}
+
+// One step of my robots with what I know now: my robots exact, the others as last heard.
 std::vector<Message> RobotAgent::tick() {
-  if (done_ || !live_.swarm) return {};
-  std::vector<MovingDisk> before = *live_.swarm;
-  for (std::size_t j = 0; j < robots_.size(); ++j)
-    before[static_cast<std::size_t>(robots_[j])] = live_.mine[j];
-  States s = step_mine(before, live_.preferred, live_.goals);
-  live_.mine = s.states;
-  return {std::move(s)};
+  if (done_ || group_of_.empty()) return {};
+  known_.clear();
+  for (std::size_t i = 0; i < n_; ++i)
+    if (live_.step_of[i] >= 0) known_.push_back(static_cast<int>(i));
+  return step_mine(live_.goals, StepMode{});
 }
 
 }  // namespace swarmform::agents

@@ -83,7 +83,7 @@ Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const std::vecto
 }
 
 GroupCommand group_step(const Points& positions, const Points& goals, const Assignment* warm,
-                        const std::vector<Disk>& obstacles, const ControllerParams& params) {
+                        const ControllerParams& params) {
   GroupCommand cmd;
   const auto n = static_cast<Eigen::Index>(positions.size());
   if (params.reassign || !warm) {
@@ -98,10 +98,6 @@ GroupCommand group_step(const Points& positions, const Points& goals, const Assi
     cmd.assignment = *warm;
   }
   cmd.goal_of_robot = cmd.assignment.row_to_col;
-  cmd.preferred.reserve(positions.size());
-  for (std::size_t i = 0; i < positions.size(); ++i)
-    cmd.preferred.push_back(preferred_velocity(
-        positions[i], goals[static_cast<std::size_t>(cmd.goal_of_robot[i])], obstacles, params));
   return cmd;
 }
 
@@ -152,19 +148,6 @@ Vec2 break_symmetry(std::size_t robot, const Vec2& preferred, bool at_goal, bool
   if (!near_unfinished) return preferred;
   const double side = rng.uniform(0, 2 * std::numbers::pi);
   return preferred + 0.25 * max_speed * Vec2(std::cos(side), std::sin(side));
-}
-
-std::vector<char> parked_near_unfinished(const std::vector<MovingDisk>& states,
-                                         const std::vector<char>& at_goal,
-                                         const ControllerParams& params) {
-  const double near = 3 * params.orca.radius * 2;
-  const NeighborGrid around(states, near);
-  std::vector<char> flags(states.size(), 0);
-  for (std::size_t i = 0; i < states.size(); ++i)
-    if (at_goal[i])
-      for (int j : around.near(i, near, static_cast<int>(states.size())))
-        if (!at_goal[static_cast<std::size_t>(j)]) flags[i] = 1;
-  return flags;
 }
 
 }  // namespace swarmform

@@ -263,35 +263,49 @@ Vec2 orca_velocity(std::size_t self, const std::vector<MovingDisk>& robots,
   return lens.project(result);
 }
 
+namespace {
+std::vector<int> all_ids(std::size_t n) {
+  std::vector<int> ids(n);
+  for (std::size_t i = 0; i < n; ++i) ids[i] = static_cast<int>(i);
+  return ids;
+}
+}  // namespace
+
 NeighborGrid::NeighborGrid(const std::vector<MovingDisk>& robots, double cell)
+    : NeighborGrid(robots, all_ids(robots.size()), cell) {}
+
+NeighborGrid::NeighborGrid(const std::vector<MovingDisk>& robots, const std::vector<int>& ids,
+                           double cell)
     : robots_(&robots), cell_(cell) {
-  if (robots.empty()) return;
-  Vec2 lo = robots[0].position, hi = lo;
-  for (const auto& r : robots) {
-    lo = lo.cwiseMin(r.position);
-    hi = hi.cwiseMax(r.position);
+  if (ids.empty()) return;
+  auto at = [&](std::size_t k) -> const Vec2& {
+    return robots[static_cast<std::size_t>(ids[k])].position;
+  };
+  Vec2 lo = at(0), hi = lo;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    lo = lo.cwiseMin(at(k));
+    hi = hi.cwiseMax(at(k));
   }
   origin_ = lo;
   // Cap the grid at a few cells per robot so a sparse, wide swarm does not allocate a lot
   // (counted in double first: a tiny cell over a wide swarm must not overflow a long).
-  const double cap = 4.0 * static_cast<double>(robots.size()) + 16;
+  const double cap = 4.0 * static_cast<double>(ids.size()) + 16;
   auto cells = [&](int axis) { return std::floor((hi(axis) - lo(axis)) / cell_) + 1; };
   while (cells(0) * cells(1) > cap) cell_ *= 2;
   nx_ = std::max(1L, static_cast<long>(cells(0)));
   ny_ = std::max(1L, static_cast<long>(cells(1)));
   start_.assign(static_cast<std::size_t>(nx_ * ny_ + 1), 0);
-  std::vector<long> cell_index(robots.size());
-  for (std::size_t i = 0; i < robots.size(); ++i) {
+  std::vector<long> cell_index(ids.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) {
     long cx, cy;
-    cell_index[i] = cell_of(robots[i].position, &cx, &cy);
-    ++start_[static_cast<std::size_t>(cell_index[i]) + 1];
+    cell_index[k] = cell_of(at(k), &cx, &cy);
+    ++start_[static_cast<std::size_t>(cell_index[k]) + 1];
   }
   for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
-  items_.resize(robots.size());
+  items_.resize(ids.size());
   std::vector<int> fill(start_.begin(), start_.end() - 1);
-  for (std::size_t i = 0; i < robots.size(); ++i)
-    items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_index[i])]++)] =
-        static_cast<int>(i);
+  for (std::size_t k = 0; k < ids.size(); ++k)
+    items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_index[k])]++)] = ids[k];
 }
 
 long NeighborGrid::cell_of(const Vec2& p, long* cx, long* cy) const {

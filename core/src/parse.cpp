@@ -51,4 +51,17 @@ std::vector<int> parse_id_ranges(std::string_view text, int count) {
   return ids;
 }
 
+std::string format_id_ranges(const std::vector<int>& ids) {
+  std::string text;
+  for (std::size_t i = 0; i < ids.size();) {
+    std::size_t j = i;
+    while (j + 1 < ids.size() && ids[j + 1] == ids[j] + 1) ++j;
+    if (!text.empty()) text += ',';
+    text += std::to_string(ids[i]);
+    if (j > i) text += '-' + std::to_string(ids[j]);
+    i = j + 1;
+  }
+  return text;
+}
+
 }  // namespace swarmform

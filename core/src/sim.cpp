@@ -62,7 +62,7 @@ void end_run(SimResult& res, const std::vector<MovingDisk>& final_state,
              const StepJudge::Verdict& last, double dt) {
   res.formed = last.formed;
   res.reason = last.reason;
-  res.stalls = last.stalls;
+  res.stalls = last.next.stalls;
   res.total_distance = 0;
   res.final_position.clear();
   for (std::size_t i = 0; i < final_state.size(); ++i) {
@@ -90,27 +90,26 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
                           ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
                           : 1;
   ThreadPool pool(threads);
-  Points preferred(n, Vec2::Zero()), goals = res.goal;
-  StepJudge judge(scenario, params);
+  Points goals = res.goal, last_goals = res.goal;
+  StepJudge judge(scenario);
   StepJudge::Verdict verdict;  // on the last step; none before step 1
 
   for (int step = 1; step <= scenario.controller.max_steps; ++step) {
-    // Algorithm 2, lines 2-3, per group: re-assign on p(k-1), preferred velocities (19).
-    const StepJudge::Verdict* last = step > 1 ? &verdict : nullptr;
+    // Algorithm 2, line 2, per group: re-assign on p(k-1).
     pool.parallel_for(groups.size(), [&](std::size_t g) {
-      const GroupController::Step cmd = groups[g].step(state, last, scenario);
+      const Points mine = groups[g].step(state);
       const auto& robots = groups[g].group().robots;
-      for (std::size_t i = 0; i < robots.size(); ++i) {
-        preferred[static_cast<std::size_t>(robots[i])] = cmd.preferred[i];
-        goals[static_cast<std::size_t>(robots[i])] = cmd.goals[i];
-      }
+      for (std::size_t i = 0; i < robots.size(); ++i)
+        goals[static_cast<std::size_t>(robots[i])] = mine[i];
     });
-    // Lines 4-5, per robot: ORCA against neighbours of any group and obstacles, then (24).
-    std::vector<MovingDisk> next =
-        step_robots(everyone, step, state, preferred, scenario.obstacles, params, &pool);
+    // Lines 3-5, per robot: preferred velocity (19), ORCA against neighbours of any group and
+    // obstacles, then (24).
+    const RobotStepInput in{state, last_goals, everyone, verdict.next};
+    std::vector<MovingDisk> next = step_robots(everyone, goals, step, in, scenario, params, &pool);
     record_step(res, scenario, state, next, goals, step, options.record_trajectory);
     verdict = judge.judge(step, next, goals);
     state.swap(next);
+    last_goals = goals;
     if (options.progress && step % options.progress_every == 0)
       options.progress(step, verdict.at_goal_count);
     if (verdict.formed || verdict.limit) break;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "parallel.hpp"
 
 namespace swarmform {
@@ -10,31 +12,28 @@ StepJudge::Verdict StepJudge::judge(int step, const std::vector<MovingDisk>& sta
                                     const Points& goals) {
   const double tolerance = scenario_.controller.goal_tolerance;
   Verdict v;
-  v.at_goal.resize(states.size());
   double remaining = 0;  // total distance beyond the tolerance, for the stall detector
   for (std::size_t i = 0; i < states.size(); ++i) {
     const double off = (states[i].position - goals[i]).norm();
-    v.at_goal[i] = off <= tolerance;
-    if (v.at_goal[i]) ++v.at_goal_count;
+    if (off <= tolerance) ++v.at_goal_count;
     remaining += std::max(0.0, off - tolerance);
   }
-  v.stalls = stall_.stalls;
+  v.next.stalls = stall_.stalls;
   if (v.at_goal_count == static_cast<int>(states.size())) {
     v.formed = true;  // a formed step is not judged for stalls
     return v;
   }
   stall_.update(step, remaining, scenario_.controller.stall_steps, scenario_.robots.max_speed,
                 scenario_.controller.dt);
-  v.stalls = stall_.stalls;
+  v.next.stalls = stall_.stalls;
   if (step >= scenario_.controller.max_steps) {
     v.limit = true;
     v.reason =
         fmt::format("step limit {} reached with {} of {} robots at their goals ({} stalls)",
-                    scenario_.controller.max_steps, v.at_goal_count, states.size(), v.stalls);
+                    scenario_.controller.max_steps, v.at_goal_count, states.size(), v.next.stalls);
     return v;
   }
-  v.breaking = stall_.breaking(step + 1);
-  if (v.breaking) v.near_unfinished = parked_near_unfinished(states, v.at_goal, params_);
+  v.next.breaking = stall_.breaking(step + 1);
   return v;
 }
 
@@ -47,42 +46,51 @@ GroupController::GroupController(PlannedGroup group, const ControllerParams& par
   }
 }
 
-GroupController::Step GroupController::step(const std::vector<MovingDisk>& before,
-                                            const StepJudge::Verdict* v, const Scenario& scenario) {
+Points GroupController::step(const std::vector<MovingDisk>& before) {
   Points positions;
   positions.reserve(group_.robots.size());
   for (int id : group_.robots) positions.push_back(before[static_cast<std::size_t>(id)].position);
-  const bool breaking = v && v->breaking;
-  ControllerParams p = params_;
-  p.steer_around = !breaking;  // a stall may come from steering itself
-  GroupCommand cmd =
-      group_step(positions, group_.goals, have_warm_ ? &warm_ : nullptr, scenario.obstacles, p);
+  GroupCommand cmd = group_step(positions, group_.goals, have_warm_ ? &warm_ : nullptr, params_);
   warm_ = std::move(cmd.assignment);
   have_warm_ = true;
-  Step out;
-  out.preferred.reserve(group_.robots.size());
-  out.goals.reserve(group_.robots.size());
-  for (std::size_t i = 0; i < group_.robots.size(); ++i) {
-    const auto id = static_cast<std::size_t>(group_.robots[i]);
-    Vec2 pref = cmd.preferred[i];
-    if (breaking)
-      pref = break_symmetry(id, pref, v->at_goal[id], v->near_unfinished[id], v->stalls,
-                            scenario.robots.max_speed);
-    out.preferred.push_back(pref);
-    out.goals.push_back(group_.goals[static_cast<std::size_t>(cmd.goal_of_robot[i])]);
-  }
-  return out;
+  Points goals;
+  goals.reserve(group_.robots.size());
+  for (int g : cmd.goal_of_robot) goals.push_back(group_.goals[static_cast<std::size_t>(g)]);
+  return goals;
 }
 
-std::vector<MovingDisk> step_robots(const std::vector<int>& ids, int step,
-                                    const std::vector<MovingDisk>& before, const Points& preferred,
-                                    const std::vector<Disk>& obstacles,
+namespace {
+// A parked robot steps aside for an unfinished one within three avoidance diameters.
+double parked_reach(const ControllerParams& params) { return 3 * params.orca.radius * 2; }
+}  // namespace
+
+double step_reach(const ControllerParams& params) {
+  return std::max(params.orca.neighbor_dist, parked_reach(params));
+}
+
+std::vector<MovingDisk> step_robots(const std::vector<int>& ids, const Points& goals, int step,
+                                    const RobotStepInput& in, const Scenario& scenario,
                                     const ControllerParams& params, ThreadPool* pool) {
-  const NeighborGrid grid(before, params.orca.neighbor_dist);
+  const NeighborGrid grid(in.before, in.known, params.orca.neighbor_dist);
+  ControllerParams p = params;
+  p.steer_around = !in.mode.breaking;  // a stall may come from steering itself
+  auto at_goal = [&](std::size_t id) {
+    return (in.before[id].position - in.before_goals[id]).norm() <= p.goal_tolerance;
+  };
   std::vector<MovingDisk> after(ids.size());
   auto one = [&](std::size_t j) {
-    after[j] = robot_step(static_cast<std::size_t>(ids[j]), step, before, grid, obstacles,
-                          preferred[j], params);
+    const auto id = static_cast<std::size_t>(ids[j]);
+    Vec2 pref = preferred_velocity(in.before[id].position, goals[j], scenario.obstacles, p);
+    if (in.mode.breaking) {
+      const bool parked = at_goal(id);
+      bool near_unfinished = false;
+      if (parked)
+        for (int n : grid.near(id, parked_reach(p), static_cast<int>(in.known.size())))
+          near_unfinished = near_unfinished || !at_goal(static_cast<std::size_t>(n));
+      pref = break_symmetry(id, pref, parked, near_unfinished, in.mode.stalls,
+                            scenario.robots.max_speed);
+    }
+    after[j] = robot_step(id, step, in.before, grid, scenario.obstacles, pref, p);
   };
   if (pool)
     pool->parallel_for(ids.size(), one);

@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <condition_variable>
 #include <map>
+#include <mutex>
+#include <thread>
 
 namespace swarmform::node {
 
@@ -44,6 +47,34 @@ class Progress {
   int last_step_ = 0;
 };
 
+// Publishes a heartbeat every period until destroyed.
+class Beater {
+ public:
+  Beater(agents::Bus& bus, const NodeOptions& o, const std::atomic<int>& last_step)
+      : thread_([&bus, o, &last_step, this] {
+          std::uint64_t beats = 0;
+          std::unique_lock lock(mutex_);
+          while (!stop_) {
+            bus.publish(agents::Heartbeat{o.role, o.id, last_step.load(), ++beats});
+            wake_.wait_for(lock, o.heartbeat_period, [this] { return stop_; });
+          }
+        }) {}
+  ~Beater() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;
+  std::thread thread_;  // last: starts after the members it uses
+};
+
 }  // namespace
 
 NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o) {
@@ -51,7 +82,6 @@ NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o
   const bool coordinator = o.role == Role::kCoordinator;
   std::map<std::pair<int, int>, Wall::time_point> last_heard;  // (role, id) -> when
   bool heard_coordinator = false;
-  std::uint64_t beats = 0;
   auto next_beat = t0;
   const auto tick_period = agent.tick_period();
   auto next_tick = t0 + tick_period;
@@ -59,6 +89,10 @@ NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o
   auto step_since = t0;
   Progress progress(o.show_progress);
   NodeResult result;
+  // Heartbeats from a thread of their own: a process busy with a long computation (planning
+  // thousands of robots) is alive, not lost.
+  std::atomic<int> last_step{agent.last_step()};
+  Beater beater(bus, o, last_step);
 
   auto fail = [&](std::string why) {
     result.ok = false;
@@ -78,15 +112,10 @@ NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o
       if (o.interrupted && o.interrupted->load())
         return fail(fmt::format("{} {} interrupted", role_name(o.role), o.id));
       const auto now = Wall::now();
+      last_step.store(agent.last_step());
       if (now >= next_beat) {
-        bus.publish(agents::Heartbeat{o.role, o.id, agent.last_step(), ++beats});
         next_beat = now + o.heartbeat_period;
         progress.show(agent, now);
-        for (const auto& [who, when] : last_heard)
-          if (now - when > o.lost_after)
-            return fail(fmt::format("{} {} lost: silent for {:.1f} s (killed, stopped or cut off)",
-                                    role_name(static_cast<Role>(who.first)), who.second,
-                                    seconds(now - when)));
         if (const auto k = agent.pacing_step()) {
           if (*k == 0 && now - t0 > o.start_timeout)
             return fail(fmt::format("the run did not start within {:.0f} s: still waiting for {}",
@@ -113,11 +142,13 @@ NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o
       if (left.count() > 0)
         bus.wait(std::chrono::duration_cast<std::chrono::milliseconds>(
             left + std::chrono::microseconds(999)));
+      // Everything that arrived before now is handled below: silence is measured up to here.
+      const auto received_at = Wall::now();
       for (const auto& m : bus.receive()) {
         if (const auto* h = std::get_if<agents::Heartbeat>(&m)) {
           // Robot and group agents watch the coordinator; the coordinator watches everyone.
           if (coordinator || h->role == Role::kCoordinator)
-            last_heard[{static_cast<int>(h->role), h->id}] = Wall::now();
+            last_heard[{static_cast<int>(h->role), h->id}] = received_at;
           heard_coordinator = heard_coordinator || h->role == Role::kCoordinator;
           continue;
         }
@@ -143,6 +174,13 @@ NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o
         }
         for (const auto& out : agent.handle(m)) bus.publish(out);
       }
+      // Up to the receive, not now: a peer heard while this process was busy (planning
+      // thousands of robots) is not lost.
+      for (const auto& [who, when] : last_heard)
+        if (received_at - when > o.lost_after)
+          return fail(fmt::format("{} {} lost: silent for {:.1f} s (killed, stopped or cut off)",
+                                  role_name(static_cast<Role>(who.first)), who.second,
+                                  seconds(received_at - when)));
     }
   } catch (const std::exception& e) {
     return fail(fmt::format("{} {}: {}", role_name(o.role), o.id, e.what()));

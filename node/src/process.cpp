@@ -28,7 +28,7 @@ std::string read_text(const std::string& path) {
 }  // namespace
 
 agents::Config Process::config() const {
-  return {scenario.name, scenario_text, seed, method, clock};
+  return {scenario.name, scenario_text, seed, method, clock, ""};
 }
 
 Process resolve(const ProcessArgs& a) {

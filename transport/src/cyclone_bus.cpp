@@ -83,8 +83,7 @@ void to_wire(const a::Config& m, swarmform_wire_RunConfig& o, Scratch&) {
   o.clock = enum_to_wire(m.clock);
 }
 a::Config from_wire(const swarmform_wire_RunConfig& o) {
-  return {text(o.scenario_name), text(o.scenario_yaml), o.seed,
-          enum_from_wire<Method>(o.method, "method"), enum_from_wire<Clock>(o.clock, "clock")};
+  return config_from_wire(text(o.scenario_name), text(o.scenario_yaml), o.seed, o.method, o.clock);
 }
 
 void to_wire(const a::Hello& m, swarmform_wire_Hello& o, Scratch& s) {
@@ -100,9 +99,10 @@ void to_wire(const a::GroupingMsg& m, swarmform_wire_Grouping& o, Scratch& s) {
   o.run = 0;
   lend(o.group_of, m.group_of, s);
   lend(o.starts, m.starts, s);
+  lend(o.goals, m.goals, s);
 }
 a::GroupingMsg from_wire(const swarmform_wire_Grouping& o) {
-  return {ints(o.group_of), points(o.starts)};
+  return {ints(o.group_of), points(o.starts), points(o.goals)};
 }
 
 void to_wire(const a::PlanMsg& m, swarmform_wire_GroupPlan& o, Scratch& s) {
@@ -134,12 +134,10 @@ void to_wire(const a::Command& m, swarmform_wire_Command& o, Scratch& s) {
   o.group = m.group;
   o.step = m.step;
   lend(o.robots, m.robots, s);
-  lend(o.preferred, m.preferred, s);
   lend(o.goals, m.goals, s);
-  lend(o.states, m.states, s);
 }
 a::Command from_wire(const swarmform_wire_Command& o) {
-  return {o.step, o.group, ints(o.robots), points(o.preferred), points(o.goals), motions(o.states)};
+  return {o.step, o.group, ints(o.robots), points(o.goals)};
 }
 
 void to_wire(const a::States& m, swarmform_wire_RobotStates& o, Scratch& s) {
@@ -148,9 +146,32 @@ void to_wire(const a::States& m, swarmform_wire_RobotStates& o, Scratch& s) {
   lend(o.robots, m.robots, s);
   lend(o.states, m.states, s);
   lend(o.goals, m.goals, s);
+  o.group = m.group;
+  o.cell = m.cell;
 }
 a::States from_wire(const swarmform_wire_RobotStates& o) {
-  return {o.step, o.agent, ints(o.robots), motions(o.states), points(o.goals)};
+  return {o.step, o.agent, ints(o.robots), motions(o.states), points(o.goals), o.group, o.cell};
+}
+
+void to_wire(const a::Verdict& m, swarmform_wire_Verdict& o, Scratch& s) {
+  o.run = 0;
+  o.step = m.step;
+  o.last = m.last;
+  o.breaking = m.next.breaking;
+  o.stalls = m.next.stalls;
+  lend(o.cell_counts, m.cell_counts, s);
+  lend(o.robots, m.robots, s);
+  lend(o.states, m.states, s);
+  lend(o.goals, m.goals, s);
+}
+a::Verdict from_wire(const swarmform_wire_Verdict& o) {
+  return {o.step,
+          o.last,
+          StepMode{o.breaking, o.stalls},
+          ints(o.cell_counts),
+          ints(o.robots),
+          motions(o.states),
+          points(o.goals)};
 }
 
 void to_wire(const a::Heartbeat& m, swarmform_wire_Heartbeat& o, Scratch&) {
@@ -180,6 +201,7 @@ SWARMFORM_WIRE(PlanMsg, GroupPlan)
 SWARMFORM_WIRE(Control, RunControl)
 SWARMFORM_WIRE(Command, Command)
 SWARMFORM_WIRE(States, RobotStates)
+SWARMFORM_WIRE(Verdict, Verdict)
 SWARMFORM_WIRE(Heartbeat, Heartbeat)
 #undef SWARMFORM_WIRE
 
@@ -283,9 +305,10 @@ std::string config_xml(const NetworkSpec& n) {
       "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
       "<Peers>{}</Peers><LeaseDuration>6s</LeaseDuration><SPDPInterval>1s</SPDPInterval></"
       "Discovery>"
+      "<Internal><SocketReceiveBufferSize max=\"{}B\"/></Internal>"
       "<Tracing><Verbosity>none</Verbosity></Tracing>"
       "</Domain></CycloneDDS>",
-      n.address, n.max_participants_per_host, peers);
+      n.address, n.max_participants_per_host, peers, kSocketBufferBytes);
 }
 
 class CycloneBus : public TopicBus<CycloneTopic> {

@@ -69,8 +69,7 @@ void to_wire(const a::Config& m, w::RunConfig& o) {
   o.clock(enum_to_wire(m.clock));
 }
 a::Config from_wire(const w::RunConfig& o) {
-  return {o.scenario_name(), o.scenario_yaml(), o.seed(),
-          enum_from_wire<Method>(o.method(), "method"), enum_from_wire<Clock>(o.clock(), "clock")};
+  return config_from_wire(o.scenario_name(), o.scenario_yaml(), o.seed(), o.method(), o.clock());
 }
 
 void to_wire(const a::Hello& m, w::Hello& o) {
@@ -84,8 +83,11 @@ void to_wire(const a::GroupingMsg& m, w::Grouping& o) {
   o.run(0);
   o.group_of(m.group_of);
   o.starts(wire(m.starts));
+  o.goals(wire(m.goals));
 }
-a::GroupingMsg from_wire(const w::Grouping& o) { return {o.group_of(), plain(o.starts())}; }
+a::GroupingMsg from_wire(const w::Grouping& o) {
+  return {o.group_of(), plain(o.starts()), plain(o.goals())};
+}
 
 void to_wire(const a::PlanMsg& m, w::GroupPlan& o) {
   o.group(m.group);
@@ -131,13 +133,10 @@ void to_wire(const a::Command& m, w::Command& o) {
   o.group(m.group);
   o.step(m.step);
   o.robots(m.robots);
-  o.preferred(wire(m.preferred));
   o.goals(wire(m.goals));
-  o.states(wire(m.states));
 }
 a::Command from_wire(const w::Command& o) {
-  return {o.step(),         o.group(),        o.robots(), plain(o.preferred()),
-          plain(o.goals()), plain(o.states())};
+  return {o.step(), o.group(), o.robots(), plain(o.goals())};
 }
 
 void to_wire(const a::States& m, w::RobotStates& o) {
@@ -146,9 +145,29 @@ void to_wire(const a::States& m, w::RobotStates& o) {
   o.robots(m.robots);
   o.states(wire(m.states));
   o.goals(wire(m.goals));
+  o.group(m.group);
+  o.cell(m.cell);
 }
 a::States from_wire(const w::RobotStates& o) {
-  return {o.step(), o.agent(), o.robots(), plain(o.states()), plain(o.goals())};
+  return {o.step(),         o.agent(), o.robots(), plain(o.states()),
+          plain(o.goals()), o.group(), o.cell()};
+}
+
+void to_wire(const a::Verdict& m, w::Verdict& o) {
+  o.run(0);
+  o.step(m.step);
+  o.last(m.last);
+  o.breaking(m.next.breaking);
+  o.stalls(m.next.stalls);
+  o.cell_counts(m.cell_counts);
+  o.robots(m.robots);
+  o.states(wire(m.states));
+  o.goals(wire(m.goals));
+}
+a::Verdict from_wire(const w::Verdict& o) {
+  return {o.step(),        o.last(),   StepMode{o.breaking(), o.stalls()},
+          o.cell_counts(), o.robots(), plain(o.states()),
+          plain(o.goals())};
 }
 
 void to_wire(const a::Heartbeat& m, w::Heartbeat& o) {
@@ -178,6 +197,7 @@ SWARMFORM_WIRE(PlanMsg, GroupPlan)
 SWARMFORM_WIRE(Control, RunControl)
 SWARMFORM_WIRE(Command, Command)
 SWARMFORM_WIRE(States, RobotStates)
+SWARMFORM_WIRE(Verdict, Verdict)
 SWARMFORM_WIRE(Heartbeat, Heartbeat)
 #undef SWARMFORM_WIRE
 
@@ -282,6 +302,9 @@ dds::DomainParticipantQos participant_qos(const BusOptions& o) {
   udp->interfaceWhiteList = {o.network.address};
   udp->maxInitialPeersRange =
       static_cast<std::uint32_t>(o.network.max_participants_per_host);  // default 4!
+  // The OS default (208 KiB) overflows when a step's samples arrive together at scale, and a
+  // dropped packet costs a retransmit round; the kernel caps this at net.core.rmem_max.
+  udp->receiveBufferSize = kSocketBufferBytes;
   q.transport().user_transports.push_back(udp);
   auto& wire = q.wire_protocol();
   auto& b = wire.builtin;

@@ -36,6 +36,7 @@ SWARMFORM_TOPIC_OF(PlanMsg, kPlanTopic, kOnceQos, kPlan)
 SWARMFORM_TOPIC_OF(Control, kControlTopic, kStepQos, kControl)
 SWARMFORM_TOPIC_OF(Command, kCommandTopic, kStepQos, kCommand)
 SWARMFORM_TOPIC_OF(States, kStatesTopic, kStepQos, kStates)
+SWARMFORM_TOPIC_OF(Verdict, kVerdictTopic, kStepQos, kVerdict)
 SWARMFORM_TOPIC_OF(Heartbeat, kHeartbeatTopic, kBeatQos, kHeartbeat)
 #undef SWARMFORM_TOPIC_OF
 
@@ -48,20 +49,21 @@ class TopicBus : public DdsBus {
     if (const auto* h = std::get_if<agents::Heartbeat>(&m);
         h && h->role == agents::Role::kCoordinator)
       return pulse_->write(*h);
-    if (const auto* c = std::get_if<agents::Command>(&m)) {
-      auto& topic = command_topic(c->group);
-      if (!topic.writes()) {
-        if (role_)
-          throw std::logic_error(
-              fmt::format("this process does not write the commands of group {}", c->group));
-        topic.open(false, true);
-      }
-      return topic.write(*c);
+    if (const auto* c = std::get_if<agents::Command>(&m))
+      return writable(commands_, c->group, command_topic_name(c->group)).write(*c);
+    if (const auto* s = std::get_if<agents::States>(&m)) {
+      if (s->group >= 0)
+        return writable(group_states_, s->group, group_states_topic_name(s->group)).write(*s);
+      if (s->cell >= 0) return writable(cells_, s->cell, cell_topic_name(s->cell)).write(*s);
+    }
+    if (const auto* i = std::get_if<agents::Interest>(&m)) {  // never sent: open the readers
+      for (int cell : i->cells) topic(cells_, cell, cell_topic_name(cell)).open(true, false);
+      return;
     }
     std::visit(
         [&](const auto& msg) {
           using M = std::decay_t<decltype(msg)>;
-          if constexpr (!std::is_same_v<M, agents::Command>)
+          if constexpr (!std::is_same_v<M, agents::Command> && !std::is_same_v<M, agents::Interest>)
             std::get<std::unique_ptr<TopicT<M>>>(topics_)->write(msg);
         },
         m);
@@ -72,7 +74,10 @@ class TopicBus : public DdsBus {
     return messages;
   }
   bool wait(std::chrono::milliseconds timeout) override { return inbox_.wait(timeout); }
-  void follow_group(int group) override { command_topic(group).open(true, false); }
+  void follow_group(int group) override {
+    topic(commands_, group, command_topic_name(group)).open(true, false);
+    if (!role_) topic(group_states_, group, group_states_topic_name(group)).open(true, false);
+  }
 
  protected:
   // `make(std::type_identity<M>{}, name)` makes the backend's topic for message M. Opens the
@@ -94,26 +99,57 @@ class TopicBus : public DdsBus {
     make_command_ = [make](const std::string& name) {
       return make(std::type_identity<agents::Command>{}, name);
     };
-    if (o.role == agents::Role::kGroupAgent) command_topic(o.group).open(false, true);
+    make_states_ = [make](const std::string& name) {
+      return make(std::type_identity<agents::States>{}, name);
+    };
+    if (o.role == agents::Role::kGroupAgent) {
+      topic(commands_, o.group, command_topic_name(o.group)).open(false, true);
+      topic(group_states_, o.group, group_states_topic_name(o.group)).open(true, false);
+    }
   }
   // Endpoints go before the participant: the backend's destructor deletes the participant,
   // which deletes the endpoints, and only then are these objects destroyed.
   Inbox inbox_;
 
  private:
-  TopicT<agents::Command>& command_topic(int group) {
-    auto& t = commands_[group];
-    if (!t) t = make_command_(command_topic_name(group));
+  template <class M>
+  using TopicMap = std::map<int, std::unique_ptr<TopicT<M>>>;
+  // The topic of a group's commands, a group's states or a cell, made when first needed.
+  TopicT<agents::Command>& topic(TopicMap<agents::Command>& map, int key, const std::string& name) {
+    auto& t = map[key];
+    if (!t) t = make_command_(name);
     return *t;
+  }
+  TopicT<agents::States>& topic(TopicMap<agents::States>& map, int key, const std::string& name) {
+    auto& t = map[key];
+    if (!t) t = make_states_(name);
+    return *t;
+  }
+  // The same, with a writer. A group agent's own command writer is opened with the bus; a
+  // robot agent opens writers for its groups' states and its cells as it needs them; a
+  // process with no role (tests, tools) writes anything.
+  template <class M>
+  TopicT<M>& writable(TopicMap<M>& map, int key, const std::string& name) {
+    auto& t = topic(map, key, name);
+    if (!t.writes()) {
+      const bool may_open =
+          !role_ || (std::is_same_v<M, agents::States> && role_ == agents::Role::kRobotAgent);
+      if (!may_open) throw std::logic_error(fmt::format("this process does not write {}", name));
+      t.open(false, true);
+    }
+    return t;
   }
   std::tuple<std::unique_ptr<TopicT<agents::Config>>, std::unique_ptr<TopicT<agents::Hello>>,
              std::unique_ptr<TopicT<agents::GroupingMsg>>, std::unique_ptr<TopicT<agents::PlanMsg>>,
              std::unique_ptr<TopicT<agents::Control>>, std::unique_ptr<TopicT<agents::States>>,
-             std::unique_ptr<TopicT<agents::Heartbeat>>>
+             std::unique_ptr<TopicT<agents::Verdict>>, std::unique_ptr<TopicT<agents::Heartbeat>>>
       topics_;
   std::unique_ptr<TopicT<agents::Heartbeat>> pulse_;
-  std::map<int, std::unique_ptr<TopicT<agents::Command>>> commands_;  // by group
+  TopicMap<agents::Command> commands_;     // by group
+  TopicMap<agents::States> group_states_;  // by group
+  TopicMap<agents::States> cells_;         // by cell
   std::function<std::unique_ptr<TopicT<agents::Command>>(const std::string&)> make_command_;
+  std::function<std::unique_ptr<TopicT<agents::States>>(const std::string&)> make_states_;
 };
 
 }  // namespace swarmform::transport

@@ -1,8 +1,8 @@
 // Topic names and QoS, the same for both vendors (idl/README.md is the table).
 #pragma once
 
+#include <cstdint>
 #include <optional>
-#include <stdexcept>
 #include <string>
 
 #include "swarmform/agents/messages.hpp"
@@ -10,16 +10,24 @@
 namespace swarmform::transport {
 
 // The wire carries the run's choices as integers (idl/swarm.idl): one mapping for both
-// vendors. A value this build does not know is a malformed sample.
+// vendors. A value this build does not know never throws (this runs in DDS's listener): the
+// Config says so, and the Config check fails the run as bad input.
 template <class E>
 int enum_to_wire(E value) {
   return static_cast<int>(value);
 }
-template <class E>
-E enum_from_wire(int value, const char* field) {
-  if (const auto e = enum_from_int<E>(value)) return *e;
-  throw std::runtime_error(std::string("malformed RunConfig: ") + field + " " +
-                           std::to_string(value));
+inline agents::Config config_from_wire(std::string name, std::string yaml, std::uint64_t seed,
+                                       int method, int clock) {
+  agents::Config c{std::move(name), std::move(yaml), seed, Method::kGrouped, Clock::kLockstep, ""};
+  if (const auto m = enum_from_int<Method>(method))
+    c.method = *m;
+  else
+    c.unknown = "method " + std::to_string(method);
+  if (const auto k = enum_from_int<Clock>(clock))
+    c.clock = *k;
+  else
+    c.unknown += (c.unknown.empty() ? "clock " : ", clock ") + std::to_string(clock);
+  return c;
 }
 
 inline constexpr const char* kConfigTopic = "swarmform_config";
@@ -31,7 +39,12 @@ inline constexpr const char* kCommandTopic = "swarmform_command";  // + "_<group
 inline std::string command_topic_name(int group) {
   return std::string(kCommandTopic) + "_" + std::to_string(group);
 }
-inline constexpr const char* kStatesTopic = "swarmform_states";
+inline constexpr const char* kStatesTopic = "swarmform_states";  // the coordinator's copy
+inline std::string group_states_topic_name(int group) {
+  return std::string(kStatesTopic) + "_" + std::to_string(group);
+}
+inline std::string cell_topic_name(int cell) { return "swarmform_cell_" + std::to_string(cell); }
+inline constexpr const char* kVerdictTopic = "swarmform_verdict";
 inline constexpr const char* kHeartbeatTopic = "swarmform_heartbeat";
 inline constexpr const char* kPulseTopic = "swarmform_pulse";  // the coordinator's heartbeat
 
@@ -43,9 +56,12 @@ struct TopicQos {
   int depth = 1;
 };
 inline constexpr TopicQos kOnceQos{true, 1};   // config, hello, grouping, plan
-inline constexpr TopicQos kStepQos{true, 64};  // control, command, states
+inline constexpr TopicQos kStepQos{true, 64};  // control, command, states, cells, verdict
 inline constexpr TopicQos kBeatQos{false, 1};  // heartbeat
 inline constexpr int kMaxInstances = 4096;     // Fast DDS's default of 10 drops the 11th key
+// Socket buffers: a step's samples arrive in bursts that overflow the OS default of 208 KiB
+// at scale (loopback drops are retransmitted, late). The kernel caps it at rmem_max/wmem_max.
+inline constexpr std::uint32_t kSocketBufferBytes = 4u << 20;
 
 // Who reads and writes what. A process has endpoints only for these: every reader costs
 // discovery, and every sample a CPU wake-up in every process that reads it.
@@ -57,6 +73,7 @@ enum class Topic {
   kControl,
   kCommand,
   kStates,
+  kVerdict,
   kHeartbeat,
   kPulse
 };
@@ -67,12 +84,12 @@ inline bool reads(const std::optional<agents::Role>& role, Topic t) {
     case Role::kCoordinator:
       return t == Topic::kHello || t == Topic::kPlan || t == Topic::kStates ||
              t == Topic::kHeartbeat;
-    case Role::kGroupAgent:
-      return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kStates ||
-             t == Topic::kControl || t == Topic::kPulse;
-    case Role::kRobotAgent:  // and the commands of its robots' groups, once it knows them
+    case Role::kGroupAgent:  // and its group's states
       return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kControl ||
              t == Topic::kPulse;
+    case Role::kRobotAgent:  // and its groups' commands and the cells near its robots
+      return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kControl ||
+             t == Topic::kVerdict || t == Topic::kPulse;
   }
   return true;
 }
@@ -82,10 +99,10 @@ inline bool writes(const std::optional<agents::Role>& role, Topic t) {
   switch (*role) {
     case Role::kCoordinator:
       return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kControl ||
-             t == Topic::kPulse;
+             t == Topic::kVerdict || t == Topic::kPulse;
     case Role::kGroupAgent:
       return t == Topic::kPlan || t == Topic::kHeartbeat;  // and its group's commands
-    case Role::kRobotAgent:
+    case Role::kRobotAgent:  // and its groups' states and the cells of its robots
       return t == Topic::kHello || t == Topic::kStates || t == Topic::kHeartbeat;
   }
   return true;

@@ -22,15 +22,14 @@ struct ControllerParams {
   static ControllerParams from(const Scenario& scenario);
 };
 
-// One group's step: the assignment of its robots to its goals on the current positions
-// (pseudo-cost -p_i(k-1).q_j, warm-started from `warm`), then the preferred velocities (19).
+// One group's assignment of its robots to its goals on the current positions (pseudo-cost
+// -p_i(k-1).q_j, warm-started from `warm`; kept as it is when re-assignment is off).
 struct GroupCommand {
   std::vector<int> goal_of_robot;  // index into the group's goals, per robot of the group
-  Points preferred;                // per robot of the group
   Assignment assignment;           // keep for the next step's warm start
 };
 GroupCommand group_step(const Points& positions, const Points& goals, const Assignment* warm,
-                        const std::vector<Disk>& obstacles, const ControllerParams& params);
+                        const ControllerParams& params);
 
 // Eq. (19): V_p min(1, |q - p| / K_c) u. The paper's u points straight at the goal; when an
 // obstacle blocks that straight line, u is instead the tangent past the first blocking
@@ -65,12 +64,6 @@ struct StallMonitor {
   bool update(int step, double remaining, int stall_steps, double max_speed, double dt);
   bool breaking(int step) const { return step <= breaking_until; }
 };
-
-// Per robot: parked at its goal (at_goal) within three avoidance diameters of a robot that is
-// not: the robots that step aside during symmetry breaking.
-std::vector<char> parked_near_unfinished(const std::vector<MovingDisk>& states,
-                                         const std::vector<char>& at_goal,
-                                         const ControllerParams& params);
 
 // Symmetry breaking of one robot's preferred velocity during a stall, with factors drawn from
 // (robot id, stall count): a robot not at its goal turns its preferred velocity by its own

@@ -52,7 +52,12 @@ struct VelocityLens {
 class NeighborGrid {
  public:
   NeighborGrid(const std::vector<MovingDisk>& robots, double cell);
-  // The up to `max_count` nearest robots within `range` of robot `self`, sorted by index.
+  // Over the robots `ids` only (a robot agent knows its neighbours, not the whole swarm). The
+  // answer of near() depends only on which robots are within range, never on the grid, so it
+  // is the same as over all robots when every robot within range is among `ids`.
+  NeighborGrid(const std::vector<MovingDisk>& robots, const std::vector<int>& ids, double cell);
+  // The up to `max_count` nearest robots within `range` of robot `self` (by distance, then
+  // index), sorted by index. `self` need not be in the grid.
   std::vector<int> near(std::size_t self, double range, int max_count) const;
 
  private:

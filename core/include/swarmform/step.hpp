@@ -1,7 +1,8 @@
 // One step of the iterative controller (the paper's Algorithm 2) in the pieces that the
 // reference simulator and the distributed agents share, so the method lives in one place:
-//   group part   GroupController::step  (assignment, preferred velocities, stall breaking)
-//   robot part   step_robots            (ORCA against every neighbour, kinematics)
+//   group part   GroupController::step  (the assignment: a goal for each robot of a group)
+//   robot part   step_robots            (preferred velocity (19), stall breaking, ORCA against
+//                                        every neighbour, kinematics)
 //   judgement    StepJudge::judge       (formed, step limit, stall)
 // `simulate()` is a loop over exactly these; the agents call the same ones on the same data.
 #pragma once
@@ -16,28 +17,29 @@ namespace swarmform {
 
 class ThreadPool;  // core/src/parallel.hpp
 
-// What happens after a step. The simulator, the coordinator and every group agent each judge
-// with their own StepJudge on the same data, so they agree without asking each other.
+// What the robot part of step k takes from the verdict on step k-1.
+struct StepMode {
+  bool breaking = false;  // break a stall: no tangent steering, symmetry breaking
+  int stalls = 0;         // stalls declared so far (seeds the symmetry breaking)
+};
+
+// What happens after a step: judged once per run (the simulator, or the coordinator of a
+// distributed run, which has every robot's state anyway).
 class StepJudge {
  public:
-  StepJudge(const Scenario& scenario, const ControllerParams& params)
-      : scenario_(scenario), params_(params) {}
+  StepJudge(const Scenario& scenario) : scenario_(scenario) {}
   struct Verdict {
     bool formed = false;  // every robot at its goal
     bool limit = false;   // the step limit reached unformed; `reason` says so
     std::string reason;
     int at_goal_count = 0;
-    std::vector<char> at_goal;          // per robot
-    int stalls = 0;                     // stalls declared so far
-    bool breaking = false;              // break the stall during the next step
-    std::vector<char> near_unfinished;  // for the next step, when breaking
+    StepMode next;  // for the next step
   };
   // After `step`: every robot's state and the goal it headed for during the step.
   Verdict judge(int step, const std::vector<MovingDisk>& states, const Points& goals);
 
  private:
   const Scenario& scenario_;
-  ControllerParams params_;
   StallMonitor stall_;
 };
 
@@ -46,16 +48,9 @@ class GroupController {
  public:
   GroupController(PlannedGroup group, const ControllerParams& params);
   const PlannedGroup& group() const { return group_; }
-
-  // Per robot of the group (in the order of group().robots).
-  struct Step {
-    Points preferred;
-    Points goals;
-  };
-  // Step k from every robot's state after step k-1 (by robot id) and the verdict on step k-1
-  // (nullptr for step 1, and in realtime runs, which do not break stalls).
-  Step step(const std::vector<MovingDisk>& before, const StepJudge::Verdict* verdict,
-            const Scenario& scenario);
+  // The goal of each robot of the group (in the order of group().robots) for step k, from
+  // every robot's state after step k-1 (by robot id; only the group's robots are read).
+  Points step(const std::vector<MovingDisk>& before);
 
  private:
   PlannedGroup group_;
@@ -64,12 +59,25 @@ class GroupController {
   bool have_warm_ = false;
 };
 
-// The robot part of step k for the robots `ids` (preferred[j] is ids[j]'s): each one's
-// collision-free velocity against its neighbours of any group in `before` and the obstacles,
-// and its new state. With a pool the robots are stepped in parallel; the result is the same.
-std::vector<MovingDisk> step_robots(const std::vector<int>& ids, int step,
-                                    const std::vector<MovingDisk>& before, const Points& preferred,
-                                    const std::vector<Disk>& obstacles,
+// How far a robot's step looks: every robot within this distance of a robot must be known to
+// step it exactly (ORCA's neighbours, and the unfinished robots a parked one steps aside for).
+double step_reach(const ControllerParams& params);
+
+// The robot part of step k for the robots `ids`, goals[j] being ids[j]'s goal: its preferred
+// velocity (19), bent by the stall breaking of `mode`; its collision-free velocity (23)
+// against its neighbours of any group and the obstacles; its new state (24).
+// `before` and `before_goals` (by robot id) hold each robot's state after step k-1 and the goal
+// it headed for then; only the robots in `known` are read, which must include every robot
+// within step_reach() of one of `ids`. With a pool the robots are stepped in parallel; the
+// result is the same.
+struct RobotStepInput {
+  const std::vector<MovingDisk>& before;
+  const Points& before_goals;
+  const std::vector<int>& known;
+  StepMode mode;
+};
+std::vector<MovingDisk> step_robots(const std::vector<int>& ids, const Points& goals, int step,
+                                    const RobotStepInput& in, const Scenario& scenario,
                                     const ControllerParams& params, ThreadPool* pool = nullptr);
 
 }  // namespace swarmform

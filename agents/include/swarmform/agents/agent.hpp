@@ -56,24 +56,25 @@ class SeenOnce {
   std::set<std::pair<int, int>> seen_;
 };
 
-// The States of each step as they come in from the robot agents, gathered by robot id.
+// Robot states of each step as they come in (from States or a Verdict), kept compact until
+// the step is taken out into by-id vectors.
 class StepStates {
  public:
-  explicit StepStates(std::size_t robots) : n_(robots) {}
-  void add(const States& s);
-  void put(int step, std::vector<MovingDisk> states, Points goals);  // a whole step at once
-  bool complete(int step) const;
+  void add(int step, const std::vector<int>& robots, const std::vector<MovingDisk>& states,
+           const Points& goals);
   std::size_t count(int step) const;
-  // Takes a complete step out: every robot's state after it, and the goal each headed for.
-  std::pair<std::vector<MovingDisk>, Points> take(int step);
+  // Writes the step's states and goals into `states` and `goals` (by robot id), appends the
+  // robots to `ids` if given, and forgets the step.
+  void take(int step, std::vector<MovingDisk>& states, Points& goals,
+            std::vector<int>* ids = nullptr);
+  void forget_before(int step);
 
  private:
   struct Step {
+    std::vector<int> robots;
     std::vector<MovingDisk> states;
     Points goals;
-    std::size_t count = 0;
   };
-  std::size_t n_;
   std::map<int, Step> steps_;
 };
 

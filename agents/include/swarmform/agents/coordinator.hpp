@@ -1,6 +1,7 @@
-// The coordinator of a distributed run: waits for every robot's Hello, groups them, records
-// every step as `swarmform sim` does, and stops the run when the formation is complete or the
-// step limit is reached. The group agents pace the lock step; the coordinator only judges.
+// The coordinator of a distributed run: waits for every robot's Hello, groups them, judges
+// and records every step as `swarmform sim` does, tells the robot agents the verdict (and how
+// many robots each cell holds), and stops the run when the formation is complete or the step
+// limit is reached.
 #pragma once
 
 #include <chrono>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "swarmform/agents/agent.hpp"
+#include "swarmform/cells.hpp"
 #include "swarmform/sim.hpp"
 #include "swarmform/step.hpp"
 
@@ -42,8 +44,9 @@ class Coordinator : public Agent {
  private:
   std::vector<Message> on_hello(const Hello& hello);
   void on_plan(const PlanMsg& plan);
-  // After step_: record it, judge it, and stop the run or wait for the next.
+  // After step_: judge it, tell the robot agents, record it, and stop the run or go on.
   std::vector<Message> finish_step(const std::vector<MovingDisk>& after, const Points& goals);
+  Verdict verdict_message(const std::vector<MovingDisk>& after, const Points& goals) const;
 
   const Scenario& scenario_;
   std::uint64_t seed_;
@@ -62,15 +65,17 @@ class Coordinator : public Agent {
   int step_ = 0;
   std::optional<std::chrono::steady_clock::time_point> started_at_;
   std::optional<StepJudge> judge_;
+  CellGrid cells_;
   StepJudge::Verdict verdict_;       // on the last step
   std::vector<MovingDisk> current_;  // every robot after the last step
   SimResult result_;
 
   // Lock step: each step's States gathered until complete.
   struct Lockstep {
-    explicit Lockstep(std::size_t n) : states(n) {}
     StepStates states;
     SeenOnce seen;
+    std::vector<MovingDisk> after;  // the step being judged, by robot id
+    Points goals;
   } lock_;
   // Realtime: the latest state and goal of every robot, judged every dt.
   struct Realtime {

@@ -11,6 +11,7 @@
 #include "swarmform/geometry.hpp"
 #include "swarmform/orca.hpp"
 #include "swarmform/run_spec.hpp"
+#include "swarmform/step.hpp"
 
 namespace swarmform::agents {
 
@@ -22,6 +23,9 @@ struct Config {
   std::uint64_t seed = 0;
   Method method = Method::kGrouped;
   Clock clock = Clock::kLockstep;
+  // Set by the transport when the sample names a method or clock this build does not know
+  // ("method 7"): the run is then not what this process runs.
+  std::string unknown;
 };
 // "" if `theirs` (the coordinator's) is what `mine` runs, else what differs and what to do.
 std::string config_mismatch(const Config& theirs, const Config& mine);
@@ -33,10 +37,13 @@ struct Hello {
   Points starts;
 };
 
-// Coordinator -> all: the group of every robot (by robot id), and every start.
+// Coordinator -> all: the group of every robot, every start, and every robot's goal in the
+// plan (by robot id). The coordinator solves the layout once, since the rule that keeps
+// letters apart couples every group; each group agent then steers its own.
 struct GroupingMsg {
   std::vector<int> group_of;
   Points starts;
+  Points goals;
 };
 
 // Group agent -> coordinator: its group is planned; its goals in the order of its robots.
@@ -55,24 +62,46 @@ struct Control {
   std::string failure;  // set when the run is stopped because something went wrong
 };
 
-// Group agent -> the robot agents of its group: preferred velocities of its robots for
-// `step` and the goals they hold, with every robot's state after step - 1 (their neighbours).
+// Group agent -> the robot agents of its group: the goal each of its robots holds for
+// `step` (each robot computes its own preferred velocity from it).
 struct Command {
   int step = 0;
   int group = 0;
   std::vector<int> robots;
-  Points preferred, goals;
-  std::vector<MovingDisk> states;  // by robot id
+  Points goals;
 };
 
-// Robot agent -> coordinator and group agents: the states of its robots after `step`, and
-// the goal each headed for during it (step 0: the starts, no goals).
+// Robot agent -> the states of its robots after `step`, and the goal each headed for during
+// it. One sample per reader: `group` >= 0 is the copy for that group's agent (its robots of
+// the group), `cell` >= 0 the copy for the robot agents near that cell (its robots in the
+// cell, cells.hpp), neither the copy for the coordinator (all its robots).
 struct States {
   int step = 0;
   int agent = 0;
   std::vector<int> robots;
   std::vector<MovingDisk> states;
   Points goals;
+  int group = -1;
+  int cell = -1;
+};
+
+// Coordinator -> robot agents, after each step of the lock step: what the next step needs of
+// the judgement on this one, and how many robots each cell holds, so that a robot agent knows
+// when it has heard all its neighbours. With a single cell (small swarms) the verdict carries
+// every robot's state and goal instead, and no cell copies are sent.
+struct Verdict {
+  int step = 0;
+  bool last = false;  // the run ends after this step
+  StepMode next;
+  std::vector<int> cell_counts;
+  std::vector<int> robots;  // single cell only: every robot, its state and goal
+  std::vector<MovingDisk> states;
+  Points goals;
+};
+
+// Robot agent -> its own bus, never sent: the cells whose states it needs from now on.
+struct Interest {
+  std::vector<int> cells;
 };
 
 // Every process -> all, several times a second: it is alive. See node/loop.hpp.
@@ -86,7 +115,7 @@ struct Heartbeat {
   std::uint64_t beat = 0;
 };
 
-using Message =
-    std::variant<Config, Hello, GroupingMsg, PlanMsg, Control, Command, States, Heartbeat>;
+using Message = std::variant<Config, Hello, GroupingMsg, PlanMsg, Control, Command, States,
+                             Heartbeat, Verdict, Interest>;
 
 }  // namespace swarmform::agents

@@ -1,15 +1,17 @@
 // A robot agent of a distributed run: hosts one robot or many, says where they start, and
-// moves them every step with ORCA against all their neighbours (core/step.hpp), on the
-// commands of their groups.
+// moves them every step (core/step.hpp) on the goals their groups send, with ORCA against
+// every neighbour. It hears only its neighbours: robot agents send each other their robots'
+// states by cell (cells.hpp), and the coordinator's verdict says how many robots each cell
+// holds, so that the lock step knows when it has heard them all.
 #pragma once
 
 #include <map>
-#include <optional>
 #include <set>
 #include <unordered_map>
 #include <vector>
 
 #include "swarmform/agents/agent.hpp"
+#include "swarmform/cells.hpp"
 #include "swarmform/step.hpp"
 
 namespace swarmform::agents {
@@ -26,13 +28,14 @@ class RobotAgent : public Agent {
   std::vector<Message> tick() override;
 
  private:
-  // My robots' preferred velocities and goals from a command of one of their groups.
-  void take_command(const Command& c, Points& preferred, Points& goals) const;
-  // Step step_ of my robots; `before` holds every robot's state after the step before.
-  States step_mine(const std::vector<MovingDisk>& before, const Points& preferred,
-                   const Points& goals);
-  // Lock step: every step whose commands are complete.
-  std::vector<Message> try_step();
+  std::vector<Message> on_grouping(const GroupingMsg& g);
+  void on_command(const Command& c);
+  void on_neighbours(const States& s);
+  // Step step_ of my robots from before_ (valid for known_) and the goals of my robots;
+  // returns what it sends: its states to the coordinator, to its groups and to its cells.
+  std::vector<Message> step_mine(const Points& goals, StepMode mode);
+  // The cells within a step's reach of my robots, in before_.
+  std::vector<int> cells_of_interest() const;
 
   const Scenario& scenario_;
   int agent_;
@@ -42,26 +45,42 @@ class RobotAgent : public Agent {
   Clock clock_;
   ControllerParams params_;
   std::size_t n_;
-  std::set<int> groups_;  // of my robots, once the grouping is in
-  int step_ = 1;          // the next step to compute
+  CellGrid cells_;
+  std::vector<int> group_of_;  // of my robots, once the grouping is in
+  std::set<int> groups_;
+  int step_ = 1;  // the next step to compute
+  // Every robot's state after step_ - 1 and the goal it headed for, by robot id: valid for
+  // my robots and the neighbours in known_.
+  std::vector<MovingDisk> before_;
+  Points before_goals_;
+  std::vector<int> known_;
+  std::vector<int> interest_;   // cells, as last told to the bus
+  std::vector<Message> early_;  // what came before the grouping, handled after it
 
-  // Lock step: step k waits for Command{k} of every group of my robots.
-  struct PendingStep {
-    std::vector<MovingDisk> before;  // every robot after step k-1
-    Points preferred, goals;         // my robots
+  // Lock step: step k waits for Command{k} of every group of my robots and, from step 2 on,
+  // for the verdict on step k-1 and every neighbour's state after it.
+  struct PendingCommands {
+    Points goals;  // my robots
     std::size_t groups_heard = 0;
   };
   struct Lockstep {
-    std::map<int, PendingStep> steps;
-    SeenOnce seen;
+    std::map<int, PendingCommands> commands;
+    SeenOnce seen_commands;
+    std::map<int, Verdict> verdicts;
+    StepStates neighbours;
+    std::map<int, std::vector<int>> heard;  // by step: robots heard per cell
+    SeenOnce seen_cells;                    // (step, agent * cells + cell)
   } lock_;
-  // Realtime: my robots' states are exact; the others' come from the latest command.
+  std::vector<Message> try_step();
+  bool heard_every_neighbour(int step, const Verdict& v) const;
+
+  // Realtime: the latest state heard of every robot, and my robots' latest goals.
   struct Realtime {
-    std::vector<MovingDisk> mine;
-    Points preferred, goals;  // the latest command of each of my robots
-    std::optional<std::vector<MovingDisk>> swarm;
-    int swarm_step = 0;
+    std::vector<int> step_of;  // by robot id: the step of its latest state, -1 unknown
+    Points goals;
   } live_;
+  void take_latest(const std::vector<int>& robots, const std::vector<MovingDisk>& states,
+                   const Points& goals, int step);
 };
 
 }  // namespace swarmform::agents

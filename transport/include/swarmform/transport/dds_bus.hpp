@@ -46,7 +46,7 @@ void validate(const BusOptions& options);
 class DdsBus : public agents::Bus {
  public:
   explicit DdsBus(const BusOptions& o) : role_(o.role), robots_(o.robots) {}
-  // Deliver the commands of this group too.
+  // Deliver the commands of this group too (and, with no role, its states copies).
   virtual void follow_group(int group) = 0;
 
  protected:

@@ -1,0 +1,19 @@
+// Which robots each robot agent of `swarmform run` hosts. Traffic follows the layout: a robot
+// agent hears the groups of its robots and the cells near them, so each agent gets robots of
+// one group (K-means groups are spatial clusters of the starts) that start close together.
+#pragma once
+
+#include <vector>
+
+#include "swarmform/geometry.hpp"
+
+namespace swarmform::launch {
+
+// The robots of each agent, at most `per_agent` each. The robots of each group (group_of[i]
+// is robot i's) are ordered along a Hilbert curve through their starts; a group larger than
+// `per_agent` is cut into chunks of near-equal size, smaller ones are packed whole, groups
+// close on the curve together. With one robot per agent, agent i hosts robot i.
+std::vector<std::vector<int>> robot_agent_layout(const Points& starts,
+                                                 const std::vector<int>& group_of, int per_agent);
+
+}  // namespace swarmform::launch

@@ -1,0 +1,89 @@
+#include "swarmform/launch/layout.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <map>
+
+namespace swarmform::launch {
+
+namespace {
+
+// The index of cell (x, y) along a Hilbert curve through a 2^16 x 2^16 grid: cells close on
+// the curve are close in the plane.
+std::uint64_t hilbert(std::uint32_t x, std::uint32_t y) {
+  std::uint64_t d = 0;
+  for (std::uint32_t s = 1u << 15; s > 0; s /= 2) {
+    const std::uint32_t rx = (x & s) ? 1 : 0, ry = (y & s) ? 1 : 0;
+    d += std::uint64_t{s} * s * ((3 * rx) ^ ry);
+    if (ry == 0) {  // rotate the quadrant
+      if (rx == 1) {
+        x = s - 1 - x;
+        y = s - 1 - y;
+      }
+      std::swap(x, y);
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+std::vector<std::vector<int>> robot_agent_layout(const Points& starts,
+                                                 const std::vector<int>& group_of, int per_agent) {
+  const std::size_t n = starts.size();
+  std::vector<std::vector<int>> agents;
+  if (per_agent <= 1) {
+    for (std::size_t i = 0; i < n; ++i) agents.push_back({static_cast<int>(i)});
+    return agents;
+  }
+  Vec2 lo = starts.empty() ? Vec2::Zero() : starts[0], hi = lo;
+  for (const auto& p : starts) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Vec2 size = (hi - lo).cwiseMax(Vec2(1e-9, 1e-9));
+  std::map<int, std::vector<std::pair<std::uint64_t, int>>> by_group;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 u = (starts[i] - lo).cwiseQuotient(size) * 65535.0;
+    by_group[group_of[i]].push_back(
+        {hilbert(static_cast<std::uint32_t>(u.x()), static_cast<std::uint32_t>(u.y())),
+         static_cast<int>(i)});
+  }
+  // Groups in the Hilbert order of their first robot along the curve, so that whole groups
+  // packed into one agent lie close together.
+  std::vector<std::vector<std::pair<std::uint64_t, int>>> groups;
+  for (auto& [group, robots] : by_group) {
+    std::sort(robots.begin(), robots.end());
+    groups.push_back(std::move(robots));
+  }
+  std::sort(groups.begin(), groups.end(),
+            [](const auto& a, const auto& b) { return a[a.size() / 2] < b[b.size() / 2]; });
+  std::vector<int> open;  // whole small groups packed together
+  auto flush = [&] {
+    if (open.empty()) return;
+    std::sort(open.begin(), open.end());
+    agents.push_back(std::move(open));
+    open.clear();
+  };
+  for (const auto& robots : groups) {
+    const std::size_t count = robots.size(), cap = static_cast<std::size_t>(per_agent);
+    if (count <= cap) {  // a whole group: with the last ones while they fit
+      if (open.size() + count > cap) flush();
+      for (const auto& r : robots) open.push_back(r.second);
+      continue;
+    }
+    flush();
+    const std::size_t chunks = (count + cap - 1) / cap;
+    for (std::size_t c = 0; c < chunks; ++c) {
+      std::vector<int> ids;
+      for (std::size_t k = c * count / chunks; k < (c + 1) * count / chunks; ++k)
+        ids.push_back(robots[k].second);
+      std::sort(ids.begin(), ids.end());
+      agents.push_back(std::move(ids));
+    }
+  }
+  flush();
+  return agents;
+}
+
+}  // namespace swarmform::launch

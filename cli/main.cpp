@@ -187,7 +187,8 @@ int run_sim(const CommonOptions& o) {
   const SimResult r = simulate(s, plan, options);
   if (tty) fmt::print(stderr, "\r{:60}\r", "");
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  write_run(dir, s, plan, r, seed, wall);
+  write_run(dir, s, plan, r, seed, wall,
+            {{"steps_per_s", r.wall_time_s > 0 ? r.steps / r.wall_time_s : 0.0}});
   return r.formed ? kExitDone : kExitNotFormed;
 }
 

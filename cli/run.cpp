@@ -4,6 +4,8 @@
 #include <fmt/ranges.h>
 
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "swarmform/error.hpp"
 #include "swarmform/launch/launcher.hpp"
@@ -39,6 +41,38 @@ node::ProcessArgs common_args(const std::string& scenario, std::uint64_t seed,
   a.clock = spec.clock;
   a.domain = spec.domain;
   return a;
+}
+
+// The wire counts every process wrote to logs/*.stats.json, per role and per step, into
+// report.json ("wire") and one summary line. Payload bytes as agents::payload_bytes counts them.
+void report_wire(const fs::path& dir, int robots) {
+  const fs::path report_file = dir / "report.json";
+  if (!fs::exists(report_file)) return;
+  nlohmann::json report = nlohmann::json::parse(std::ifstream(report_file));
+  const double steps = std::max(1, report.value("steps", 0));
+  nlohmann::json wire = nlohmann::json::object();
+  double read_bytes = 0, written_bytes = 0;
+  for (const auto& entry : fs::directory_iterator(dir / "logs")) {
+    if (entry.path().string().find(".stats.json") == std::string::npos) continue;
+    const nlohmann::json c = nlohmann::json::parse(std::ifstream(entry.path()));
+    nlohmann::json& role = wire["roles"][c["role"].get<std::string>()];
+    if (role.is_null()) role = nlohmann::json::object();
+    role["processes"] = role.value("processes", 0) + 1;
+    for (const char* key : {"samples_written", "bytes_written", "samples_read", "bytes_read"})
+      role[std::string(key) + "_per_step"] =
+          role.value(std::string(key) + "_per_step", 0.0) + c[key].get<double>() / steps;
+    read_bytes += c["bytes_read"].get<double>();
+    written_bytes += c["bytes_written"].get<double>();
+  }
+  if (wire.empty()) return;
+  // What each robot costs the network per step: every payload byte delivered, over robots.
+  wire["bytes_read_per_robot_per_step"] = read_bytes / steps / robots;
+  wire["bytes_written_per_robot_per_step"] = written_bytes / steps / robots;
+  report["wire"] = wire;
+  std::ofstream(report_file) << report.dump(1) << "\n";
+  fmt::print("wire: {:.0f} payload bytes delivered per robot per step ({:.0f} written)\n",
+             wire["bytes_read_per_robot_per_step"].get<double>(),
+             wire["bytes_written_per_robot_per_step"].get<double>());
 }
 
 int launch_and_report(const std::vector<launch::ProcessSpec>& procs, const fs::path& logs,
@@ -87,6 +121,8 @@ int run_distributed(const RunOptions& o) {
   const fs::path dir = out_dir(o.out, s.name);
   const fs::path logs = dir / "logs";
   fs::create_directories(logs);
+  for (const auto& entry : fs::directory_iterator(logs))  // counts of an earlier run
+    if (entry.path().string().find(".stats.json") != std::string::npos) fs::remove(entry.path());
 
   const int groups = group_count(s, o.spec.method);
   // The coordinator's grouping, made here too (it is deterministic) to lay out the robot agents.
@@ -107,31 +143,41 @@ int run_distributed(const RunOptions& o) {
     return a;
   };
   std::vector<launch::ProcessSpec> procs;
+  auto stats = [&](const std::string& name) { return (logs / (name + ".stats.json")).string(); };
   node::ProcessArgs c = args();
   c.out = dir.string();
-  procs.push_back(
-      {"coordinator", node::to_argv(program(Role::kCoordinator), c, Role::kCoordinator), true, ""});
+  c.stats = stats("coordinator");
+  procs.push_back({.name = "coordinator",
+                   .argv = node::to_argv(program(Role::kCoordinator), c, Role::kCoordinator),
+                   .coordinator = true,
+                   .log = ""});
   for (int g = 0; g < groups; ++g) {
     node::ProcessArgs a = args();
     a.group = g;
-    procs.push_back({fmt::format("group_agent {}", g),
-                     node::to_argv(program(Role::kGroupAgent), a, Role::kGroupAgent), false,
-                     (logs / fmt::format("group_agent_{}.log", g)).string()});
+    a.stats = stats(fmt::format("group_agent_{}", g));
+    procs.push_back({.name = fmt::format("group_agent {}", g),
+                     .argv = node::to_argv(program(Role::kGroupAgent), a, Role::kGroupAgent),
+                     .coordinator = false,
+                     .log = (logs / fmt::format("group_agent_{}.log", g)).string()});
   }
   for (int agent = 0; agent < robot_agents; ++agent) {
     node::ProcessArgs a = args();
     a.robots = format_id_ranges(layout[static_cast<std::size_t>(agent)]);
     a.agent = agent;
-    procs.push_back({fmt::format("robot_agent {} (robots {})", agent, a.robots),
-                     node::to_argv(program(Role::kRobotAgent), a, Role::kRobotAgent), false,
-                     (logs / fmt::format("robot_agent_{}.log", agent)).string()});
+    a.stats = stats(fmt::format("robot_agent_{}", agent));
+    procs.push_back({.name = fmt::format("robot_agent {} (robots {})", agent, a.robots),
+                     .argv = node::to_argv(program(Role::kRobotAgent), a, Role::kRobotAgent),
+                     .coordinator = false,
+                     .log = (logs / fmt::format("robot_agent_{}.log", agent)).string()});
   }
   fmt::print(
       "{}: starting {} processes on this host (1 coordinator, {} group agent(s), {} robot "
       "agent(s)), DDS {}, domain {}, clock {}\n",
       s.name, procs.size(), groups, robot_agents, to_string(o.spec.dds), o.spec.domain,
       to_string(o.spec.clock));
-  return launch_and_report(procs, logs, o.verbose);
+  const int code = launch_and_report(procs, logs, o.verbose);
+  report_wire(dir, n);
+  return code;
 }
 
 void add_launch_options(CLI::App* cmd, LaunchOptions& o) {
@@ -165,8 +211,10 @@ int run_launch_plan(const LaunchOptions& o) {
       std::vector<std::string> argv = node::to_argv(program(role), a, role);
       if (o.host.empty() && !h.netns.empty())
         argv.insert(argv.begin(), {"/usr/sbin/ip", "netns", "exec", h.netns});
-      procs.push_back({fmt::format("{} on {}", name, h.name), std::move(argv),
-                       role == Role::kCoordinator, log});
+      procs.push_back({.name = fmt::format("{} on {}", name, h.name),
+                       .argv = std::move(argv),
+                       .coordinator = role == Role::kCoordinator,
+                       .log = log});
     };
     node::ProcessArgs common =
         common_args(plan.scenario_file, plan.seed.value_or(s.robots.seed), plan.spec);

@@ -30,6 +30,9 @@ int main(int argc, char** argv) {
     n.show_progress = true;
     bus->publish(p.config());
     const node::NodeResult r = node::run_node(coordinator, *bus, n);
+    if (!args.stats.empty())
+      transport::write_wire_counts(args.stats, agents::Role::kCoordinator, 0,
+                                   coordinator.result().steps, bus->counts());
     if (!r.ok) {
       fmt::print(stderr, "coordinator: run failed: {}\n", r.failure);
       std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the stop reaches everyone

@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
     agents::GroupAgent agent(p.scenario, group, p.clock);
     const node::NodeResult r =
         node::run_node(agent, *bus, node::node_options(args, p, agents::Role::kGroupAgent, group));
+    if (!args.stats.empty())
+      transport::write_wire_counts(args.stats, agents::Role::kGroupAgent, group, agent.last_step(),
+                                   bus->counts());
     if (!r.ok) fmt::print(stderr, "group_agent {}: {}\n", group, r.failure);
     return r.ok ? kExitDone : r.bad_input ? kExitBadInput : kExitNotFormed;
   }));

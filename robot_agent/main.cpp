@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
     agents::RobotAgent agent(p.scenario, id, ids, starts, p.clock);
     const node::NodeResult r =
         node::run_node(agent, *bus, node::node_options(args, p, agents::Role::kRobotAgent, id));
+    if (!args.stats.empty())
+      transport::write_wire_counts(args.stats, agents::Role::kRobotAgent, id, agent.last_step(),
+                                   bus->counts());
     if (!r.ok) fmt::print(stderr, "robot_agent {}: {}\n", id, r.failure);
     return r.ok ? kExitDone : r.bad_input ? kExitBadInput : kExitNotFormed;
   }));

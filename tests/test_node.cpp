@@ -32,6 +32,7 @@ void expect_same(const ProcessArgs& x, const ProcessArgs& y) {
   EXPECT_EQ(x.max_participants, y.max_participants);
   EXPECT_EQ(x.lost_after_s, y.lost_after_s);
   EXPECT_EQ(x.start_timeout_s, y.start_timeout_s);
+  EXPECT_EQ(x.stats, y.stats);
   EXPECT_EQ(x.out, y.out);
   EXPECT_EQ(x.group, y.group);
   EXPECT_EQ(x.robots, y.robots);
@@ -51,6 +52,7 @@ TEST(Node, WrittenArgumentsParseBackForEveryRole) {
   a.max_participants = 40;
   a.lost_after_s = 2.5;
   a.start_timeout_s = 12;
+  a.stats = "/tmp/logs/x.stats.json";
   ProcessArgs c = a;
   c.out = "/tmp/out dir";
   expect_same(parse(to_argv("coordinator", c, Role::kCoordinator), Role::kCoordinator), c);

@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "swarmform/error.hpp"
+
 namespace swarmform::launch {
 
 namespace {
@@ -126,13 +128,13 @@ LaunchResult run_processes(const std::vector<ProcessSpec>& processes, const Laun
   }
   bool has_coordinator = false;
   for (const auto& p : processes) has_coordinator = has_coordinator || p.coordinator;
-  if (!has_coordinator && !failed) result.exit_code = 0;  // a host without the coordinator
+  if (!has_coordinator && !failed) result.exit_code = kExitDone;  // a host without the coordinator
   if (interrupted)
-    result.exit_code = 130;
+    result.exit_code = kExitInterrupted;
   else if (failed && result.exit_code == 0)
-    result.exit_code = 1;
+    result.exit_code = kExitNotFormed;
   else if (has_coordinator && !coordinator_done)
-    result.exit_code = 1;
+    result.exit_code = kExitNotFormed;
   signal(SIGINT, SIG_DFL);
   signal(SIGTERM, SIG_DFL);
   return result;

@@ -43,7 +43,7 @@ class Progress {
 
  private:
   bool on_, tty_, printed_ = false;
-  Wall::time_point last_{};
+  Wall::time_point last_ = Wall::now();  // the first line after a second
   int last_step_ = 0;
 };
 

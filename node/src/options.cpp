@@ -36,6 +36,8 @@ void add_process_options(CLI::App& app, ProcessArgs& a, Role role) {
                  "seconds of silence after which a peer is lost (default 2)");
   app.add_option("--start-timeout", a.start_timeout_s,
                  "seconds for everyone to show up (default 30)");
+  app.add_option("--stats", a.stats,
+                 "write this process's samples and payload bytes sent and received (JSON) here");
   switch (role) {
     case Role::kCoordinator:
       app.add_option("--out", a.out, "output folder (default ./out/<scenario name>)");
@@ -75,6 +77,7 @@ std::vector<std::string> to_argv(const std::string& program, const ProcessArgs& 
                              fmt::format("{}", a.start_timeout_s)};
   if (a.seed) v.insert(v.end(), {"--seed", std::to_string(*a.seed)});
   if (!a.peers.empty()) v.insert(v.end(), {"--peers", join(a.peers)});
+  if (!a.stats.empty()) v.insert(v.end(), {"--stats", a.stats});
   switch (role) {
     case Role::kCoordinator:
       if (!a.out.empty()) v.insert(v.end(), {"--out", a.out});

@@ -1,8 +1,11 @@
 #include <fmt/format.h>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "backends.hpp"
+#include "swarmform/error.hpp"
 
 namespace swarmform::transport {
 
@@ -21,6 +24,21 @@ void DdsBus::follow_my_groups(const std::vector<agents::Message>& messages) {
       following_ = true;
       return;
     }
+}
+
+void write_wire_counts(const std::string& path, agents::Role role, int id, int steps,
+                       const WireCounts& c) {
+  std::ofstream f(path);
+  f << nlohmann::json{{"role", agents::role_name(role)},
+                      {"id", id},
+                      {"steps", steps},
+                      {"samples_written", c.samples_written},
+                      {"bytes_written", c.bytes_written},
+                      {"samples_read", c.samples_read},
+                      {"bytes_read", c.bytes_read}}
+           .dump()
+    << "\n";
+  if (!f) throw InputError(path, "--stats", "cannot write the file");
 }
 
 std::unique_ptr<DdsBus> open_bus(const BusOptions& options) {

@@ -46,6 +46,7 @@ class TopicBus : public DdsBus {
   using DdsBus::DdsBus;
 
   void publish(const agents::Message& m) override {
+    if (!std::holds_alternative<agents::Interest>(m)) count_written(m);
     if (const auto* h = std::get_if<agents::Heartbeat>(&m);
         h && h->role == agents::Role::kCoordinator)
       return pulse_->write(*h);
@@ -70,6 +71,7 @@ class TopicBus : public DdsBus {
   }
   std::vector<agents::Message> receive() override {
     auto messages = inbox_.take();
+    count_read(messages);
     follow_my_groups(messages);
     return messages;
   }

@@ -43,13 +43,19 @@ struct EnumNames<VendorMix> {
   static constexpr std::array<std::string_view, 3> names{"cyclonedds", "fastdds", "mixed"};
 };
 
+// Only for the enums above (EnumNames<E> defined), so no other to_string() is shadowed.
 template <class E>
+concept RunChoice = requires {
+  EnumNames<E>::names;
+};
+
+template <RunChoice E>
 constexpr std::string_view to_string(E value) {
   return EnumNames<E>::names[static_cast<std::size_t>(value)];
 }
 
 // "grouped or whole", "cyclonedds, fastdds or mixed": for help texts and messages.
-template <class E>
+template <RunChoice E>
 std::string choices() {
   const auto& names = EnumNames<E>::names;
   std::string text;

@@ -118,4 +118,9 @@ struct Heartbeat {
 using Message = std::variant<Config, Hello, GroupingMsg, PlanMsg, Control, Command, States,
                              Heartbeat, Verdict, Interest>;
 
+// The payload of a message as XCDR1 encodes it (4-byte integers and lengths, 8-byte doubles,
+// alignment ignored), without RTPS headers: the measure of "bytes on the wire" in reports,
+// the same for both vendors.
+std::size_t payload_bytes(const Message& m);
+
 }  // namespace swarmform::agents

@@ -24,7 +24,8 @@ struct LaunchOptions {
 };
 
 struct LaunchResult {
-  int exit_code = 1;                  // the coordinator's, or 1 if anything failed, 130 on Ctrl-C
+  int exit_code = 1;  // kExitNotFormed                  // the coordinator's, or 1 if anything
+                      // failed, 130 on Ctrl-C
   std::vector<std::string> problems;  // "robot_agent 3 exited with code 1", ...
 };
 

@@ -40,6 +40,8 @@ struct ProcessArgs {
   int max_participants = 100;
   double lost_after_s = 2.0;
   double start_timeout_s = 30.0;
+  // Where to write this process's wire counts (JSON) when it ends; "" for nowhere.
+  std::string stats;
   // The coordinator's output folder ("": ./out/<scenario name>).
   std::string out;
   // A group agent's group.

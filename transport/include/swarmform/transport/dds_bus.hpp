@@ -2,7 +2,9 @@
 // DDS header is included here or anywhere outside transport/src.
 #pragma once
 
+#include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -43,13 +45,30 @@ void validate(const BusOptions& options);
 // Messages this process wrote are never delivered back to it (as with MemoryHub). Each
 // group's commands have a topic of their own, so that a robot agent hears only its robots'
 // groups: a robot agent's bus follows them once the grouping passes through receive().
+// What a bus wrote and read: samples, and payload bytes (agents::payload_bytes).
+struct WireCounts {
+  std::uint64_t samples_written = 0, bytes_written = 0, samples_read = 0, bytes_read = 0;
+};
+
 class DdsBus : public agents::Bus {
  public:
   explicit DdsBus(const BusOptions& o) : role_(o.role), robots_(o.robots) {}
   // Deliver the commands of this group too (and, with no role, its states copies).
   virtual void follow_group(int group) = 0;
+  WireCounts counts() const {
+    return {written_.load(), bytes_written_.load(), read_.load(), bytes_read_.load()};
+  }
 
  protected:
+  // Counted on publish (from any thread) and on receive.
+  void count_written(const agents::Message& m) {
+    ++written_;
+    bytes_written_ += agents::payload_bytes(m);
+  }
+  void count_read(const std::vector<agents::Message>& messages) {
+    read_ += messages.size();
+    for (const auto& m : messages) bytes_read_ += agents::payload_bytes(m);
+  }
   // For a robot agent: follows the groups of its robots when a grouping is among `messages`.
   void follow_my_groups(const std::vector<agents::Message>& messages);
   std::optional<agents::Role> role_;
@@ -57,7 +76,13 @@ class DdsBus : public agents::Bus {
  private:
   std::vector<int> robots_;
   bool following_ = false;
+  std::atomic<std::uint64_t> written_{0}, bytes_written_{0}, read_{0}, bytes_read_{0};
 };
+
+// Writes {"role", "id", "steps", "samples_written", "bytes_written", "samples_read",
+// "bytes_read"} to `path` (the --stats of a process); throws InputError if it cannot.
+void write_wire_counts(const std::string& path, agents::Role role, int id, int steps,
+                       const WireCounts& counts);
 
 // A participant with a writer and a reader on every topic (idl/README.md). Throws
 // std::runtime_error if DDS refuses.

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -133,6 +134,13 @@ int run_distributed(const RunOptions& o) {
   const std::vector<std::vector<int>> layout =
       launch::robot_agent_layout(starts, group_of, per_agent);
   const int robot_agents = static_cast<int>(layout.size());
+  if (const int total = 1 + groups + robot_agents; total > kMaxParticipantsPerHost)
+    throw InputError(
+        "command line", "--robots-per-agent",
+        fmt::format("{} processes (1 coordinator, {} group agents, {} robot agents) are more DDS "
+                    "participants than one host can run on a domain ({}); host more robots per "
+                    "agent",
+                    total, groups, robot_agents, kMaxParticipantsPerHost));
   node::ProcessArgs common = common_args(o.scenario, seed, o.spec);
   // Probing fewer participant indices than the default is less discovery traffic, and faster.
   common.max_participants = std::min(kMaxParticipantsPerHost, 1 + groups + robot_agents + 8);
@@ -200,6 +208,13 @@ int run_launch_plan(const LaunchOptions& o) {
   fs::create_directories(logs);
   std::vector<std::string> peers;
   for (const auto& h : plan.hosts) peers.push_back(h.address);
+  for (const auto& entry : fs::directory_iterator(logs))  // counts of an earlier run
+    if (entry.path().string().find(".stats.json") != std::string::npos) fs::remove(entry.path());
+  const std::uint64_t seed = plan.seed.value_or(s.robots.seed);
+  const Points starts = make_starts(s, seed);
+  const std::vector<int> group_of = plan.spec.method == Method::kGrouped
+                                        ? group_starts(s, starts, seed)
+                                        : std::vector<int>(starts.size(), 0);
   int index = 0;
   std::vector<launch::ProcessSpec> procs;
   for (const auto& h : plan.hosts) {
@@ -223,29 +238,48 @@ int run_launch_plan(const LaunchOptions& o) {
     if (h.coordinator) {
       node::ProcessArgs a = common;
       a.out = dir.string();
+      a.stats = (logs / "coordinator.stats.json").string();
       add(Role::kCoordinator, a, "coordinator", "");
     }
     for (int g : h.groups) {
       node::ProcessArgs a = common;
       a.group = g;
+      a.stats = (logs / fmt::format("group_agent_{}.stats.json", g)).string();
       add(Role::kGroupAgent, a, fmt::format("group_agent {}", g),
           (logs / fmt::format("group_agent_{}.log", g)).string());
     }
-    const auto per_agent = static_cast<std::size_t>(h.robots_per_agent);
-    for (std::size_t i = 0; i < h.robots.size(); i += per_agent) {
+    // The host's robots laid out by group and place, as `swarmform run` does.
+    Points host_starts;
+    std::vector<int> host_groups;
+    for (int id : h.robots) {
+      host_starts.push_back(starts[static_cast<std::size_t>(id)]);
+      host_groups.push_back(group_of[static_cast<std::size_t>(id)]);
+    }
+    const auto agents = launch::robot_agent_layout(host_starts, host_groups, h.robots_per_agent);
+    const std::size_t on_host = agents.size() + h.groups.size() + (h.coordinator ? 1 : 0);
+    if (on_host > static_cast<std::size_t>(kMaxParticipantsPerHost))
+      throw InputError(o.plan, fmt::format("hosts[{}].robots_per_agent", &h - plan.hosts.data()),
+                       fmt::format("host {} would run {} processes, more DDS participants than "
+                                   "one host can run on a domain ({}); host more robots per agent",
+                                   h.name, on_host, kMaxParticipantsPerHost));
+    for (const auto& agent : agents) {
+      std::vector<int> ids;
+      for (int k : agent) ids.push_back(h.robots[static_cast<std::size_t>(k)]);
+      std::sort(ids.begin(), ids.end());
       node::ProcessArgs a = common;
-      std::vector<std::string> ids;
-      for (std::size_t j = i; j < std::min(h.robots.size(), i + per_agent); ++j)
-        ids.push_back(std::to_string(h.robots[j]));
-      a.robots = fmt::format("{}", fmt::join(ids, ","));
-      add(Role::kRobotAgent, a, fmt::format("robot_agent {}", h.robots[i]),
-          (logs / fmt::format("robot_agent_{}.log", h.robots[i])).string());
+      a.robots = format_id_ranges(ids);
+      a.agent = ids.front();
+      a.stats = (logs / fmt::format("robot_agent_{}.stats.json", ids.front())).string();
+      add(Role::kRobotAgent, a, fmt::format("robot_agent {}", ids.front()),
+          (logs / fmt::format("robot_agent_{}.log", ids.front())).string());
     }
   }
   fmt::print("{}: starting {} processes of {} ({}), DDS {}, domain {}\n", s.name, procs.size(),
              o.plan, o.host.empty() ? "every host" : "host " + o.host, to_string(plan.spec.dds),
              plan.spec.domain);
-  return launch_and_report(procs, logs, o.verbose);
+  const int code = launch_and_report(procs, logs, o.verbose);
+  report_wire(dir, s.robots.count);  // this host's processes only, when run per host
+  return code;
 }
 
 }  // namespace swarmform::cli

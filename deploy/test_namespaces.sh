@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
-# The multi-host test: three network namespaces stand for three hosts, joined by veth pairs
-# to a bridge on a private /24 that exists only inside them. The coordinator and the group
-# agents run on one, the robot agents on the other two, over DDS between the namespaces.
-# The trajectory must equal `swarmform sim`'s. Everything it made is removed at the end.
-# Usage: test_namespaces.sh SWARMFORM SOURCE_DIR WORK_DIR DOMAIN [DDS]
+# The multi-host test: network namespaces stand for hosts, joined by veth pairs to a bridge
+# on a private /24 that exists only inside them. The coordinator and the group agents run on
+# one, the robot agents on the others, over DDS between the namespaces. The trajectory must
+# equal `swarmform sim`'s. Everything it made is removed at the end.
+# Usage: test_namespaces.sh SWARMFORM SOURCE_DIR WORK_DIR DOMAIN [DDS] [SCENARIO ROBOT_HOSTS]
+#   default: ZZU on 3 namespaces; with a scenario, its groups are dealt out to ROBOT_HOSTS
+#   robot hosts in turn (from `swarmform plan`), so each host holds whole groups.
 set -euo pipefail
 cli=$1 src=$2 work=$3 domain=$4 dds=${5:-mixed}
+scenario=${6:-} robot_hosts=${7:-2}
 if [ "$(id -u)" -ne 0 ] || ! command -v ip >/dev/null; then echo "SKIP: needs root and iproute2"; exit 77; fi
 tag=sf$$                       # unique names: parallel runs do not collide
 net=10.213.$(( $$ % 200 + 20 ))  # a private /24 that only the namespaces know
-ns=("${tag}a" "${tag}b" "${tag}c")
+ns=("${tag}a")
+for ((h = 1; h <= robot_hosts; h++)); do ns+=("${tag}h$h"); done
 cleanup() {
   for n in "${ns[@]}"; do ip netns pids "$n" 2>/dev/null | xargs -r kill -9 2>/dev/null || true; done
   for n in "${ns[@]}"; do ip netns del "$n" 2>/dev/null || true; done
@@ -23,7 +27,7 @@ ip -n "${ns[0]}" link add br0 type bridge
 ip -n "${ns[0]}" link set br0 up
 ip -n "${ns[0]}" addr add "$net.1/24" dev br0
 i=2
-for n in "${ns[1]}" "${ns[2]}"; do
+for n in "${ns[@]:1}"; do
   ip link add "${tag}p$i" type veth peer name "${tag}q$i"
   ip link set "${tag}p$i" netns "${ns[0]}"
   ip link set "${tag}q$i" netns "$n"
@@ -34,9 +38,11 @@ for n in "${ns[1]}" "${ns[2]}"; do
   i=$((i + 1))
 done
 
-cat > "$work/plan.yaml" <<PLAN
+if [ -z "$scenario" ]; then
+  scenario=$src/scenarios/zzu.yaml
+  cat > "$work/plan.yaml" <<PLAN
 # Written by deploy/test_namespaces.sh: three hosts, each a network namespace.
-scenario: $src/scenarios/zzu.yaml
+scenario: $scenario
 dds: $dds
 domain: $domain
 hosts:
@@ -44,10 +50,30 @@ hosts:
   - {name: b, address: $net.2, netns: ${ns[1]}, robots: 0-15, robots_per_agent: 8}
   - {name: c, address: $net.3, netns: ${ns[2]}, robots: 16-31, robots_per_agent: 4}
 PLAN
+else
+  "$cli" plan "$scenario" --out "$work/planned" > /dev/null
+  python3 - "$work/planned/plan.json" "$scenario" "$dds" "$domain" "$net" "${ns[*]}" > "$work/plan.yaml" <<'PY'
+import json, sys
+plan, scenario, dds, domain, net, names = sys.argv[1:7]
+ns = names.split()
+groups = json.load(open(plan))["groups"]
+hosts = [[] for _ in ns[1:]]
+for i, g in enumerate(groups):
+    hosts[i % len(hosts)] += g["robots"]
+print(f"# Written by deploy/test_namespaces.sh: {len(ns)} hosts, each a network namespace.")
+print(f"scenario: {scenario}\ndds: {dds}\ndomain: {domain}\nhosts:")
+print(f"  - {{name: a, address: {net}.1, netns: {ns[0]}, coordinator: true, "
+      f"groups: 0-{len(groups) - 1}}}")
+for h, robots in enumerate(hosts):
+    print(f"  - {{name: h{h + 1}, address: {net}.{h + 2}, netns: {ns[h + 1]}, "
+          f"robots: {sorted(robots)}, robots_per_agent: 250}}")
+PY
+fi
 "$cli" launch "$work/plan.yaml" --out "$work/run" > "$work/launch.log" 2>&1 || { cat "$work/launch.log"; echo FAIL: the launch failed; exit 1; }
-"$cli" sim "$src/scenarios/zzu.yaml" --out "$work/sim" > /dev/null
+"$cli" sim "$scenario" --out "$work/sim" > /dev/null
+grep -h "steps/s\|wire:" "$work/launch.log" || true
 if cmp -s "$work/run/trajectory.csv" "$work/sim/trajectory.csv"; then
-  echo "PASS: 3 namespaces, $(grep -c . "$work/run/trajectory.csv") trajectory lines identical to swarmform sim"
+  echo "PASS: ${#ns[@]} namespaces, $(grep -c . "$work/run/trajectory.csv") trajectory lines identical to swarmform sim"
 else
   echo "FAIL: the trajectory differs from swarmform sim's"; exit 1
 fi

@@ -51,3 +51,15 @@ add_test(NAME Deploy.ThreeNamespacesMatchSim
          COMMAND ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/namespaces_test 121 mixed)
 set_tests_properties(Deploy.ThreeNamespacesMatchSim PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# The same at swarm scale: 2,000 robots of 20 groups on four namespaces (the coordinator and the
+# group agents on one, whole groups on each of three robot hosts), the whole formation. About
+# 100 s here; not in the sanitizer build, whose ManyCells test runs the same protocol at 600.
+if(NOT SWARMFORM_SANITIZE)
+  add_test(NAME Deploy.FourNamespaces2000RobotsMatchSim
+           COMMAND ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/namespaces4_test 123 cyclonedds
+                   ${PROJECT_SOURCE_DIR}/scenarios/swarm2000.yaml 3)
+  set_tests_properties(Deploy.FourNamespaces2000RobotsMatchSim PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+                       SKIP_RETURN_CODE 77)
+endif()

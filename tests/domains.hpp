@@ -19,4 +19,5 @@ inline constexpr int kInterrupt = 119;
 inline constexpr int kNoLeak = 120;      // tests/no_leak_test.sh
 inline constexpr int kNamespaces = 121;  // deploy/test_namespaces.sh
 inline constexpr int kManyCells = 122;
+inline constexpr int kNamespacesAtScale = 123;  // deploy/test_namespaces.sh, 2,000 robots
 }  // namespace swarmform::test_domain

@@ -267,7 +267,8 @@ TEST(Distributed, BadConfigurationIsExitCode2WithTheField) {
       {cli() + " run " + zzu + " --domain 300", "domain 300"},
       {cli() + " run " + zzu + " --robots-per-agent 0", "--robots-per-agent"},
       // 1 + 4 + 120 processes: more participants than a host can run on one domain.
-      {cli() + " run " + scenario("uncc600.yaml") + " --robots-per-agent 5", "participants"},
+      {cli() + " run " + scenario("uncc600.yaml") + " --robots-per-agent 5 --domain 125",
+       "participants"},
       {cli() + " run " + zzu + " --clock sometimes", "--clock"},
       {cli() + " run " + scenario("missing.yaml"), "missing.yaml"},
       {bin("coordinator") + " --scenario " + zzu + " --address 10.0.0.300", "address"},

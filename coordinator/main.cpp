@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     const auto dir = out_dir(args.out, p.scenario.name);
     auto bus_options = transport::BusOptions::for_role(agents::Role::kCoordinator, "coordinator",
                                                        p.vendor, p.domain, p.network);
+    bus_options.groups = group_count(p.scenario, p.method);
     auto bus = transport::open_bus(bus_options);
     agents::Coordinator coordinator(p.scenario, p.seed, p.method, p.clock);
     node::NodeOptions n = node::node_options(args, p, agents::Role::kCoordinator, 0);

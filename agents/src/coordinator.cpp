@@ -25,19 +25,21 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     return {};
   }
   const auto* s = std::get_if<States>(&m);
-  if (!s || s->group >= 0 || s->cell >= 0) return {};  // copies for others
+  // The group agents' copies: together they hold every robot once; cells are for the agents.
+  if (!s || s->group < 0 || s->cell >= 0) return {};
   if (step_ == 0 || done_ || s->step == 0) return {};
   check_states(*s, n_);
+  const int sender = s->agent * static_cast<int>(plan_.groups.size()) + s->group;
   if (clock_ == Clock::kRealtime) {
-    if (s->step <= live_.latest_step[s->agent]) return {};
-    live_.latest_step[s->agent] = s->step;
+    if (s->step <= live_.latest_step[sender]) return {};
+    live_.latest_step[sender] = s->step;
     for (std::size_t i = 0; i < s->robots.size(); ++i) {
       live_.states[static_cast<std::size_t>(s->robots[i])] = s->states[i];
       live_.goals[static_cast<std::size_t>(s->robots[i])] = s->goals[i];
     }
     return {};
   }
-  if (s->step < step_ || !lock_.seen.first(s->step, s->agent)) return {};
+  if (s->step < step_ || !lock_.seen.first(s->step, sender)) return {};
   lock_.states.add(s->step, s->robots, s->states, s->goals);
   std::vector<Message> out;
   while (!done_ && lock_.states.count(step_) >= n_) {
@@ -143,9 +145,14 @@ std::string Coordinator::waiting_for() const {
     return fmt::format("a Hello from {} robot(s): {}{}", count, missing, count > 8 ? ", ..." : "");
   }
   std::string missing;
-  for (const auto& [agent, robots] : agents_)
-    if (!lock_.seen.has(step_, agent))
-      missing += fmt::format("{}robot agent {}", missing.empty() ? "" : ", ", agent);
+  const std::vector<int> group_of = plan_.group_of_robot();
+  for (const auto& [agent, robots] : agents_) {
+    bool heard = true;  // from each group of its robots
+    for (int id : robots)
+      heard = heard && lock_.seen.has(step_, agent * static_cast<int>(plan_.groups.size()) +
+                                                 group_of[static_cast<std::size_t>(id)]);
+    if (!heard) missing += fmt::format("{}robot agent {}", missing.empty() ? "" : ", ", agent);
+  }
   for (std::size_t g = 0; g < plan_.groups.size(); ++g)
     if (!plans_.count(static_cast<int>(g)))
       missing += fmt::format("{}the plan of group agent {}", missing.empty() ? "" : ", ", g);

@@ -120,7 +120,8 @@ std::vector<Message> RobotAgent::step_mine(const Points& goals, StepMode mode) {
     before_goals_[static_cast<std::size_t>(robots_[j])] = goals[j];
   }
   std::vector<Message> out;
-  out.push_back(States{step_, agent_, robots_, after, goals, -1, -1});  // the coordinator's
+  // One copy per group of my robots (its group agent and the coordinator read it), one per
+  // cell (the robot agents near it).
   auto copy = [&](auto belongs, int group, int cell) {
     States s{step_, agent_, {}, {}, {}, group, cell};
     for (std::size_t j = 0; j < robots_.size(); ++j)

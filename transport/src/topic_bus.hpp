@@ -104,6 +104,9 @@ class TopicBus : public DdsBus {
     make_states_ = [make](const std::string& name) {
       return make(std::type_identity<agents::States>{}, name);
     };
+    if (o.role == agents::Role::kCoordinator)
+      for (int g = 0; g < o.groups; ++g)
+        topic(group_states_, g, group_states_topic_name(g)).open(true, false);
     if (o.role == agents::Role::kGroupAgent) {
       topic(commands_, o.group, command_topic_name(o.group)).open(false, true);
       topic(group_states_, o.group, group_states_topic_name(o.group)).open(true, false);

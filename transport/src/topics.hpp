@@ -39,7 +39,7 @@ inline constexpr const char* kCommandTopic = "swarmform_command";  // + "_<group
 inline std::string command_topic_name(int group) {
   return std::string(kCommandTopic) + "_" + std::to_string(group);
 }
-inline constexpr const char* kStatesTopic = "swarmform_states";  // the coordinator's copy
+inline constexpr const char* kStatesTopic = "swarmform_states";  // unrouted: tools only
 inline std::string group_states_topic_name(int group) {
   return std::string(kStatesTopic) + "_" + std::to_string(group);
 }
@@ -81,9 +81,8 @@ inline bool reads(const std::optional<agents::Role>& role, Topic t) {
   using agents::Role;
   if (!role) return true;
   switch (*role) {
-    case Role::kCoordinator:
-      return t == Topic::kHello || t == Topic::kPlan || t == Topic::kStates ||
-             t == Topic::kHeartbeat;
+    case Role::kCoordinator:  // and every group's states
+      return t == Topic::kHello || t == Topic::kPlan || t == Topic::kHeartbeat;
     case Role::kGroupAgent:  // and its group's states
       return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kControl ||
              t == Topic::kPulse;
@@ -103,7 +102,7 @@ inline bool writes(const std::optional<agents::Role>& role, Topic t) {
     case Role::kGroupAgent:
       return t == Topic::kPlan || t == Topic::kHeartbeat;  // and its group's commands
     case Role::kRobotAgent:  // and its groups' states and the cells of its robots
-      return t == Topic::kHello || t == Topic::kStates || t == Topic::kHeartbeat;
+      return t == Topic::kHello || t == Topic::kHeartbeat;
   }
   return true;
 }

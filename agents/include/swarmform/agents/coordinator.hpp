@@ -79,7 +79,7 @@ class Coordinator : public Agent {
   } lock_;
   // Realtime: the latest state and goal of every robot, judged every dt.
   struct Realtime {
-    std::map<int, int> latest_step;  // robot agent -> its latest step
+    std::map<int, int> latest_step;  // (robot agent, group) -> its latest step
     std::vector<MovingDisk> states;
     Points goals;
   } live_;

@@ -24,6 +24,7 @@ struct BusOptions {
   // None: every topic (tests, tools).
   std::optional<agents::Role> role;
   int group = 0;            // a group agent's group: it writes that group's commands
+  int groups = 0;           // the coordinator's: it reads the states of each of the groups
   std::vector<int> robots;  // a robot agent's robots: it reads their groups' commands
 
   static BusOptions for_role(agents::Role role, std::string name, Vendor vendor, int domain,

@@ -71,9 +71,12 @@ void report_wire(const fs::path& dir, int robots) {
   wire["bytes_written_per_robot_per_step"] = written_bytes / steps / robots;
   report["wire"] = wire;
   std::ofstream(report_file) << report.dump(1) << "\n";
-  fmt::print("wire: {:.0f} payload bytes delivered per robot per step ({:.0f} written)\n",
+  fmt::print("  wire: {:.0f} payload bytes delivered per robot per step ({:.0f} written)\n",
              wire["bytes_read_per_robot_per_step"].get<double>(),
              wire["bytes_written_per_robot_per_step"].get<double>());
+  // The player's path stays the last line, as the README promises.
+  if (fs::exists(dir / "player.html"))
+    fmt::print("  player: {}\n", fs::absolute(dir / "player.html").string());
 }
 
 int launch_and_report(const std::vector<launch::ProcessSpec>& procs, const fs::path& logs,

@@ -19,7 +19,7 @@ struct NodeOptions {
   std::chrono::milliseconds heartbeat_period{500};
   // A peer heard before and silent this long is lost: killed, stopped or cut off.
   std::chrono::milliseconds lost_after{2000};
-  // The run must have started (every robot present, every group planned) by then.
+  // The run must have started (every robot's Hello at the coordinator) by then.
   std::chrono::milliseconds start_timeout{30000};
   // A run whose pacing step (Agent::pacing_step) stays the same this long is stuck (a lost
   // sample, a peer that only pretends to be alive) and fails.

@@ -79,6 +79,23 @@ void report_wire(const fs::path& dir, int robots) {
     fmt::print("  player: {}\n", fs::absolute(dir / "player.html").string());
 }
 
+// The logs folder of a run, without the wire counts of an earlier one.
+fs::path fresh_logs(const fs::path& dir) {
+  const fs::path logs = dir / "logs";
+  fs::create_directories(logs);
+  for (const auto& entry : fs::directory_iterator(logs))
+    if (entry.path().string().find(".stats.json") != std::string::npos) fs::remove(entry.path());
+  return logs;
+}
+
+// The coordinator's grouping, made here too (it is deterministic) to lay out robot agents that
+// host more than one robot; without such agents (or groups) every robot is in group 0.
+std::vector<int> layout_groups(const Scenario& s, const Points& starts, std::uint64_t seed,
+                               Method method, bool shared_agents) {
+  return shared_agents && method == Method::kGrouped ? group_starts(s, starts, seed)
+                                                     : std::vector<int>(starts.size(), 0);
+}
+
 int launch_and_report(const std::vector<launch::ProcessSpec>& procs, const fs::path& logs,
                       bool verbose) {
   std::fflush(stdout);
@@ -123,17 +140,11 @@ int run_distributed(const RunOptions& o) {
                      fmt::format("{}: must be 1..{}", per_agent, n));
   const std::uint64_t seed = o.seed.value_or(s.robots.seed);
   const fs::path dir = out_dir(o.out, s.name);
-  const fs::path logs = dir / "logs";
-  fs::create_directories(logs);
-  for (const auto& entry : fs::directory_iterator(logs))  // counts of an earlier run
-    if (entry.path().string().find(".stats.json") != std::string::npos) fs::remove(entry.path());
+  const fs::path logs = fresh_logs(dir);
 
   const int groups = group_count(s, o.spec.method);
-  // The coordinator's grouping, made here too (it is deterministic) to lay out the robot agents.
   const Points starts = make_starts(s, seed);
-  const std::vector<int> group_of = per_agent > 1 && o.spec.method == Method::kGrouped
-                                        ? group_starts(s, starts, seed)
-                                        : std::vector<int>(n, 0);
+  const std::vector<int> group_of = layout_groups(s, starts, seed, o.spec.method, per_agent > 1);
   const std::vector<std::vector<int>> layout =
       launch::robot_agent_layout(starts, group_of, per_agent);
   const int robot_agents = static_cast<int>(layout.size());
@@ -207,17 +218,14 @@ int run_launch_plan(const LaunchOptions& o) {
   if (!found)
     throw InputError(o.plan, "--host", fmt::format("no host named '{}' in the plan", o.host));
   const fs::path dir = out_dir(o.out, s.name);
-  const fs::path logs = dir / "logs";
-  fs::create_directories(logs);
+  const fs::path logs = fresh_logs(dir);
   std::vector<std::string> peers;
   for (const auto& h : plan.hosts) peers.push_back(h.address);
-  for (const auto& entry : fs::directory_iterator(logs))  // counts of an earlier run
-    if (entry.path().string().find(".stats.json") != std::string::npos) fs::remove(entry.path());
   const std::uint64_t seed = plan.seed.value_or(s.robots.seed);
   const Points starts = make_starts(s, seed);
-  const std::vector<int> group_of = plan.spec.method == Method::kGrouped
-                                        ? group_starts(s, starts, seed)
-                                        : std::vector<int>(starts.size(), 0);
+  bool shared = false;
+  for (const auto& h : plan.hosts) shared = shared || h.robots_per_agent > 1;
+  const std::vector<int> group_of = layout_groups(s, starts, seed, plan.spec.method, shared);
   int index = 0;
   std::vector<launch::ProcessSpec> procs;
   for (const auto& h : plan.hosts) {

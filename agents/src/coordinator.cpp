@@ -73,6 +73,7 @@ std::vector<Message> Coordinator::on_hello(const Hello& hello) {
   live_.states = lock_.after = current_;
   live_.goals = lock_.goals = result_.goal;
   judge_.emplace(scenario_);
+  for (std::size_t i = 0; i < n_; ++i) everyone_.push_back(static_cast<int>(i));
   step_ = 1;
   started_at_ = std::chrono::steady_clock::now();
   return {GroupingMsg{plan_.group_of_robot(), starts_, plan_.goal_of_robot()}};
@@ -123,8 +124,7 @@ Verdict Coordinator::verdict_message(const std::vector<MovingDisk>& after,
   if (cells_.count() == 1) {
     v.states = after;
     v.goals = goals;
-    v.robots.resize(n_);
-    for (std::size_t i = 0; i < n_; ++i) v.robots[i] = static_cast<int>(i);
+    v.robots = everyone_;
   } else {
     v.cell_counts.assign(static_cast<std::size_t>(cells_.count()), 0);
     for (const auto& r : after)

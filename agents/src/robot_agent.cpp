@@ -104,8 +104,9 @@ void RobotAgent::on_neighbours(const States& s) {
 
 std::vector<int> RobotAgent::cells_of_interest() const {
   std::vector<char> near;
+  const double reach = step_reach(params_);
   for (int id : robots_)
-    cells_.cells_near(before_[static_cast<std::size_t>(id)].position, step_reach(params_), near);
+    cells_.cells_near(before_[static_cast<std::size_t>(id)].position, reach, near);
   std::vector<int> cells;
   for (std::size_t c = 0; c < near.size(); ++c)
     if (near[c]) cells.push_back(static_cast<int>(c));
@@ -119,27 +120,30 @@ std::vector<Message> RobotAgent::step_mine(const Points& goals, StepMode mode) {
     before_[static_cast<std::size_t>(robots_[j])] = after[j];
     before_goals_[static_cast<std::size_t>(robots_[j])] = goals[j];
   }
-  std::vector<Message> out;
   // One copy per group of my robots (its group agent and the coordinator read it), one per
-  // cell (the robot agents near it).
-  auto copy = [&](auto belongs, int group, int cell) {
-    States s{step_, agent_, {}, {}, {}, group, cell};
-    for (std::size_t j = 0; j < robots_.size(); ++j)
-      if (belongs(j)) {
-        s.robots.push_back(robots_[j]);
-        s.states.push_back(after[j]);
-        s.goals.push_back(goals[j]);
-      }
-    out.push_back(std::move(s));
+  // cell (the robot agents near it), each filled in one pass over my robots.
+  std::map<int, States> by_group, by_cell;
+  auto add = [&](States& s, std::size_t j) {
+    s.robots.push_back(robots_[j]);
+    s.states.push_back(after[j]);
+    s.goals.push_back(goals[j]);
   };
-  for (int g : groups_) copy([&](std::size_t j) { return group_of_[j] == g; }, g, -1);
-  if (cells_.count() > 1) {
-    std::set<int> mine;
-    for (const auto& a : after) mine.insert(cells_.cell_of(a.position));
-    for (int c : mine)
-      copy([&](std::size_t j) { return cells_.cell_of(after[j].position) == c; }, -1, c);
-    if (auto cells = cells_of_interest(); cells != interest_) {
-      interest_ = std::move(cells);
+  const bool cells = cells_.count() > 1;
+  if (cells) mine_per_cell_.assign(static_cast<std::size_t>(cells_.count()), 0);
+  for (std::size_t j = 0; j < robots_.size(); ++j) {
+    const int g = group_of_[j];
+    add(by_group.try_emplace(g, States{step_, agent_, {}, {}, {}, g, -1}).first->second, j);
+    if (!cells) continue;
+    const int c = cells_.cell_of(after[j].position);
+    ++mine_per_cell_[static_cast<std::size_t>(c)];
+    add(by_cell.try_emplace(c, States{step_, agent_, {}, {}, {}, -1, c}).first->second, j);
+  }
+  std::vector<Message> out;
+  for (auto& [g, s] : by_group) out.push_back(std::move(s));
+  for (auto& [c, s] : by_cell) out.push_back(std::move(s));
+  if (cells) {
+    if (auto interest = cells_of_interest(); interest != interest_) {
+      interest_ = std::move(interest);
       out.push_back(Interest{interest_});
     }
   }
@@ -164,15 +168,11 @@ bool RobotAgent::heard_every_neighbour(int step, const Verdict& v) const {
   if (cells_.count() == 1) return true;  // the verdict carries every state
   if (v.cell_counts.size() != static_cast<std::size_t>(cells_.count()))
     throw std::runtime_error("malformed Verdict message: cell counts");
-  std::vector<int> mine(v.cell_counts.size(), 0);
-  for (int id : robots_)
-    ++mine[static_cast<std::size_t>(
-        cells_.cell_of(before_[static_cast<std::size_t>(id)].position))];
   const auto it = lock_.heard.find(step);
   for (int c : interest_) {
-    const int heard = it == lock_.heard.end() ? 0 : it->second[static_cast<std::size_t>(c)];
-    if (heard < v.cell_counts[static_cast<std::size_t>(c)] - mine[static_cast<std::size_t>(c)])
-      return false;
+    const auto k = static_cast<std::size_t>(c);
+    const int heard = it == lock_.heard.end() ? 0 : it->second[k];
+    if (heard < v.cell_counts[k] - mine_per_cell_[k]) return false;
   }
   return true;
 }
@@ -195,13 +195,15 @@ std::vector<Message> RobotAgent::try_step() {
       if (!heard_every_neighbour(step_ - 1, v->second)) break;
       mode = v->second.next;
       // The neighbours: every robot after step k-1, or those of my cells, and mine, exact.
-      known_ = robots_;
       if (cells_.count() == 1) {
-        StepStates all;
-        all.add(v->second.step, v->second.robots, v->second.states, v->second.goals);
-        known_.clear();
-        all.take(v->second.step, before_, before_goals_, &known_);
+        const Verdict& all = v->second;
+        for (std::size_t i = 0; i < all.robots.size(); ++i) {
+          before_[static_cast<std::size_t>(all.robots[i])] = all.states[i];
+          before_goals_[static_cast<std::size_t>(all.robots[i])] = all.goals[i];
+        }
+        known_ = all.robots;
       } else {
+        known_ = robots_;
         lock_.neighbours.take(step_ - 1, before_, before_goals_, &known_);
       }
       lock_.verdicts.erase(v);

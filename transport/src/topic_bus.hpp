@@ -120,14 +120,15 @@ class TopicBus : public DdsBus {
   template <class M>
   using TopicMap = std::map<int, std::unique_ptr<TopicT<M>>>;
   // The topic of a group's commands, a group's states or a cell, made when first needed.
-  TopicT<agents::Command>& topic(TopicMap<agents::Command>& map, int key, const std::string& name) {
+  template <class M>
+  TopicT<M>& topic(TopicMap<M>& map, int key, const std::string& name) {
     auto& t = map[key];
-    if (!t) t = make_command_(name);
-    return *t;
-  }
-  TopicT<agents::States>& topic(TopicMap<agents::States>& map, int key, const std::string& name) {
-    auto& t = map[key];
-    if (!t) t = make_states_(name);
+    if (!t) {
+      if constexpr (std::is_same_v<M, agents::Command>)
+        t = make_command_(name);
+      else
+        t = make_states_(name);
+    }
     return *t;
   }
   // The same, with a writer. A group agent's own command writer is opened with the bus; a

@@ -66,6 +66,7 @@ class Coordinator : public Agent {
   std::optional<std::chrono::steady_clock::time_point> started_at_;
   std::optional<StepJudge> judge_;
   CellGrid cells_;
+  std::vector<int> everyone_;        // 0..n-1: a single-cell verdict names every robot
   StepJudge::Verdict verdict_;       // on the last step
   std::vector<MovingDisk> current_;  // every robot after the last step
   SimResult result_;

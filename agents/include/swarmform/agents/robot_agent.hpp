@@ -54,8 +54,9 @@ class RobotAgent : public Agent {
   std::vector<MovingDisk> before_;
   Points before_goals_;
   std::vector<int> known_;
-  std::vector<int> interest_;   // cells, as last told to the bus
-  std::vector<Message> early_;  // what came before the grouping, handled after it
+  std::vector<int> interest_;       // cells, as last told to the bus
+  std::vector<int> mine_per_cell_;  // my robots in each cell, after step_ - 1
+  std::vector<Message> early_;      // what came before the grouping, handled after it
 
   // Lock step: step k waits for Command{k} of every group of my robots and, from step 2 on,
   // for the verdict on step k-1 and every neighbour's state after it.

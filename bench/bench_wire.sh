@@ -4,6 +4,7 @@
 # per step. Scenarios of N robots in letters of 100 at random starts, in a workspace that
 # grows with N, each stepped a fixed number of steps (planning and startup not counted).
 # Usage: bench/bench_wire.sh [STEPS] [N ...]   (default: 200 steps; 500 2000 10000 robots)
+# RUN_ARGS="--robots-per-agent 1000 --groups-per-agent 20" passes a layout to `swarmform run`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 steps=${1:-200}
@@ -35,7 +36,8 @@ for n in "${sizes[@]}"; do
     echo "solver: {max_nodes: 2000000}"
   } >"$f"
   "$bin" sim "$f" --out "$work/sim$n" >/dev/null 2>&1 || true
-  "$bin" run "$f" --domain 200 --out "$work/run$n" >"$work/run$n.log" 2>&1 || true
+  # shellcheck disable=SC2086  # RUN_ARGS is a list of options
+  "$bin" run "$f" --domain 200 --out "$work/run$n" ${RUN_ARGS:-} >"$work/run$n.log" 2>&1 || true
   python3 - "$work" "$n" "$k" <<'PY'
 import json, sys, filecmp
 work, n, k = sys.argv[1], sys.argv[2], sys.argv[3]

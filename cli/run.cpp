@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <numeric>
 
 #include "swarmform/error.hpp"
 #include "swarmform/launch/launcher.hpp"
@@ -24,6 +25,10 @@ namespace fs = std::filesystem;
 using agents::Role;
 
 namespace {
+
+// Up to this many groups get a group agent each by default; beyond, groups share this many
+// agents: on a small host fewer processes are fewer wake-ups a step (docs/results.md).
+constexpr int kDefaultGroupAgents = 8;
 
 std::string program(Role role) {
   const char* name = role == Role::kCoordinator  ? "coordinator"
@@ -119,6 +124,10 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
                         "the DDS of every process, or mixed (processes alternate)");
   cmd->add_option("--robots-per-agent", o.robots_per_agent,
                   "robots hosted by one robot agent (default: 1 up to 64 robots, else 8 agents)");
+  cmd->add_option("--groups-per-agent", o.groups_per_agent,
+                  fmt::format("groups hosted by one group agent (default: 1 up to {} groups, "
+                              "else {} agents)",
+                              kDefaultGroupAgents, kDefaultGroupAgents));
   node::add_enum_option(*cmd, "--clock", o.spec.clock,
                         "lockstep: every step waits for its inputs (the result of sim); "
                         "realtime: robots move every dt of wall time on the latest data");
@@ -138,26 +147,40 @@ int run_distributed(const RunOptions& o) {
   if (per_agent < 1 || per_agent > n)
     throw InputError("command line", "--robots-per-agent",
                      fmt::format("{}: must be 1..{}", per_agent, n));
+  const int groups = group_count(s, o.spec.method);
+  const int groups_per_agent =
+      o.groups_per_agent.value_or((groups + kDefaultGroupAgents - 1) / kDefaultGroupAgents);
+  if (groups_per_agent < 1 || groups_per_agent > groups)
+    throw InputError("command line", "--groups-per-agent",
+                     fmt::format("{}: must be 1..{} (this run has {} group(s))", groups_per_agent,
+                                 groups, groups));
+  std::vector<int> all_groups(static_cast<std::size_t>(groups));
+  std::iota(all_groups.begin(), all_groups.end(), 0);
+  const auto group_agents = launch::group_agent_layout(all_groups, groups_per_agent);
   const std::uint64_t seed = o.seed.value_or(s.robots.seed);
   const fs::path dir = out_dir(o.out, s.name);
   const fs::path logs = fresh_logs(dir);
 
-  const int groups = group_count(s, o.spec.method);
   const Points starts = make_starts(s, seed);
   const std::vector<int> group_of = layout_groups(s, starts, seed, o.spec.method, per_agent > 1);
   const std::vector<std::vector<int>> layout =
       launch::robot_agent_layout(starts, group_of, per_agent);
   const int robot_agents = static_cast<int>(layout.size());
-  if (const int total = 1 + groups + robot_agents; total > kMaxParticipantsPerHost)
+  const int group_agent_count = static_cast<int>(group_agents.size());
+  if (const int total = 1 + group_agent_count + robot_agents; total > kMaxParticipantsPerHost) {
+    const bool robots_most = robot_agents >= group_agent_count;
     throw InputError(
-        "command line", "--robots-per-agent",
+        "command line", robots_most ? "--robots-per-agent" : "--groups-per-agent",
         fmt::format("{} processes (1 coordinator, {} group agents, {} robot agents) are more DDS "
-                    "participants than one host can run on a domain ({}); host more robots per "
+                    "participants than one host can run on a domain ({}); host more {} per "
                     "agent",
-                    total, groups, robot_agents, kMaxParticipantsPerHost));
+                    total, group_agent_count, robot_agents, kMaxParticipantsPerHost,
+                    robots_most ? "robots" : "groups"));
+  }
   node::ProcessArgs common = common_args(o.scenario, seed, o.spec);
   // Probing fewer participant indices than the default is less discovery traffic, and faster.
-  common.max_participants = std::min(kMaxParticipantsPerHost, 1 + groups + robot_agents + 8);
+  common.max_participants =
+      std::min(kMaxParticipantsPerHost, 1 + group_agent_count + robot_agents + 8);
   int index = 0;  // mixed: processes alternate vendors
   auto args = [&] {
     node::ProcessArgs a = common;
@@ -173,11 +196,12 @@ int run_distributed(const RunOptions& o) {
                    .argv = node::to_argv(program(Role::kCoordinator), c, Role::kCoordinator),
                    .coordinator = true,
                    .log = ""});
-  for (int g = 0; g < groups; ++g) {
+  for (const auto& hosted : group_agents) {
     node::ProcessArgs a = args();
-    a.group = g;
+    a.groups = format_id_ranges(hosted);
+    const int g = hosted.front();
     a.stats = stats(fmt::format("group_agent_{}", g));
-    procs.push_back({.name = fmt::format("group_agent {}", g),
+    procs.push_back({.name = fmt::format("group_agent {} (groups {})", g, a.groups),
                      .argv = node::to_argv(program(Role::kGroupAgent), a, Role::kGroupAgent),
                      .coordinator = false,
                      .log = (logs / fmt::format("group_agent_{}.log", g)).string()});
@@ -195,7 +219,7 @@ int run_distributed(const RunOptions& o) {
   fmt::print(
       "{}: starting {} processes on this host (1 coordinator, {} group agent(s), {} robot "
       "agent(s)), DDS {}, domain {}, clock {}\n",
-      s.name, procs.size(), groups, robot_agents, to_string(o.spec.dds), o.spec.domain,
+      s.name, procs.size(), group_agent_count, robot_agents, to_string(o.spec.dds), o.spec.domain,
       to_string(o.spec.clock));
   const int code = launch_and_report(procs, logs, o.verbose);
   report_wire(dir, n);
@@ -252,12 +276,15 @@ int run_launch_plan(const LaunchOptions& o) {
       a.stats = (logs / "coordinator.stats.json").string();
       add(Role::kCoordinator, a, "coordinator", "");
     }
-    for (int g : h.groups) {
+    std::vector<int> host_group_ids = h.groups;
+    std::sort(host_group_ids.begin(), host_group_ids.end());
+    const auto group_agents = launch::group_agent_layout(host_group_ids, h.groups_per_agent);
+    for (const auto& hosted : group_agents) {
       node::ProcessArgs a = common;
-      a.group = g;
-      a.stats = (logs / fmt::format("group_agent_{}.stats.json", g)).string();
-      add(Role::kGroupAgent, a, fmt::format("group_agent {}", g),
-          (logs / fmt::format("group_agent_{}.log", g)).string());
+      a.groups = format_id_ranges(hosted);
+      a.stats = (logs / fmt::format("group_agent_{}.stats.json", hosted.front())).string();
+      add(Role::kGroupAgent, a, fmt::format("group_agent {}", hosted.front()),
+          (logs / fmt::format("group_agent_{}.log", hosted.front())).string());
     }
     // The host's robots laid out by group and place, as `swarmform run` does.
     Points host_starts;
@@ -267,12 +294,18 @@ int run_launch_plan(const LaunchOptions& o) {
       host_groups.push_back(group_of[static_cast<std::size_t>(id)]);
     }
     const auto agents = launch::robot_agent_layout(host_starts, host_groups, h.robots_per_agent);
-    const std::size_t on_host = agents.size() + h.groups.size() + (h.coordinator ? 1 : 0);
-    if (on_host > static_cast<std::size_t>(kMaxParticipantsPerHost))
-      throw InputError(o.plan, fmt::format("hosts[{}].robots_per_agent", &h - plan.hosts.data()),
-                       fmt::format("host {} would run {} processes, more DDS participants than "
-                                   "one host can run on a domain ({}); host more robots per agent",
-                                   h.name, on_host, kMaxParticipantsPerHost));
+    const std::size_t on_host = agents.size() + group_agents.size() + (h.coordinator ? 1 : 0);
+    if (on_host > static_cast<std::size_t>(kMaxParticipantsPerHost)) {
+      const bool robots_most = agents.size() >= group_agents.size();
+      throw InputError(o.plan,
+                       fmt::format("hosts[{}].{}", &h - plan.hosts.data(),
+                                   robots_most ? "robots_per_agent" : "groups_per_agent"),
+                       fmt::format("host {} would run {} processes ({} group agents, {} robot "
+                                   "agents), more DDS participants than one host can run on a "
+                                   "domain ({}); host more {} per agent",
+                                   h.name, on_host, group_agents.size(), agents.size(),
+                                   kMaxParticipantsPerHost, robots_most ? "robots" : "groups"));
+    }
     for (const auto& agent : agents) {
       std::vector<int> ids;
       for (int k : agent) ids.push_back(h.robots[static_cast<std::size_t>(k)]);

@@ -16,6 +16,7 @@ struct RunOptions {
   std::optional<std::uint64_t> seed;
   RunSpec spec;  // method, clock, dds (Cyclone DDS: the fastest here, docs/results.md), domain
   std::optional<int> robots_per_agent;
+  std::optional<int> groups_per_agent;
   std::string out;
   bool verbose = false;
 };

@@ -1,38 +1,52 @@
-// A group agent of a distributed run: takes its group's optimal pattern from the grouping,
-// then steers its robots every step.
+// A group agent of a distributed run: takes its groups' optimal patterns from the grouping,
+// then steers their robots every step.
 #include <fmt/format.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <thread>
 
 #include "swarmform/agents/group_agent.hpp"
 #include "swarmform/error.hpp"
 #include "swarmform/node/process.hpp"
+#include "swarmform/parse.hpp"
 #include "swarmform/transport/dds_bus.hpp"
 
 using namespace swarmform;
 
 int main(int argc, char** argv) {
-  CLI::App app{"swarmform group agent: plans one group's pattern and steers its robots",
-               "group_agent"};
+  CLI::App app{"swarmform group agent: steers the robots of one group or several", "group_agent"};
   node::ProcessArgs args;
   node::add_process_options(app, args, agents::Role::kGroupAgent);
   node::exit_now(node::guarded_main(app, argc, argv, [&] {
     const node::Process p = node::resolve(args);
-    const int group = args.group, groups = group_count(p.scenario, p.method);
-    if (group < 0 || group >= groups)
+    const int groups = group_count(p.scenario, p.method);
+    std::vector<int> hosted;
+    try {
+      hosted = parse_id_ranges(args.groups, groups);
+    } catch (const std::invalid_argument& e) {
       throw InputError(
           "command line", "--group",
-          fmt::format("{} is not a group: this run has groups 0..{}", group, groups - 1));
+          fmt::format("'{}': {} (this run has groups 0..{})", args.groups, e.what(), groups - 1));
+    }
+    // Its id, in heartbeats and messages, is its first group.
+    const int id = *std::min_element(hosted.begin(), hosted.end());
     auto bus_options = transport::BusOptions::for_role(agents::Role::kGroupAgent,
-                                                       fmt::format("group_agent {}", group),
-                                                       p.vendor, p.domain, p.network);
-    bus_options.group = group;
+                                                       fmt::format("group_agent {}", id), p.vendor,
+                                                       p.domain, p.network);
+    bus_options.hosted = hosted;
     auto bus = transport::open_bus(bus_options);
-    agents::GroupAgent agent(p.scenario, group, p.clock);
+    // Several groups are assigned in parallel, on every core (docs/distributed.md).
+    const int threads = hosted.size() >= 4
+                            ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
+                            : 1;
+    agents::GroupAgent agent(p.scenario, hosted, p.clock, threads);
     const node::NodeResult r =
-        node::run_node(agent, *bus, node::node_options(args, p, agents::Role::kGroupAgent, group));
+        node::run_node(agent, *bus, node::node_options(args, p, agents::Role::kGroupAgent, id));
     if (!args.stats.empty())
-      transport::write_wire_counts(args.stats, agents::Role::kGroupAgent, group, agent.last_step(),
+      transport::write_wire_counts(args.stats, agents::Role::kGroupAgent, id, agent.last_step(),
                                    bus->counts());
-    if (!r.ok) fmt::print(stderr, "group_agent {}: {}\n", group, r.failure);
+    if (!r.ok) fmt::print(stderr, "group_agent {}: {}\n", id, r.failure);
     return r.ok ? kExitDone : r.bad_input ? kExitBadInput : kExitNotFormed;
   }));
 }

@@ -2,7 +2,9 @@
 // moves them every step with ORCA against all their neighbours.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <stdexcept>
+#include <thread>
 
 #include "swarmform/agents/robot_agent.hpp"
 #include "swarmform/error.hpp"
@@ -34,7 +36,10 @@ int main(int argc, char** argv) {
                                                        p.domain, p.network);
     bus_options.robots = ids;
     auto bus = transport::open_bus(bus_options);
-    agents::RobotAgent agent(p.scenario, id, ids, starts, p.clock);
+    // Many robots are stepped in parallel, on every core, as `swarmform sim` does.
+    const int threads =
+        ids.size() >= 256 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : 1;
+    agents::RobotAgent agent(p.scenario, id, ids, starts, p.clock, threads);
     const node::NodeResult r =
         node::run_node(agent, *bus, node::node_options(args, p, agents::Role::kRobotAgent, id));
     if (!args.stats.empty())

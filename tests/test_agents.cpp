@@ -2,6 +2,7 @@
 // separate state machines over an in-memory bus must reproduce `swarmform sim` exactly.
 #include <gtest/gtest.h>
 
+#include "swarmform/agents/group_agent.hpp"
 #include "swarmform/agents/in_process.hpp"
 #include "swarmform/cells.hpp"
 
@@ -76,4 +77,25 @@ TEST(Agents, ManyCellsStillReproduceSimBitForBit) {
     SCOPED_TRACE(testing::Message() << per_agent << " robots per agent");
     expect_same(agents::run_in_process(s, 1, Method::kGrouped, per_agent).result, sim);
   }
+}
+
+TEST(Agents, GroupAgentsHostingSeveralGroupsReproduceSim) {
+  // UNCC's 4 groups in agents of 2 and of all 4, ZZU's 3 in agents of 2 (one agent of 2, one
+  // of 1): the hosting changes the messages' senders, never the steps.
+  Scenario uncc = scenario("uncc600.yaml");
+  uncc.controller.max_steps = 150;
+  const SimResult uncc_sim = simulate(uncc, make_plan(uncc, 1, Method::kGrouped));
+  for (int per_agent : {2, 4}) {
+    SCOPED_TRACE(testing::Message() << per_agent << " groups per agent");
+    expect_same(agents::run_in_process(uncc, 1, Method::kGrouped, 150, per_agent).result, uncc_sim);
+  }
+  const Scenario zzu = scenario("zzu.yaml");
+  const auto run = agents::run_in_process(zzu, 3, Method::kGrouped, 8, 2);
+  expect_same(run.result, simulate(zzu, make_plan(zzu, 3, Method::kGrouped)));
+  EXPECT_TRUE(run.result.formed);
+}
+
+TEST(Agents, AGroupAgentRefusesNoGroups) {
+  const Scenario zzu = scenario("zzu.yaml");
+  EXPECT_THROW(agents::GroupAgent(zzu, {}, Clock::kLockstep), std::invalid_argument);
 }

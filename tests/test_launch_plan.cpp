@@ -53,7 +53,8 @@ TEST_F(LaunchPlanTest, GoodPlanLoadsTypedWithItsScenario) {
   const std::string path = write(
       "scenario: scene.yaml\nseed: 4\nmethod: grouped\ndds: mixed\nclock: realtime\ndomain: 9\n"
       "hosts:\n" +
-      kBase + "\n  - {name: rack, address: 10.0.0.2, robots: [0, 1, \"2-4\"], " +
+      kBase.substr(0, kBase.size() - 1) + ", groups_per_agent: 2}" +
+      "\n  - {name: rack, address: 10.0.0.2, robots: [0, 1, \"2-4\"], " +
       "robots_per_agent: 2, netns: ns1}\n");
   const LaunchPlan p = load_plan(path);
   EXPECT_EQ(p.file, path);
@@ -70,6 +71,7 @@ TEST_F(LaunchPlanTest, GoodPlanLoadsTypedWithItsScenario) {
   EXPECT_EQ(p.hosts[0].name, "base");
   EXPECT_TRUE(p.hosts[0].coordinator);
   EXPECT_EQ(p.hosts[0].groups, (std::vector<int>{0, 1}));
+  EXPECT_EQ(p.hosts[0].groups_per_agent, 2);
   EXPECT_TRUE(p.hosts[0].robots.empty());
   EXPECT_EQ(p.hosts[1].address, "10.0.0.2");
   EXPECT_EQ(p.hosts[1].netns, "ns1");
@@ -90,6 +92,7 @@ TEST_F(LaunchPlanTest, DefaultsScalarIdsAndWhole) {
   EXPECT_EQ(p.spec.domain, 0);
   ASSERT_EQ(p.hosts.size(), 3u);
   EXPECT_EQ(p.hosts[0].groups, (std::vector<int>{0}));
+  EXPECT_EQ(p.hosts[0].groups_per_agent, 1);
   EXPECT_EQ(p.hosts[1].robots, (std::vector<int>{0, 1, 3, 2}));
   EXPECT_EQ(p.hosts[2].robots, (std::vector<int>{4}));
 }
@@ -126,6 +129,10 @@ TEST_F(LaunchPlanTest, BadPlansNameFileFieldAndLine) {
        "'a': expected numbers or ranges", 4},
       {plan("", kBase, rack + "10.0.0.2, robots: 0-4, robots_per_agent: 0}"),
        "hosts[1].robots_per_agent", "must be between 1 and", 4},
+      {plan("",
+            "  - {name: base, address: 10.0.0.1, coordinator: true, groups: 0-1, "
+            "groups_per_agent: -3}"),
+       "hosts[0].groups_per_agent", "must be between 1 and", 3},
       {plan("", kBase, "  - {address: 10.0.0.2, robots: 0-4}"), "hosts[1].name", "is required", 4},
       {"scenario: nothere.yaml\nhosts: []\n", "scenario", "nothere.yaml' is not a file", 1},
       {"scenario: scene.yaml\nhosts: []\n", "hosts", "must be a non-empty list", 2},

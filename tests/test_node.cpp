@@ -34,7 +34,7 @@ void expect_same(const ProcessArgs& x, const ProcessArgs& y) {
   EXPECT_EQ(x.start_timeout_s, y.start_timeout_s);
   EXPECT_EQ(x.stats, y.stats);
   EXPECT_EQ(x.out, y.out);
-  EXPECT_EQ(x.group, y.group);
+  EXPECT_EQ(x.groups, y.groups);
   EXPECT_EQ(x.robots, y.robots);
   EXPECT_EQ(x.agent, y.agent);
 }
@@ -57,7 +57,7 @@ TEST(Node, WrittenArgumentsParseBackForEveryRole) {
   c.out = "/tmp/out dir";
   expect_same(parse(to_argv("coordinator", c, Role::kCoordinator), Role::kCoordinator), c);
   ProcessArgs g = a;
-  g.group = 2;
+  g.groups = "2-4,7";
   expect_same(parse(to_argv("group_agent", g, Role::kGroupAgent), Role::kGroupAgent), g);
   ProcessArgs r = a;
   r.robots = "0-3,8";

@@ -25,7 +25,8 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     return {};
   }
   const auto* s = std::get_if<States>(&m);
-  // The group agents' copies: together they hold every robot once; cells are for the agents.
+  // The group agents' copies (`group` names the group agent): together they hold every robot
+  // once; cells are for the robot agents.
   if (!s || s->group < 0 || s->cell >= 0) return {};
   if (step_ == 0 || done_ || s->step == 0) return {};
   check_states(*s, n_);
@@ -41,10 +42,12 @@ std::vector<Message> Coordinator::handle(const Message& m) {
   }
   if (s->step < step_ || !lock_.seen.first(s->step, sender)) return {};
   lock_.states.add(s->step, s->robots, s->states, s->goals);
+  if (s->step == step_) lock_.heard[s->agent] += s->robots.size();
   std::vector<Message> out;
   while (!done_ && lock_.states.count(step_) >= n_) {
     lock_.states.take(step_, lock_.after, lock_.goals);
     lock_.seen.forget_before(step_ + 1);
+    lock_.heard.clear();  // the next step's states come only after its verdict
     for (auto& msg : finish_step(lock_.after, lock_.goals)) out.push_back(std::move(msg));
   }
   return out;
@@ -145,17 +148,14 @@ std::string Coordinator::waiting_for() const {
     return fmt::format("a Hello from {} robot(s): {}{}", count, missing, count > 8 ? ", ..." : "");
   }
   std::string missing;
-  const std::vector<int> group_of = plan_.group_of_robot();
   for (const auto& [agent, robots] : agents_) {
-    bool heard = true;  // from each group of its robots
-    for (int id : robots)
-      heard = heard && lock_.seen.has(step_, agent * static_cast<int>(plan_.groups.size()) +
-                                                 group_of[static_cast<std::size_t>(id)]);
-    if (!heard) missing += fmt::format("{}robot agent {}", missing.empty() ? "" : ", ", agent);
+    const auto it = lock_.heard.find(agent);
+    if (it == lock_.heard.end() || it->second < robots.size())
+      missing += fmt::format("{}robot agent {}", missing.empty() ? "" : ", ", agent);
   }
   for (std::size_t g = 0; g < plan_.groups.size(); ++g)
     if (!plans_.count(static_cast<int>(g)))
-      missing += fmt::format("{}the plan of group agent {}", missing.empty() ? "" : ", ", g);
+      missing += fmt::format("{}the plan of group {}", missing.empty() ? "" : ", ", g);
   return fmt::format("step {}: {}", step_, missing.empty() ? "nothing" : missing);
 }
 

@@ -2,92 +2,216 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <map>
+#include <optional>
 #include <stdexcept>
+
+#include "swarmform/parallel.hpp"
 
 namespace swarmform::agents {
 
-GroupAgent::GroupAgent(const Scenario& scenario, int group, Clock clock)
-    : scenario_(scenario),
-      group_(group),
-      clock_(clock),
-      n_(static_cast<std::size_t>(scenario.robots.count)) {}
+// One group's steering; the agent hands it its robots' part of each States sample.
+class GroupAgent::Steering {
+ public:
+  Steering(const Scenario& scenario, int group, int host, Clock clock)
+      : scenario_(scenario),
+        group_(group),
+        host_(host),
+        clock_(clock),
+        n_(static_cast<std::size_t>(scenario.robots.count)) {}
 
-std::vector<Message> GroupAgent::handle(const Message& m) {
-  if (const auto* g = std::get_if<GroupingMsg>(&m)) return on_grouping(*g);
-  if (const auto* c = std::get_if<Control>(&m)) {
-    if (c->stop) done_ = true;
-    return {};
-  }
-  const auto* s = std::get_if<States>(&m);
-  if (!s || s->group != group_ || s->step == 0 || !controller_) return {};
-  check_states(*s, n_);
-  if (clock_ == Clock::kRealtime) {
-    if (s->step <= live_.latest_step[s->agent]) return {};
-    live_.latest_step[s->agent] = s->step;
-    for (std::size_t i = 0; i < s->robots.size(); ++i)
-      before_[static_cast<std::size_t>(s->robots[i])] = s->states[i];
-    return {};
-  }
-  if (s->step < next_ - 1 || !lock_.seen.first(s->step, s->agent)) return {};
-  lock_.states.add(s->step, s->robots, s->states, s->goals);
-  return try_step();
-}
+  int group() const { return group_; }
+  int last_step() const { return next_ - 1; }
 
-std::vector<Message> GroupAgent::on_grouping(const GroupingMsg& g) {
-  if (controller_) return {};
-  if (g.starts.size() != n_ || g.group_of.size() != n_ || g.goals.size() != n_)
-    throw std::runtime_error("malformed Grouping message");
-  PlannedGroup mine;  // its robots in ascending id order, each with its planned goal
-  mine.id = group_;
-  for (std::size_t i = 0; i < n_; ++i)
-    if (g.group_of[i] == group_) {
-      mine.robots.push_back(static_cast<int>(i));
-      mine.goals.push_back(g.goals[i]);
+  std::vector<Message> on_grouping(const GroupingMsg& g) {
+    if (controller_) return {};
+    PlannedGroup mine;  // its robots in ascending id order, each with its planned goal
+    mine.id = group_;
+    for (std::size_t i = 0; i < n_; ++i)
+      if (g.group_of[i] == group_) {
+        mine.robots.push_back(static_cast<int>(i));
+        mine.goals.push_back(g.goals[i]);
+      }
+    if (mine.robots.empty())
+      throw std::runtime_error(fmt::format("the grouping gives group {} no robot", group_));
+    controller_.emplace(std::move(mine), ControllerParams::from(scenario_));
+    for (const auto& p : g.starts) before_.push_back(MovingDisk{p, Vec2::Zero()});
+    before_goals_ = g.starts;
+    std::vector<Message> out{
+        PlanMsg{group_, controller_->group().robots, controller_->group().goals}};
+    if (clock_ == Clock::kLockstep) out.push_back(command());  // step 1: from the starts
+    return out;
+  }
+
+  // Its robots of a States sample, at `at` in it.
+  void on_states(const States& s, const std::vector<std::size_t>& at) {
+    if (s.step == 0 || !controller_) return;
+    if (clock_ == Clock::kRealtime) {
+      if (s.step <= live_.latest_step[s.agent]) return;
+      live_.latest_step[s.agent] = s.step;
+      for (std::size_t i : at) before_[static_cast<std::size_t>(s.robots[i])] = s.states[i];
+      return;
     }
-  if (mine.robots.empty()) throw std::runtime_error("the grouping gives this group no robot");
-  controller_.emplace(std::move(mine), ControllerParams::from(scenario_));
-  for (const auto& p : g.starts) before_.push_back(MovingDisk{p, Vec2::Zero()});
-  before_goals_ = g.starts;
-  std::vector<Message> out{
-      PlanMsg{group_, controller_->group().robots, controller_->group().goals}};
-  if (clock_ == Clock::kLockstep) out.push_back(command(next_++));  // step 1: from the starts
-  return out;
-}
+    if (s.step < next_ - 1 || !lock_.seen.first(s.step, s.agent)) return;
+    std::vector<int> robots;
+    std::vector<MovingDisk> states;
+    Points goals;
+    for (std::size_t i : at) {
+      robots.push_back(s.robots[i]);
+      states.push_back(s.states[i]);
+      goals.push_back(s.goals[i]);
+    }
+    lock_.states.add(s.step, robots, states, goals);
+  }
 
-std::string GroupAgent::waiting_for() const {
-  if (!controller_) return "the grouping";
-  return fmt::format("step {}: states of step {} for {} of {} robots", next_, next_ - 1,
-                     lock_.states.count(next_ - 1), controller_->group().robots.size());
-}
-
-Command GroupAgent::command(int k) {
-  return Command{k, group_, controller_->group().robots, controller_->step(before_)};
-}
-
-// ---------------------------------------------------------------------------- lock step
-
-// Command{k} once each of its robots' states after step k-1 is in. The coordinator judges the
-// step; a command after the last one is never used.
-std::vector<Message> GroupAgent::try_step() {
-  std::vector<Message> out;
-  while (!done_ && lock_.states.count(next_ - 1) >= controller_->group().robots.size()) {
+  // Lock step: each of its robots' states after step next_ - 1 is in.
+  bool ready() const {
+    return controller_ && lock_.states.count(next_ - 1) >= controller_->group().robots.size();
+  }
+  void take_ready() {
     lock_.states.take(next_ - 1, before_, before_goals_);
     lock_.seen.forget_before(next_);
-    out.push_back(command(next_++));
+  }
+
+  std::string waiting_for() const {
+    if (!controller_) return "the grouping";
+    return fmt::format("group {}, step {}: states of step {} for {} of {} robots", group_, next_,
+                       next_ - 1, lock_.states.count(next_ - 1),
+                       controller_->group().robots.size());
+  }
+
+  bool planned() const { return controller_.has_value(); }
+
+  // Command{next_} from its robots' states after the step before (in before_). A command
+  // after the last step is never used: the coordinator judges.
+  Command command() {
+    return Command{next_++, group_, controller_->group().robots, controller_->step(before_), host_};
+  }
+
+ private:
+  const Scenario& scenario_;
+  int group_, host_;
+  Clock clock_;
+  std::size_t n_;
+  std::optional<GroupController> controller_;  // once the grouping is in
+  int next_ = 1;                               // the next step to command
+  std::vector<MovingDisk> before_;             // by robot id; its own robots only
+  Points before_goals_;
+
+  struct Lockstep {
+    StepStates states;
+    SeenOnce seen;
+  } lock_;
+  struct Realtime {
+    std::map<int, int> latest_step;  // robot agent -> its latest step
+  } live_;
+};
+
+GroupAgent::GroupAgent(const Scenario& scenario, std::vector<int> groups, Clock clock, int threads)
+    : scenario_(scenario), clock_(clock) {
+  if (groups.empty()) throw std::invalid_argument("a group agent needs at least one group");
+  std::sort(groups.begin(), groups.end());
+  id_ = groups.front();
+  slot_of_group_.assign(static_cast<std::size_t>(groups.back()) + 1, -1);
+  for (int g : groups) {
+    if (g < 0) throw std::invalid_argument("a group id is negative");
+    slot_of_group_[static_cast<std::size_t>(g)] = static_cast<int>(groups_.size());
+    groups_.push_back(std::make_unique<Steering>(scenario, g, id_, clock));
+  }
+  if (threads > 1 && groups_.size() > 1) pool_ = std::make_unique<ThreadPool>(threads);
+}
+
+GroupAgent::~GroupAgent() = default;
+
+std::vector<Message> GroupAgent::handle(const Message& m) {
+  std::vector<Message> out;
+  if (const auto* g = std::get_if<GroupingMsg>(&m)) {
+    if (!group_of_.empty()) return out;
+    const auto n = static_cast<std::size_t>(scenario_.robots.count);
+    if (g->starts.size() != n || g->group_of.size() != n || g->goals.size() != n)
+      throw std::runtime_error("malformed Grouping message");
+    group_of_ = g->group_of;
+    for (auto& s : groups_)
+      for (auto& o : s->on_grouping(*g)) out.push_back(std::move(o));
+    return out;
+  }
+  if (const auto* c = std::get_if<Control>(&m)) {
+    if (c->stop) done_ = true;
+    return out;
+  }
+  const auto* s = std::get_if<States>(&m);
+  // Copies for this agent; before a robot agent heard of this agent (realtime), it addresses
+  // a group of it by the group's id.
+  if (!s || s->group < 0 || s->cell >= 0 || group_of_.empty()) return out;
+  const auto to = static_cast<std::size_t>(s->group);
+  if (to >= slot_of_group_.size() || slot_of_group_[to] < 0) return out;
+  check_states(*s, group_of_.size());
+  // Each robot to the steering of its group; one pass, in the sample's order.
+  std::vector<std::vector<std::size_t>> at(groups_.size());
+  for (std::size_t i = 0; i < s->robots.size(); ++i) {
+    const auto g = static_cast<std::size_t>(group_of_[static_cast<std::size_t>(s->robots[i])]);
+    const int slot = g < slot_of_group_.size() ? slot_of_group_[g] : -1;
+    if (slot < 0)
+      throw std::runtime_error(
+          fmt::format("robot agent {} sent group agent {} robot {} of group {}", s->agent, id_,
+                      s->robots[i], g));
+    at[static_cast<std::size_t>(slot)].push_back(i);
+  }
+  for (std::size_t k = 0; k < groups_.size(); ++k)
+    if (!at[k].empty()) groups_[k]->on_states(*s, at[k]);
+  return out;
+}
+
+// Lock step: the commands of every group whose states are all in, assigned in parallel.
+std::vector<Message> GroupAgent::flush() {
+  std::vector<Message> out;
+  if (clock_ != Clock::kLockstep) return out;
+  while (!done_) {
+    std::vector<Steering*> ready;
+    for (auto& s : groups_)
+      if (s->ready()) ready.push_back(s.get());
+    if (ready.empty()) break;
+    for (auto* s : ready) s->take_ready();
+    for (auto& o : commands(ready)) out.push_back(std::move(o));
   }
   return out;
 }
 
-// ---------------------------------------------------------------------------- realtime
+std::vector<Message> GroupAgent::commands(const std::vector<Steering*>& ready) {
+  std::vector<Message> out(ready.size());
+  auto one = [&](std::size_t k) { out[k] = ready[k]->command(); };
+  if (pool_)
+    pool_->parallel_for(ready.size(), one);
+  else
+    for (std::size_t k = 0; k < ready.size(); ++k) one(k);
+  return out;
+}
+
+int GroupAgent::last_step() const {
+  int least = groups_.front()->last_step();
+  for (const auto& s : groups_) least = std::min(least, s->last_step());
+  return least;
+}
+
+// The group that is furthest behind.
+std::string GroupAgent::waiting_for() const {
+  const Steering* behind = groups_.front().get();
+  for (const auto& s : groups_)
+    if (s->last_step() < behind->last_step()) behind = s.get();
+  return behind->waiting_for();
+}
 
 std::chrono::microseconds GroupAgent::tick_period() const {
   return realtime_period(scenario_.controller.dt, clock_);
 }
 
-// Every dt, commands from the latest state of each of its robots.
+// Realtime: every dt, commands from the latest state of each robot of each of its groups.
 std::vector<Message> GroupAgent::tick() {
-  if (!controller_ || done_) return {};
-  return {command(next_++)};
+  if (done_ || group_of_.empty()) return {};
+  std::vector<Steering*> all;
+  for (auto& s : groups_) all.push_back(s.get());
+  return commands(all);
 }
 
 }  // namespace swarmform::agents

@@ -33,7 +33,7 @@ class MemoryEndpoint : public Bus {
 std::unique_ptr<Bus> MemoryHub::endpoint() { return std::make_unique<MemoryEndpoint>(*this); }
 
 InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method method,
-                            int robots_per_agent) {
+                            int robots_per_agent, int groups_per_agent) {
   const auto t0 = std::chrono::steady_clock::now();
   MemoryHub hub;
   const Points starts = make_starts(scenario, seed);
@@ -41,9 +41,13 @@ InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method
   auto coordinator = std::make_unique<Coordinator>(scenario, seed, method, Clock::kLockstep);
   Coordinator* coord = coordinator.get();
   agents.emplace_back(std::move(coordinator), hub.endpoint());
-  for (int g = 0; g < group_count(scenario, method); ++g)
-    agents.emplace_back(std::make_unique<GroupAgent>(scenario, g, Clock::kLockstep),
+  const int groups = group_count(scenario, method);
+  for (int first = 0; first < groups; first += groups_per_agent) {
+    std::vector<int> hosted;
+    for (int g = first; g < std::min(groups, first + groups_per_agent); ++g) hosted.push_back(g);
+    agents.emplace_back(std::make_unique<GroupAgent>(scenario, hosted, Clock::kLockstep),
                         hub.endpoint());
+  }
   const int n = scenario.robots.count;
   for (int first = 0, agent = 0; first < n; first += robots_per_agent, ++agent) {
     std::vector<int> ids;
@@ -64,6 +68,7 @@ InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method
         moved = true;
         for (const auto& out : agent->handle(m)) bus->publish(out);
       }
+      for (const auto& out : agent->flush()) bus->publish(out);
     }
     if (!moved) throw std::runtime_error("in-process run: no message moved, the protocol is stuck");
   }

@@ -5,10 +5,12 @@
 #include <stdexcept>
 #include <utility>
 
+#include "swarmform/parallel.hpp"
+
 namespace swarmform::agents {
 
 RobotAgent::RobotAgent(const Scenario& scenario, int agent, std::vector<int> robots, Points starts,
-                       Clock clock)
+                       Clock clock, int threads)
     : scenario_(scenario),
       agent_(agent),
       robots_(std::move(robots)),
@@ -19,7 +21,10 @@ RobotAgent::RobotAgent(const Scenario& scenario, int agent, std::vector<int> rob
       cells_(scenario, step_reach(params_)) {
   for (std::size_t j = 0; j < robots_.size(); ++j) slot_[robots_[j]] = j;
   live_.goals = starts_;
+  if (threads > 1 && robots_.size() > 1) pool_ = std::make_unique<ThreadPool>(threads);
 }
+
+RobotAgent::~RobotAgent() = default;
 
 std::vector<Message> RobotAgent::start() { return {Hello{agent_, robots_, starts_}}; }
 
@@ -36,6 +41,7 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
   if (const auto* c = std::get_if<Command>(&m)) {
     if (c->robots.size() != c->goals.size()) throw std::runtime_error("malformed Command message");
     if (!groups_.count(c->group)) return {};
+    host_of_[c->group] = c->host;
     on_command(*c);
   } else if (const auto* s = std::get_if<States>(&m)) {
     if (s->cell < 0 || s->agent == agent_) return {};  // copies for others; my own
@@ -115,13 +121,15 @@ std::vector<int> RobotAgent::cells_of_interest() const {
 
 std::vector<Message> RobotAgent::step_mine(const Points& goals, StepMode mode) {
   const RobotStepInput in{before_, before_goals_, known_, mode};
-  const std::vector<MovingDisk> after = step_robots(robots_, goals, step_, in, scenario_, params_);
+  const std::vector<MovingDisk> after =
+      step_robots(robots_, goals, step_, in, scenario_, params_, pool_.get());
   for (std::size_t j = 0; j < robots_.size(); ++j) {
     before_[static_cast<std::size_t>(robots_[j])] = after[j];
     before_goals_[static_cast<std::size_t>(robots_[j])] = goals[j];
   }
-  // One copy per group of my robots (its group agent and the coordinator read it), one per
-  // cell (the robot agents near it), each filled in one pass over my robots.
+  // One copy per group agent of my robots' groups (it and the coordinator read it), one per
+  // cell (the robot agents near it), each filled in one pass over my robots. A group whose
+  // agent is not known yet (realtime, before its first command) is addressed by its own id.
   std::map<int, States> by_group, by_cell;
   auto add = [&](States& s, std::size_t j) {
     s.robots.push_back(robots_[j]);
@@ -131,7 +139,8 @@ std::vector<Message> RobotAgent::step_mine(const Points& goals, StepMode mode) {
   const bool cells = cells_.count() > 1;
   if (cells) mine_per_cell_.assign(static_cast<std::size_t>(cells_.count()), 0);
   for (std::size_t j = 0; j < robots_.size(); ++j) {
-    const int g = group_of_[j];
+    const auto host = host_of_.find(group_of_[j]);
+    const int g = host == host_of_.end() ? group_of_[j] : host->second;
     add(by_group.try_emplace(g, States{step_, agent_, {}, {}, {}, g, -1}).first->second, j);
     if (!cells) continue;
     const int c = cells_.cell_of(after[j].position);

@@ -1,4 +1,4 @@
-#include "parallel.hpp"
+#include "swarmform/parallel.hpp"
 
 namespace swarmform {
 

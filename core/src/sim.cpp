@@ -8,8 +8,8 @@
 #include <fstream>
 #include <limits>
 
-#include "parallel.hpp"
 #include "swarmform/error.hpp"
+#include "swarmform/parallel.hpp"
 #include "swarmform/step.hpp"
 
 namespace swarmform {

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-#include "parallel.hpp"
+#include "swarmform/parallel.hpp"
 
 namespace swarmform {
 

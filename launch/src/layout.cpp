@@ -86,4 +86,18 @@ std::vector<std::vector<int>> robot_agent_layout(const Points& starts,
   return agents;
 }
 
+std::vector<std::vector<int>> group_agent_layout(const std::vector<int>& groups, int per_agent) {
+  std::vector<std::vector<int>> agents;
+  if (groups.empty()) return agents;
+  const std::size_t cap = static_cast<std::size_t>(std::max(1, per_agent));
+  const std::size_t count = (groups.size() + cap - 1) / cap;
+  for (std::size_t a = 0, first = 0; a < count; ++a) {
+    const std::size_t size = (groups.size() - first) / (count - a);  // the rest, spread evenly
+    agents.emplace_back(groups.begin() + static_cast<std::ptrdiff_t>(first),
+                        groups.begin() + static_cast<std::ptrdiff_t>(first + size));
+    first += size;
+  }
+  return agents;
+}
+
 }  // namespace swarmform::launch

@@ -40,7 +40,9 @@ std::vector<int> read_ids(const YamlReader& r, const YAML::Node& n, const std::s
 
 HostPlan read_host(const YamlReader& r, const YAML::Node& h, const std::string& f, int groups,
                    int robots) {
-  r.map(h, f, {"name", "address", "netns", "coordinator", "groups", "robots", "robots_per_agent"});
+  r.map(h, f,
+        {"name", "address", "netns", "coordinator", "groups", "robots", "robots_per_agent",
+         "groups_per_agent"});
   HostPlan host;
   host.name = r.text(r.required(h, f, "name"), f + ".name");
   host.address = r.text(r.required(h, f, "address"), f + ".address");
@@ -53,6 +55,9 @@ HostPlan read_host(const YamlReader& r, const YAML::Node& h, const std::string& 
   if (h["robots_per_agent"])
     host.robots_per_agent =
         static_cast<int>(r.integer(h["robots_per_agent"], f + ".robots_per_agent", 1, 1000000));
+  if (h["groups_per_agent"])
+    host.groups_per_agent =
+        static_cast<int>(r.integer(h["groups_per_agent"], f + ".groups_per_agent", 1, 1000000));
   return host;
 }
 

@@ -174,6 +174,7 @@ NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o
         }
         for (const auto& out : agent.handle(m)) bus.publish(out);
       }
+      for (const auto& out : agent.flush()) bus.publish(out);
       // Up to the receive, not now: a peer heard while this process was busy (planning
       // thousands of robots) is not lost.
       for (const auto& [who, when] : last_heard)

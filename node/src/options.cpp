@@ -43,8 +43,9 @@ void add_process_options(CLI::App& app, ProcessArgs& a, Role role) {
       app.add_option("--out", a.out, "output folder (default ./out/<scenario name>)");
       break;
     case Role::kGroupAgent:
-      app.add_option("--group", a.group,
-                     "which group (0-based; one per pattern, or 0 for --method whole)")
+      app.add_option("--group", a.groups,
+                     "the groups it hosts (0-based; one per pattern, or 0 for --method whole): "
+                     "3, 0-4 or 0-1,6")
           ->required();
       break;
     case Role::kRobotAgent:
@@ -83,7 +84,7 @@ std::vector<std::string> to_argv(const std::string& program, const ProcessArgs& 
       if (!a.out.empty()) v.insert(v.end(), {"--out", a.out});
       break;
     case Role::kGroupAgent:
-      v.insert(v.end(), {"--group", std::to_string(a.group)});
+      v.insert(v.end(), {"--group", a.groups});
       break;
     case Role::kRobotAgent:
       v.insert(v.end(), {"--robots", a.robots});

@@ -135,9 +135,10 @@ void to_wire(const a::Command& m, swarmform_wire_Command& o, Scratch& s) {
   o.step = m.step;
   lend(o.robots, m.robots, s);
   lend(o.goals, m.goals, s);
+  o.host = m.host;
 }
 a::Command from_wire(const swarmform_wire_Command& o) {
-  return {o.step, o.group, ints(o.robots), points(o.goals)};
+  return {o.step, o.group, ints(o.robots), points(o.goals), o.host};
 }
 
 void to_wire(const a::States& m, swarmform_wire_RobotStates& o, Scratch& s) {

@@ -134,9 +134,10 @@ void to_wire(const a::Command& m, w::Command& o) {
   o.step(m.step);
   o.robots(m.robots);
   o.goals(wire(m.goals));
+  o.host(m.host);
 }
 a::Command from_wire(const w::Command& o) {
-  return {o.step(), o.group(), o.robots(), plain(o.goals())};
+  return {o.step(), o.group(), o.robots(), plain(o.goals()), o.host()};
 }
 
 void to_wire(const a::States& m, w::RobotStates& o) {

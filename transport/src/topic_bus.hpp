@@ -107,10 +107,11 @@ class TopicBus : public DdsBus {
     if (o.role == agents::Role::kCoordinator)
       for (int g = 0; g < o.groups; ++g)
         topic(group_states_, g, group_states_topic_name(g)).open(true, false);
-    if (o.role == agents::Role::kGroupAgent) {
-      topic(commands_, o.group, command_topic_name(o.group)).open(false, true);
-      topic(group_states_, o.group, group_states_topic_name(o.group)).open(true, false);
-    }
+    if (o.role == agents::Role::kGroupAgent)
+      for (int g : o.hosted) {
+        topic(commands_, g, command_topic_name(g)).open(false, true);
+        topic(group_states_, g, group_states_topic_name(g)).open(true, false);
+      }
   }
   // Endpoints go before the participant: the backend's destructor deletes the participant,
   // which deletes the endpoints, and only then are these objects destroyed.

@@ -15,7 +15,7 @@
 
 namespace swarmform {
 
-class ThreadPool;  // core/src/parallel.hpp
+class ThreadPool;  // parallel.hpp
 
 // What the robot part of step k takes from the verdict on step k-1.
 struct StepMode {

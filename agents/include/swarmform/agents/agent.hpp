@@ -22,6 +22,9 @@ class Agent {
   virtual ~Agent() = default;
   // Hand it what arrived; it returns what it says.
   virtual std::vector<Message> handle(const Message& m) = 0;
+  // After each batch of handled messages: work that several messages complete together, done
+  // at once (a group agent assigns all its ready groups in parallel).
+  virtual std::vector<Message> flush() { return {}; }
   virtual std::vector<Message> start() { return {}; }
   bool done() const { return done_; }
 

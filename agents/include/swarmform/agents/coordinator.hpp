@@ -75,12 +75,13 @@ class Coordinator : public Agent {
   struct Lockstep {
     StepStates states;
     SeenOnce seen;
-    std::vector<MovingDisk> after;  // the step being judged, by robot id
+    std::map<int, std::size_t> heard;  // robot agent -> its robots heard of step_
+    std::vector<MovingDisk> after;     // the step being judged, by robot id
     Points goals;
   } lock_;
   // Realtime: the latest state and goal of every robot, judged every dt.
   struct Realtime {
-    std::map<int, int> latest_step;  // (robot agent, group) -> its latest step
+    std::map<int, int> latest_step;  // (robot agent, group agent) -> its latest step
     std::vector<MovingDisk> states;
     Points goals;
   } live_;

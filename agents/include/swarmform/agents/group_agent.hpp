@@ -1,49 +1,45 @@
-// A group agent of a distributed run: takes its group's optimal pattern from the grouping,
-// then, every step, assigns its robots their goals from their states (it hears its own
-// robots only) and sends them the command.
+// A group agent of a distributed run: hosts one or more groups. For each it takes the group's
+// optimal pattern from the grouping, then, every step, assigns the group's robots their goals
+// from their states (it hears its own groups' robots only) and sends them the command. Its id
+// is its first group; robot agents send it one States copy for all its groups.
 #pragma once
 
-#include <map>
-#include <optional>
+#include <memory>
 #include <vector>
 
 #include "swarmform/agents/agent.hpp"
 #include "swarmform/step.hpp"
 
+namespace swarmform {
+class ThreadPool;
+}
+
 namespace swarmform::agents {
 
 class GroupAgent : public Agent {
  public:
-  GroupAgent(const Scenario& scenario, int group, Clock clock);
+  // `groups`: not empty. With `threads` > 1 the groups ready together are assigned in
+  // parallel; the commands are the same with any count.
+  GroupAgent(const Scenario& scenario, std::vector<int> groups, Clock clock, int threads = 1);
+  ~GroupAgent() override;
   std::vector<Message> handle(const Message& m) override;
+  std::vector<Message> flush() override;
   std::string waiting_for() const override;
-  int last_step() const override { return next_ - 1; }
+  int last_step() const override;  // the least over its groups
   std::chrono::microseconds tick_period() const override;
   std::vector<Message> tick() override;
+  int id() const { return id_; }
 
  private:
-  std::vector<Message> on_grouping(const GroupingMsg& g);
-  // Command{k} from its robots' states after step k-1 (in before_).
-  Command command(int k);
-  // Lock step: every step whose inputs are complete.
-  std::vector<Message> try_step();
-
+  class Steering;  // one group
+  std::vector<Message> commands(const std::vector<Steering*>& ready);
   const Scenario& scenario_;
-  int group_;
   Clock clock_;
-  std::size_t n_;
-  std::optional<GroupController> controller_;  // once the grouping is in
-  int next_ = 1;                               // the next step to command
-  std::vector<MovingDisk> before_;             // by robot id; its own robots only
-  Points before_goals_;
-
-  struct Lockstep {
-    StepStates states;
-    SeenOnce seen;
-  } lock_;
-  struct Realtime {
-    std::map<int, int> latest_step;  // robot agent -> its latest step
-  } live_;
+  int id_;
+  std::vector<std::unique_ptr<Steering>> groups_;  // ascending group ids
+  std::vector<int> slot_of_group_;                 // group id -> index into groups_, or -1
+  std::vector<int> group_of_;                      // every robot's, once the grouping is in
+  std::unique_ptr<ThreadPool> pool_;
 };
 
 }  // namespace swarmform::agents

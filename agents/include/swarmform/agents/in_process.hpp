@@ -22,12 +22,13 @@ class MemoryHub {
   std::vector<std::deque<Message>*> inboxes_;
 };
 
-// All roles over a MemoryHub, robots hosted `robots_per_agent` to an agent, lock step.
+// All roles over a MemoryHub, robots hosted `robots_per_agent` to a robot agent and groups
+// `groups_per_agent` to a group agent, lock step.
 struct InProcessRun {
   Plan plan;
   SimResult result;
 };
 InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method method,
-                            int robots_per_agent);
+                            int robots_per_agent, int groups_per_agent = 1);
 
 }  // namespace swarmform::agents

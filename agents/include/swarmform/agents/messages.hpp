@@ -63,18 +63,21 @@ struct Control {
 };
 
 // Group agent -> the robot agents of its group: the goal each of its robots holds for
-// `step` (each robot computes its own preferred velocity from it).
+// `step` (each robot computes its own preferred velocity from it). `host` is the group agent
+// that sends it (its id, its first group): robot agents send that agent one States copy for
+// all their robots of its groups.
 struct Command {
   int step = 0;
   int group = 0;
   std::vector<int> robots;
   Points goals;
+  int host = 0;
 };
 
 // Robot agent -> the states of its robots after `step`, and the goal each headed for during
-// it. One sample per reader: `group` >= 0 is the copy for that group's agent (its robots of
-// the group), `cell` >= 0 the copy for the robot agents near that cell (its robots in the
-// cell, cells.hpp), neither the copy for the coordinator (all its robots).
+// it. One sample per reader: `group` >= 0 is the copy for group agent `group` (its robots of
+// that agent's groups; the coordinator reads these copies too), `cell` >= 0 the copy for the
+// robot agents near that cell (its robots in the cell, cells.hpp).
 struct States {
   int step = 0;
   int agent = 0;

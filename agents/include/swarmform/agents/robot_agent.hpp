@@ -6,6 +6,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <set>
 #include <unordered_map>
 #include <vector>
@@ -14,12 +15,19 @@
 #include "swarmform/cells.hpp"
 #include "swarmform/step.hpp"
 
+namespace swarmform {
+class ThreadPool;
+}
+
 namespace swarmform::agents {
 
 class RobotAgent : public Agent {
  public:
+  // With `threads` > 1 its robots are stepped in parallel; the steps are the same with any
+  // count.
   RobotAgent(const Scenario& scenario, int agent, std::vector<int> robots, Points starts,
-             Clock clock);
+             Clock clock, int threads = 1);
+  ~RobotAgent() override;
   std::vector<Message> start() override;
   std::vector<Message> handle(const Message& m) override;
   std::string waiting_for() const override;
@@ -48,6 +56,8 @@ class RobotAgent : public Agent {
   CellGrid cells_;
   std::vector<int> group_of_;  // of my robots, once the grouping is in
   std::set<int> groups_;
+  std::map<int, int> host_of_;  // group -> the group agent hosting it, from its commands
+  std::unique_ptr<ThreadPool> pool_;
   int step_ = 1;  // the next step to compute
   // Every robot's state after step_ - 1 and the goal it headed for, by robot id: valid for
   // my robots and the neighbours in known_.

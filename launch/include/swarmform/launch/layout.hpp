@@ -16,4 +16,8 @@ namespace swarmform::launch {
 std::vector<std::vector<int>> robot_agent_layout(const Points& starts,
                                                  const std::vector<int>& group_of, int per_agent);
 
+// Which groups each group agent hosts: `groups` (ascending ids) cut in order into as few
+// agents as hold at most `per_agent` each, of near-equal size.
+std::vector<std::vector<int>> group_agent_layout(const std::vector<int>& groups, int per_agent);
+
 }  // namespace swarmform::launch

@@ -16,9 +16,10 @@ struct HostPlan {
   std::string address;  // on the swarm network
   std::string netns;    // run its processes in this network namespace (tests); empty: none
   bool coordinator = false;
-  std::vector<int> groups;  // one group agent each
+  std::vector<int> groups;  // hosted by group agents of groups_per_agent groups each
   std::vector<int> robots;  // hosted by robot agents of robots_per_agent robots each
   int robots_per_agent = 1;
+  int groups_per_agent = 1;
 };
 
 struct LaunchPlan {

@@ -44,8 +44,8 @@ struct ProcessArgs {
   std::string stats;
   // The coordinator's output folder ("": ./out/<scenario name>).
   std::string out;
-  // A group agent's group.
-  int group = 0;
+  // A group agent's groups ("3", "0-4", "0-1,6").
+  std::string groups = "0";
   // A robot agent's robots ("0-31", "4", "0-3,8") and its id (default: its first robot).
   std::string robots;
   std::optional<int> agent;

@@ -23,7 +23,7 @@ struct BusOptions {
   // Which role it plays: it then reads and writes only that role's topics (idl/README.md).
   // None: every topic (tests, tools).
   std::optional<agents::Role> role;
-  int group = 0;            // a group agent's group: it writes that group's commands
+  std::vector<int> hosted;  // a group agent's groups: it writes their commands
   int groups = 0;           // the coordinator's: it reads the states of each of the groups
   std::vector<int> robots;  // a robot agent's robots: it reads their groups' commands
 

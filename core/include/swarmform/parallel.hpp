@@ -1,6 +1,6 @@
-// A small persistent thread pool for the simulator's per-step loops: starting threads every
-// step would cost more than the work. Results never depend on the thread count, because each
-// index is computed from the same inputs whoever runs it.
+// A small persistent thread pool for the per-step loops of the simulator and the agents:
+// starting threads every step would cost more than the work. Results never depend on the
+// thread count, because each index is computed from the same inputs whoever runs it.
 #pragma once
 
 #include <condition_variable>

@@ -1,0 +1,65 @@
+// Which robots and groups each agent of `swarmform run` and `swarmform launch` hosts.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <set>
+
+#include "swarmform/launch/layout.hpp"
+
+using namespace swarmform;
+
+TEST(Layout, GroupAgentsTakeEveryGroupOnceInOrderAndEvenly) {
+  for (int groups : {1, 3, 7, 20, 100})
+    for (int per_agent : {1, 2, 3, 8, 13, 100}) {
+      SCOPED_TRACE(testing::Message() << groups << " groups, " << per_agent << " per agent");
+      std::vector<int> ids(static_cast<std::size_t>(groups));
+      std::iota(ids.begin(), ids.end(), 0);
+      const auto agents = launch::group_agent_layout(ids, per_agent);
+      EXPECT_EQ(agents.size(), static_cast<std::size_t>((groups + per_agent - 1) / per_agent));
+      std::vector<int> seen;
+      std::size_t least = ids.size(), most = 0;
+      for (const auto& a : agents) {
+        ASSERT_FALSE(a.empty());
+        EXPECT_LE(a.size(), static_cast<std::size_t>(per_agent));
+        least = std::min(least, a.size());
+        most = std::max(most, a.size());
+        seen.insert(seen.end(), a.begin(), a.end());
+      }
+      EXPECT_EQ(seen, ids);       // each once, in order: each agent a contiguous run
+      EXPECT_LE(most - least, 1u);  // near-equal
+    }
+  EXPECT_TRUE(launch::group_agent_layout({}, 4).empty());
+  EXPECT_EQ(launch::group_agent_layout({2, 5, 9}, 2),
+            (std::vector<std::vector<int>>{{2}, {5, 9}}));
+}
+
+TEST(Layout, RobotAgentsHostEveryRobotOnceAndKeepGroupsTogether) {
+  // Four groups of 25 robots on a line, in blocks: an agent of 25 hosts exactly one group.
+  Points starts;
+  std::vector<int> group_of;
+  for (int i = 0; i < 100; ++i) {
+    starts.emplace_back(static_cast<double>(i), 0.0);
+    group_of.push_back(i / 25);
+  }
+  for (int per_agent : {1, 7, 25, 50, 100}) {
+    SCOPED_TRACE(testing::Message() << per_agent << " robots per agent");
+    const auto agents = launch::robot_agent_layout(starts, group_of, per_agent);
+    std::set<int> seen;
+    for (const auto& a : agents) {
+      EXPECT_LE(a.size(), static_cast<std::size_t>(per_agent));
+      for (int id : a) EXPECT_TRUE(seen.insert(id).second) << "robot " << id << " twice";
+      if (per_agent <= 25) {
+        std::set<int> groups;
+        for (int id : a) groups.insert(group_of[static_cast<std::size_t>(id)]);
+        EXPECT_EQ(groups.size(), 1u) << "an agent no larger than a group spans one group";
+      }
+    }
+    EXPECT_EQ(seen.size(), 100u);
+    if (per_agent == 1) {
+      for (std::size_t i = 0; i < agents.size(); ++i)
+        EXPECT_EQ(agents[i], std::vector<int>{static_cast<int>(i)});
+    }
+  }
+}

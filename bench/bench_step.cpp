@@ -49,7 +49,7 @@ int main() {
       const auto t0 = std::chrono::steady_clock::now();
       const Plan plan = make_plan(s, s.robots.seed, Method::kGrouped);
       SimOptions o;
-      o.record_trajectory = false;
+      o.trajectory.record = false;
       const SimResult r = simulate(s, plan, o);
       walls.push_back(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -69,7 +69,7 @@ int main() {
     std::vector<double> per_step;
     for (int rep = 0; rep < 3; ++rep) {
       SimOptions o;
-      o.record_trajectory = false;
+      o.trajectory.record = false;
       const SimResult r = simulate(s, plan, o);
       per_step.push_back(r.wall_time_s * 1e3 / r.steps);
     }
@@ -79,7 +79,7 @@ int main() {
     Scenario s = load_scenario(std::string(SWARMFORM_SOURCE_DIR) + "/scenarios/circle250.yaml");
     const Plan plan = make_plan(s, 1, Method::kGrouped);
     SimOptions o;
-    o.record_trajectory = false;
+    o.trajectory.record = false;
     const SimResult r = simulate(s, plan, o);
     fmt::print(
         "\ncircle250 (RVO2 Circle size): {} steps, formed {}, {:.3f} ms per step, makespan {:.1f} "

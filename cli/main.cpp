@@ -33,6 +33,7 @@ struct CommonOptions {
   std::optional<std::uint64_t> seed;
   Method method = Method::kGrouped;
   std::string out;
+  int trajectory_every = 0;  // sim only; 0: by size
 };
 
 void add_common(CLI::App* cmd, CommonOptions& o) {
@@ -177,6 +178,7 @@ int run_sim(const CommonOptions& o) {
   const Plan plan = make_plan(s, seed, method);
   const fs::path dir = out_dir(o.out, s.name);
   SimOptions options;
+  options.trajectory.every = cli::checked_trajectory_every(o.trajectory_every);
   const bool tty = isatty(STDERR_FILENO);
   if (tty) {
     options.progress = [&](int step, int at_goal) {
@@ -204,6 +206,7 @@ int main(int argc, char** argv) {
   auto* sim = app.add_subcommand(
       "sim", "the whole method in one process; writes report.json, trajectory.csv");
   add_common(sim, sim_opts);
+  cli::add_trajectory_option(sim, sim_opts.trajectory_every);
   TrialsOptions trials_opts;
   auto* trials = app.add_subcommand("trials", "Monte Carlo over seeds, both methods side by side");
   add_trials_options(trials, trials_opts);

@@ -115,6 +115,19 @@ int launch_and_report(const std::vector<launch::ProcessSpec>& procs, const fs::p
 
 }  // namespace
 
+void add_trajectory_option(CLI::App* cmd, int& every) {
+  cmd->add_option("--trajectory-every", every,
+                  "keep every K-th step in trajectory.csv and the pictures (default: every step "
+                  "up to 1,000,000 robot states, then every 2nd, 4th, ...; the last step always)");
+}
+
+int checked_trajectory_every(int every) {
+  if (every < 0)
+    throw InputError("command line", "--trajectory-every",
+                     fmt::format("{}: must be 1 or more (0 or none: chosen by size)", every));
+  return every;
+}
+
 void add_run_options(CLI::App* cmd, RunOptions& o) {
   cmd->add_option("scenario", o.scenario, "scenario file (YAML)")->required();
   cmd->add_option("--seed", o.seed, "seed of the random starts (overrides the scenario's)");
@@ -136,6 +149,7 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
       fmt::format("DDS domain id, 0..{} (default 0); one per concurrent run", kMaxDomain));
   cmd->add_option("--out", o.out, "output folder (default ./out/<scenario name>)");
   cmd->add_flag("--verbose", o.verbose, "say when each process ends");
+  add_trajectory_option(cmd, o.trajectory_every);
 }
 
 int run_distributed(const RunOptions& o) {
@@ -191,6 +205,7 @@ int run_distributed(const RunOptions& o) {
   auto stats = [&](const std::string& name) { return (logs / (name + ".stats.json")).string(); };
   node::ProcessArgs c = args();
   c.out = dir.string();
+  c.trajectory_every = checked_trajectory_every(o.trajectory_every);
   c.stats = stats("coordinator");
   procs.push_back({.name = "coordinator",
                    .argv = node::to_argv(program(Role::kCoordinator), c, Role::kCoordinator),
@@ -273,6 +288,7 @@ int run_launch_plan(const LaunchOptions& o) {
     if (h.coordinator) {
       node::ProcessArgs a = common;
       a.out = dir.string();
+      a.trajectory_every = plan.trajectory_every;
       a.stats = (logs / "coordinator.stats.json").string();
       add(Role::kCoordinator, a, "coordinator", "");
     }

@@ -17,10 +17,16 @@ struct RunOptions {
   RunSpec spec;  // method, clock, dds (Cyclone DDS: the fastest here, docs/results.md), domain
   std::optional<int> robots_per_agent;
   std::optional<int> groups_per_agent;
+  int trajectory_every = 0;
   std::string out;
   bool verbose = false;
 };
 void add_run_options(CLI::App* cmd, RunOptions& o);
+
+// --trajectory-every K (sim and run): keep every K-th step in trajectory.csv; default by size.
+void add_trajectory_option(CLI::App* cmd, int& every);
+// `every` if it is 0 or more, else an InputError naming the option.
+int checked_trajectory_every(int every);
 int run_distributed(const RunOptions& o);
 
 // `swarmform launch PLAN`: the processes of a launch plan (deploy/README.md), all of them or

@@ -26,7 +26,13 @@ int main(int argc, char** argv) {
                                                        p.vendor, p.domain, p.network);
     bus_options.groups = group_count(p.scenario, p.method);
     auto bus = transport::open_bus(bus_options);
-    agents::Coordinator coordinator(p.scenario, p.seed, p.method, p.clock);
+    if (args.trajectory_every < 0)
+      throw InputError(
+          "command line", "--trajectory-every",
+          fmt::format("{}: must be 1 or more (0: chosen by size)", args.trajectory_every));
+    agents::CoordinatorOptions options;
+    options.trajectory.every = args.trajectory_every;
+    agents::Coordinator coordinator(p.scenario, p.seed, p.method, p.clock, options);
     node::NodeOptions n = node::node_options(args, p, agents::Role::kCoordinator, 0);
     n.show_progress = true;
     bus->publish(p.config());

@@ -27,12 +27,11 @@ TEST(Layout, GroupAgentsTakeEveryGroupOnceInOrderAndEvenly) {
         most = std::max(most, a.size());
         seen.insert(seen.end(), a.begin(), a.end());
       }
-      EXPECT_EQ(seen, ids);       // each once, in order: each agent a contiguous run
+      EXPECT_EQ(seen, ids);         // each once, in order: each agent a contiguous run
       EXPECT_LE(most - least, 1u);  // near-equal
     }
   EXPECT_TRUE(launch::group_agent_layout({}, 4).empty());
-  EXPECT_EQ(launch::group_agent_layout({2, 5, 9}, 2),
-            (std::vector<std::vector<int>>{{2}, {5, 9}}));
+  EXPECT_EQ(launch::group_agent_layout({2, 5, 9}, 2), (std::vector<std::vector<int>>{{2}, {5, 9}}));
 }
 
 TEST(Layout, RobotAgentsHostEveryRobotOnceAndKeepGroupsTogether) {

@@ -34,6 +34,7 @@ void expect_same(const ProcessArgs& x, const ProcessArgs& y) {
   EXPECT_EQ(x.start_timeout_s, y.start_timeout_s);
   EXPECT_EQ(x.stats, y.stats);
   EXPECT_EQ(x.out, y.out);
+  EXPECT_EQ(x.trajectory_every, y.trajectory_every);
   EXPECT_EQ(x.groups, y.groups);
   EXPECT_EQ(x.robots, y.robots);
   EXPECT_EQ(x.agent, y.agent);
@@ -55,6 +56,7 @@ TEST(Node, WrittenArgumentsParseBackForEveryRole) {
   a.stats = "/tmp/logs/x.stats.json";
   ProcessArgs c = a;
   c.out = "/tmp/out dir";
+  c.trajectory_every = 16;
   expect_same(parse(to_argv("coordinator", c, Role::kCoordinator), Role::kCoordinator), c);
   ProcessArgs g = a;
   g.groups = "2-4,7";

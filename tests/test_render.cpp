@@ -78,7 +78,8 @@ TEST(Render, SnapshotsDrawEveryRobotAndObstacleInPlace) {
     EXPECT_NEAR(final_robots[i].cx, 60 + res.final_position[i].x() * px, 0.01);
   // The player embeds every frame.
   const std::string player = slurp(dir / "player.html");
-  EXPECT_NE(player.find("\"stride\":1"), std::string::npos);
+  EXPECT_NE(player.find("\"every\":1"), std::string::npos);
+  EXPECT_NE(player.find("\"steps\":[0,1,2,"), std::string::npos);
   EXPECT_EQ(player.find("http://"), std::string::npos);  // nothing fetched from anywhere
   EXPECT_EQ(player.find("https://"), std::string::npos);
   fs::remove_all(dir);
@@ -100,4 +101,41 @@ TEST(Render, TrialsChartHasTwoBarsPerMetric) {
 
 TEST(Render, MissingOutputIsAClearError) {
   EXPECT_THROW(read_run("/nonexistent/swarmform"), InputError);
+}
+
+TEST(Render, AThinnedTrajectoryReadsBackWithItsStepsFromFileOrMemory) {
+  const Scenario s = load_scenario(std::string(SWARMFORM_SOURCE_DIR) + "/scenarios/zzu.yaml");
+  const Plan plan = make_plan(s, 2, Method::kGrouped);
+  SimOptions o;
+  o.trajectory.every = 5;
+  const SimResult res = simulate(s, plan, o);
+  const fs::path dir = fs::temp_directory_path() / "swarmform_test_render_thin";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "report.json") << report_json(s, plan, res).dump();
+  write_trajectory_csv((dir / "trajectory.csv").string(), res, s.controller.dt);
+  const RunRecord from_file = read_run(dir.string()), from_memory = read_run(dir.string(), &res);
+  EXPECT_EQ(from_file.frame_steps, res.trajectory_steps);
+  EXPECT_EQ(from_memory.frame_steps, res.trajectory_steps);
+  ASSERT_EQ(from_file.frames.size(), res.trajectory.size());
+  for (std::size_t f = 0; f < res.trajectory.size(); ++f)
+    for (std::size_t i = 0; i < plan.starts.size(); ++i) {
+      ASSERT_EQ(from_file.frames[f][i], res.trajectory[f][i].position);
+      ASSERT_EQ(from_memory.frames[f][i], res.trajectory[f][i].position);
+    }
+  EXPECT_DOUBLE_EQ(from_file.time_of(1), 5 * s.controller.dt);
+  render_run(from_memory, dir.string());
+  const std::string player = slurp(dir / "player.html");
+  EXPECT_NE(player.find("\"every\":5"), std::string::npos);
+  EXPECT_NE(player.find("\"steps\":[0,5,10,"), std::string::npos);
+  // Steps out of order in the file are an error naming the line.
+  std::ofstream(dir / "trajectory.csv") << "step,time,robot,group,x,y,vx,vy\n5,0,0,0,1,1,0,0\n"
+                                           "0,0,0,0,1,1,0,0\n";
+  try {
+    read_run(dir.string());
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("step 0 after step 5"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
 }

@@ -140,3 +140,60 @@ TEST(Sim, FiftyZzuTrialsPerMethodFormWithoutViolations) {
   }
   EXPECT_LT(grouped, 0.6 * whole);  // the paper's headline: grouping shortens the paths
 }
+
+TEST(Sim, TrajectoryKeepsEveryKthStepAndTheLast) {
+  const Scenario s = scenario("zzu.yaml");
+  const Plan plan = make_plan(s, 1, Method::kGrouped);
+  const SimResult full = simulate(s, plan);
+  SimOptions o;
+  o.trajectory.every = 7;
+  const SimResult thin = simulate(s, plan, o);
+  ASSERT_NE(full.steps % 7, 0) << "the test needs a last step off the grid";
+  std::vector<int> want;
+  for (int k = 0; k <= full.steps; k += 7) want.push_back(k);
+  want.push_back(full.steps);
+  EXPECT_EQ(thin.trajectory_steps, want);
+  EXPECT_EQ(thin.trajectory_every, 7);
+  for (std::size_t f = 0; f < want.size(); ++f)
+    for (std::size_t i = 0; i < plan.starts.size(); ++i)
+      ASSERT_EQ(thin.trajectory[f][i].position,
+                full.trajectory[static_cast<std::size_t>(want[f])][i].position);
+  // What is kept changes no figure of the run.
+  EXPECT_EQ(thin.steps, full.steps);
+  EXPECT_EQ(thin.total_distance, full.total_distance);
+  EXPECT_EQ(thin.min_robot_distance, full.min_robot_distance);
+  EXPECT_EQ(thin.max_accel, full.max_accel);
+}
+
+TEST(Sim, AutomaticTrajectoryStaysWithinItsBudget) {
+  const Scenario s = scenario("zzu.yaml");
+  const Plan plan = make_plan(s, 1, Method::kGrouped);
+  const SimResult full = simulate(s, plan);
+  const std::size_t n = plan.starts.size();
+  for (std::size_t frames : {4, 10, 33, 1000}) {
+    SCOPED_TRACE(testing::Message() << "a budget of " << frames << " frames");
+    SimOptions o;
+    o.trajectory.auto_states = frames * n;
+    const SimResult r = simulate(s, plan, o);
+    const int every = r.trajectory_every;
+    EXPECT_EQ(every & (every - 1), 0) << every << " is not a power of two";
+    // Within the budget (one more for the last step), and at least half of it used.
+    EXPECT_LE(r.trajectory.size(), frames + 1);
+    if (static_cast<std::size_t>(full.steps + 1) > frames) {
+      EXPECT_GE(2 * r.trajectory.size(), frames);
+    } else {
+      EXPECT_EQ(every, 1);
+    }
+    for (std::size_t f = 0; f < r.trajectory.size(); ++f) {
+      const int k = r.trajectory_steps[f];
+      EXPECT_TRUE(k % every == 0 || (f + 1 == r.trajectory.size() && k == full.steps)) << k;
+      if (f > 0) {
+        EXPECT_GT(k, r.trajectory_steps[f - 1]);
+      }
+      for (std::size_t i = 0; i < n; ++i)
+        ASSERT_EQ(r.trajectory[f][i].position,
+                  full.trajectory[static_cast<std::size_t>(k)][i].position);
+    }
+    EXPECT_EQ(r.trajectory_steps.back(), full.steps);
+  }
+}

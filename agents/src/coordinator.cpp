@@ -70,7 +70,7 @@ std::vector<Message> Coordinator::on_hello(const Hello& hello) {
   }
   if (present_count_ < n_ || step_ > 0) return {};
   plan_ = make_plan(scenario_, starts_, seed_, method_);
-  begin_run(result_, scenario_, plan_, options_.record_trajectory);
+  begin_run(result_, scenario_, plan_, options_.trajectory);
   current_.assign(n_, MovingDisk{});
   for (std::size_t i = 0; i < n_; ++i) current_[i].position = starts_[i];
   live_.states = lock_.after = current_;
@@ -101,7 +101,7 @@ std::vector<Message> Coordinator::finish_step(const std::vector<MovingDisk>& aft
   // states it carries.
   if (clock_ == Clock::kLockstep || cells_.count() == 1)
     out.push_back(verdict_message(after, goals));
-  record_step(result_, scenario_, current_, after, goals, step_, options_.record_trajectory);
+  record_step(result_, scenario_, current_, after, goals, step_);
   current_ = after;
   if (!verdict_.formed && !verdict_.limit) {
     ++step_;

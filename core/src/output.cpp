@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <future>
 
 #include "swarmform/error.hpp"
 #include "swarmform/render.hpp"
@@ -26,16 +27,25 @@ void write_json(const fs::path& path, const nlohmann::json& j) {
   if (!f) throw InputError(path.string(), "--out", "cannot write the file");
 }
 
-void write_run_files(const fs::path& dir, const Scenario& s, const Plan& plan, const SimResult& r,
-                     double wall_time_s, const nlohmann::json& extra) {
+void write_report(const fs::path& dir, const Scenario& s, const Plan& plan, const SimResult& r,
+                  double wall_time_s, const nlohmann::json& extra) {
   nlohmann::json report = report_json(s, plan, r);
   report["wall_time_s"] = wall_time_s;
+  report["trajectory_every"] = r.trajectory_every;
+  report["trajectory_frames"] = r.trajectory.size();
   for (const auto& [key, value] : extra.items()) report[key] = value;
   write_json(dir / "report.json", report);
+}
+
+void write_run_files(const fs::path& dir, const Scenario& s, const Plan& plan, const SimResult& r,
+                     double wall_time_s, const nlohmann::json& extra) {
+  write_report(dir, s, plan, r, wall_time_s, extra);
   write_trajectory_csv((dir / "trajectory.csv").string(), r, s.controller.dt);
 }
 
-void draw_run(const fs::path& dir) { render_run(read_run(dir.string()), dir.string()); }
+void draw_run(const fs::path& dir, const SimResult* trajectory) {
+  render_run(read_run(dir.string(), trajectory), dir.string());
+}
 
 void print_run_summary(const fs::path& dir, const Scenario& s, const Plan& plan, const SimResult& r,
                        std::uint64_t seed, double wall_time_s) {
@@ -49,16 +59,23 @@ void print_run_summary(const fs::path& dir, const Scenario& s, const Plan& plan,
       std::isfinite(r.min_obstacle_clearance) ? fmt::format("{:.4f}", r.min_obstacle_clearance)
                                               : "-",
       wall_time_s * 1e3);
-  fmt::print("  wrote {}, {} and pictures\n", (dir / "report.json").string(),
-             (dir / "trajectory.csv").string());
+  fmt::print("  wrote {}, {}{} and pictures\n", (dir / "report.json").string(),
+             (dir / "trajectory.csv").string(),
+             r.trajectory_every > 1 ? fmt::format(" (every {} steps, {} frames)",
+                                                  r.trajectory_every, r.trajectory.size())
+                                    : "");
   fmt::print("  player: {}\n", fs::absolute(dir / "player.html").string());
   if (!r.formed) fmt::print(stderr, "not formed: {}\n", r.reason);
 }
 
 void write_run(const fs::path& dir, const Scenario& s, const Plan& plan, const SimResult& r,
                std::uint64_t seed, double wall_time_s, const nlohmann::json& extra) {
-  write_run_files(dir, s, plan, r, wall_time_s, extra);
-  draw_run(dir);
+  write_report(dir, s, plan, r, wall_time_s, extra);
+  auto csv = std::async(std::launch::async, [&] {
+    write_trajectory_csv((dir / "trajectory.csv").string(), r, s.controller.dt);
+  });
+  draw_run(dir, &r);
+  csv.get();  // rethrows a write error
   print_run_summary(dir, s, plan, r, seed, wall_time_s);
 }
 

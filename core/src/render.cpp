@@ -9,11 +9,13 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "csv.hpp"
 #include "player_html.hpp"
 #include "swarmform/error.hpp"
 #include "swarmform/run_spec.hpp"
+#include "swarmform/sim.hpp"
 
 namespace fs = std::filesystem;
 
@@ -124,6 +126,8 @@ class Svg {
 
 enum class Show { kStarts, kGoals, kMotion, kFinal };
 
+constexpr std::size_t kMaxPlottedRobots = 1000;
+
 // One workspace panel: obstacles to scale, robots as disks of their true radius.
 void panel(Svg& svg, const RunRecord& run, std::size_t frame, Show show, const std::string& title) {
   svg.axes("x", "y", title);
@@ -136,11 +140,11 @@ void panel(Svg& svg, const RunRecord& run, std::size_t frame, Show show, const s
         svg.circle(q, std::max(1.5, 0.3 * run.radius * px), group_colour(static_cast<int>(g)),
                    "none", "goal");
   if (show == Show::kMotion) {
-    const std::size_t trail = static_cast<std::size_t>(std::lround(2.0 / run.dt));  // the last 2 s
+    std::size_t first = frame;  // the trail: the last 2 s
+    while (first > 0 && run.time_of(first - 1) >= run.time_of(frame) - 2.0) --first;
     for (std::size_t i = 0; i < run.group_of.size(); ++i) {
       std::vector<Vec2> pts;
-      for (std::size_t k = frame > trail ? frame - trail : 0; k <= frame; ++k)
-        pts.push_back(run.frames[k][i]);
+      for (std::size_t k = first; k <= frame; ++k) pts.push_back(run.frames[k][i]);
       svg.polyline(pts, group_colour(run.group_of[i]), 1.2, 0.6);
     }
   }
@@ -182,13 +186,14 @@ std::string error_plot(const RunRecord& run, const std::vector<std::vector<doubl
   const std::size_t frames = run.frames.size();
   Svg svg(720, 420);
   svg.area(70, 40, 620, 320,
-           Box{{0, 0}, {std::max(run.dt, (frames - 1) * run.dt), std::max(top, 1e-9) * 1.05}});
+           Box{{0, 0}, {std::max(run.dt, run.time_of(frames - 1)), std::max(top, 1e-9) * 1.05}});
   svg.axes("time [s]", ylabel, title);
   const std::size_t stride = std::max<std::size_t>(1, frames / 400);
   for (std::size_t s = 0; s < series.size(); ++s) {
+    if (series[s].empty()) continue;  // not drawn
     std::vector<Vec2> pts;
-    for (std::size_t k = 0; k < frames; k += stride) pts.emplace_back(k * run.dt, series[s][k]);
-    pts.emplace_back((frames - 1) * run.dt, series[s][frames - 1]);
+    for (std::size_t k = 0; k < frames; k += stride) pts.emplace_back(run.time_of(k), series[s][k]);
+    pts.emplace_back(run.time_of(frames - 1), series[s][frames - 1]);
     svg.polyline(pts, group_colour(colour_of[s]), 1.0, 0.8);
   }
   return svg.str();
@@ -196,7 +201,7 @@ std::string error_plot(const RunRecord& run, const std::vector<std::vector<doubl
 
 }  // namespace
 
-RunRecord read_run(const std::string& dir) {
+RunRecord read_run(const std::string& dir, const SimResult* trajectory) {
   const fs::path report_path = fs::path(dir) / "report.json";
   std::ifstream f(report_path);
   if (!f) throw InputError(report_path.string(), "", "cannot open (run `swarmform sim` first)");
@@ -231,22 +236,41 @@ RunRecord read_run(const std::string& dir) {
     throw InputError(report_path.string(), "",
                      std::string("missing or malformed field: ") + e.what());
   }
+  const std::size_t n = run.group_of.size();
+  if (trajectory) {
+    if (trajectory->trajectory.empty() || trajectory->trajectory.front().size() != n)
+      throw std::invalid_argument("read_run: the trajectory does not match report.json");
+    for (const auto& frame : trajectory->trajectory) {
+      Points p(n);
+      for (std::size_t i = 0; i < n; ++i) p[i] = frame[i].position;
+      run.frames.push_back(std::move(p));
+    }
+    run.frame_steps = trajectory->trajectory_steps;
+    return run;
+  }
   const fs::path csv_path = fs::path(dir) / "trajectory.csv";
   const CsvTable t = read_csv(csv_path.string(), "trajectory");
   const int step = t.column("step"), robot = t.column("robot"), x = t.column("x"),
             y = t.column("y");
   if (step < 0 || robot < 0 || x < 0 || y < 0)
     throw InputError(csv_path.string(), "", "the header must name step, robot, x and y");
-  const std::size_t n = run.group_of.size();
   for (std::size_t row = 0; row < t.rows.size(); ++row) {
-    const auto k = static_cast<std::size_t>(t.rows[row][static_cast<std::size_t>(step)]);
+    const double k = t.rows[row][static_cast<std::size_t>(step)];
     const auto i = static_cast<std::size_t>(t.rows[row][static_cast<std::size_t>(robot)]);
     if (i >= n)
       throw InputError(
           csv_path.string(), "",
           fmt::format("line {}: robot {} is not in report.json", t.line_of_row[row], i));
-    if (k >= run.frames.size()) run.frames.resize(k + 1, Points(n, Vec2::Zero()));
-    run.frames[k][i] =
+    // Rows come step by step, in ascending steps (every step, or every k-th).
+    if (run.frame_steps.empty() || k != run.frame_steps.back()) {
+      if (!run.frame_steps.empty() && k < run.frame_steps.back())
+        throw InputError(csv_path.string(), "",
+                         fmt::format("line {}: step {} after step {}", t.line_of_row[row], k,
+                                     run.frame_steps.back()));
+      run.frame_steps.push_back(static_cast<int>(k));
+      run.frames.emplace_back(n, Vec2::Zero());
+    }
+    run.frames.back()[i] =
         Vec2(t.rows[row][static_cast<std::size_t>(x)], t.rows[row][static_cast<std::size_t>(y)]);
   }
   if (run.frames.empty()) throw InputError(csv_path.string(), "", "no rows");
@@ -257,7 +281,7 @@ std::vector<std::string> render_run(const RunRecord& run, const std::string& dir
   const fs::path out(dir);
   const std::size_t last = run.frames.size() - 1;
   const std::size_t t1 = last / 3, t2 = 2 * last / 3;
-  auto at = [&](std::size_t k) { return fmt::format("{:.1f} s", k * run.dt); };
+  auto at = [&](std::size_t k) { return fmt::format("{:.1f} s", run.time_of(k)); };
   const std::vector<std::pair<std::string, std::string>> files = {
       {"snapshot_start.svg", snapshot(run, 0, Show::kStarts, "(a) starts, coloured by group")},
       {"snapshot_goals.svg", snapshot(run, 0, Show::kGoals, "(b) optimal patterns (goals)")},
@@ -281,21 +305,30 @@ std::vector<std::string> render_run(const RunRecord& run, const std::string& dir
                                            "(c) t = " + at(t1), "(d) t = " + at(t2), "(e) final"}));
   written.push_back((out / "figure3.svg").string());
 
-  // Fig. 4 and 5: the error of each robot to its final goal, and its sum per group.
+  // Fig. 4 and 5: the error of each robot to its final goal, and its sum per group. Beyond
+  // kMaxPlottedRobots robots, Fig. 4 draws every k-th one (a picture of 10,000 lines is
+  // tens of MB and shows nothing more); Fig. 5 sums every robot.
   const std::size_t n = run.group_of.size();
-  std::vector<std::vector<double>> per_robot(n, std::vector<double>(run.frames.size()));
+  const std::size_t every = (n + kMaxPlottedRobots - 1) / kMaxPlottedRobots;
+  std::vector<std::vector<double>> per_robot(n);
   std::vector<std::vector<double>> per_group(run.group_goals.size(),
                                              std::vector<double>(run.frames.size(), 0));
+  for (std::size_t i = 0; i < n; ++i)
+    if (i % every == 0) per_robot[i].resize(run.frames.size());
   for (std::size_t k = 0; k < run.frames.size(); ++k)
     for (std::size_t i = 0; i < n; ++i) {
-      per_robot[i][k] = (run.frames[k][i] - run.final_goal[i]).norm();
-      per_group[static_cast<std::size_t>(run.group_of[i])][k] += per_robot[i][k];
+      const double e = (run.frames[k][i] - run.final_goal[i]).norm();
+      if (!per_robot[i].empty()) per_robot[i][k] = e;
+      per_group[static_cast<std::size_t>(run.group_of[i])][k] += e;
     }
   std::vector<int> groups_index(per_group.size());
   for (std::size_t g = 0; g < groups_index.size(); ++g) groups_index[g] = static_cast<int>(g);
   write_text(out / "position_error.svg",
              error_plot(run, per_robot, run.group_of, "position error",
-                        "position error of every robot (to its final goal)"));
+                        every == 1 ? "position error of every robot (to its final goal)"
+                                   : fmt::format("position error of every {}th robot of {} (to "
+                                                 "its final goal)",
+                                                 every, n)));
   write_text(out / "group_error.svg", error_plot(run, per_group, groups_index, "sum of errors",
                                                  "sum of position errors per group"));
   written.push_back((out / "position_error.svg").string());

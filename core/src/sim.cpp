@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <limits>
 
 #include "swarmform/error.hpp"
@@ -23,25 +24,48 @@ double clearance(const Points& positions, const std::vector<Disk>& obstacles, do
   return least;
 }
 
+// Keeps `state` after `step` if the policy says so; in the automatic mode, halves what is kept
+// (every other kept step) and doubles the stride whenever the budget is exceeded.
+void keep(SimResult& res, int step, const std::vector<MovingDisk>& state) {
+  if (!res.trajectory_options.record || step % res.trajectory_every != 0) return;
+  res.trajectory.push_back(state);
+  res.trajectory_steps.push_back(step);
+  if (res.trajectory_options.every > 0) return;
+  while (res.trajectory.size() * state.size() > res.trajectory_options.auto_states &&
+         res.trajectory.size() > 2) {
+    res.trajectory_every *= 2;
+    std::size_t kept = 0;
+    for (std::size_t f = 0; f < res.trajectory.size(); ++f)
+      if (res.trajectory_steps[f] % res.trajectory_every == 0) {
+        if (kept != f) res.trajectory[kept] = std::move(res.trajectory[f]);  // never onto itself
+        res.trajectory_steps[kept++] = res.trajectory_steps[f];
+      }
+    res.trajectory.resize(kept);
+    res.trajectory_steps.resize(kept);
+  }
+}
+
 }  // namespace
 
-void begin_run(SimResult& res, const Scenario& scenario, const Plan& plan, bool record_trajectory) {
+void begin_run(SimResult& res, const Scenario& scenario, const Plan& plan,
+               const TrajectoryOptions& trajectory) {
   const std::size_t n = plan.starts.size();
   res.group_of = plan.group_of_robot();
   res.distance.assign(n, 0);
   res.goal = plan.goal_of_robot();
   res.min_robot_distance = min_pairwise_distance(plan.starts);
   res.min_obstacle_clearance = clearance(plan.starts, scenario.obstacles, scenario.robots.radius);
-  if (record_trajectory) {
-    std::vector<MovingDisk> start(n);
-    for (std::size_t i = 0; i < n; ++i) start[i].position = plan.starts[i];
-    res.trajectory.push_back(std::move(start));
-  }
+  res.trajectory_options = trajectory;
+  res.trajectory_every = std::max(1, trajectory.every);
+  res.trajectory.clear();
+  res.trajectory_steps.clear();
+  std::vector<MovingDisk> start(n);
+  for (std::size_t i = 0; i < n; ++i) start[i].position = plan.starts[i];
+  keep(res, 0, start);
 }
 
 void record_step(SimResult& res, const Scenario& scenario, const std::vector<MovingDisk>& before,
-                 const std::vector<MovingDisk>& after, const Points& goals, int step,
-                 bool record_trajectory) {
+                 const std::vector<MovingDisk>& after, const Points& goals, int step) {
   const double dt = scenario.controller.dt;
   Points positions(after.size());
   for (std::size_t i = 0; i < after.size(); ++i) {
@@ -54,7 +78,7 @@ void record_step(SimResult& res, const Scenario& scenario, const std::vector<Mov
   res.min_robot_distance = std::min(res.min_robot_distance, min_pairwise_distance(positions));
   res.min_obstacle_clearance = std::min(
       res.min_obstacle_clearance, clearance(positions, scenario.obstacles, scenario.robots.radius));
-  if (record_trajectory) res.trajectory.push_back(after);
+  keep(res, step, after);
   res.steps = step;
 }
 
@@ -70,6 +94,12 @@ void end_run(SimResult& res, const std::vector<MovingDisk>& final_state,
     res.final_position.push_back(final_state[i].position);
   }
   res.sim_time_s = res.steps * dt;
+  // The end is always in the trajectory.
+  if (res.trajectory_options.record &&
+      (res.trajectory_steps.empty() || res.trajectory_steps.back() != res.steps)) {
+    res.trajectory.push_back(final_state);
+    res.trajectory_steps.push_back(res.steps);
+  }
 }
 
 SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions& options) {
@@ -77,7 +107,7 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
   const ControllerParams params = ControllerParams::from(scenario);
   const std::size_t n = plan.starts.size();
   SimResult res;
-  begin_run(res, scenario, plan, options.record_trajectory);
+  begin_run(res, scenario, plan, options.trajectory);
   std::vector<MovingDisk> state(n);
   for (std::size_t i = 0; i < n; ++i) state[i].position = plan.starts[i];
 
@@ -106,7 +136,7 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
     // obstacles, then (24).
     const RobotStepInput in{state, last_goals, everyone, verdict.next};
     std::vector<MovingDisk> next = step_robots(everyone, goals, step, in, scenario, params, &pool);
-    record_step(res, scenario, state, next, goals, step, options.record_trajectory);
+    record_step(res, scenario, state, next, goals, step);
     verdict = judge.judge(step, next, goals);
     state.swap(next);
     last_goals = goals;
@@ -159,20 +189,23 @@ nlohmann::json report_json(const Scenario& scenario, const Plan& plan, const Sim
 }
 
 void write_trajectory_csv(const std::string& path, const SimResult& res, double dt) {
-  std::ofstream f(path);
-  if (!f) throw InputError(path, "--out", "cannot write the file");
-  f << "step,time,robot,group,x,y,vx,vy\n";
-  std::string line;
-  for (std::size_t k = 0; k < res.trajectory.size(); ++k) {
-    for (std::size_t i = 0; i < res.trajectory[k].size(); ++i) {
-      const auto& s = res.trajectory[k][i];
-      line = fmt::format("{},{:.6g},{},{},{:.17g},{:.17g},{:.17g},{:.17g}\n", k, k * dt, i,
-                         res.group_of[i], s.position.x(), s.position.y(), s.velocity.x(),
-                         s.velocity.y());
-      f << line;
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "--out", "cannot write the file");
+  out << "step,time,robot,group,x,y,vx,vy\n";
+  fmt::memory_buffer buffer;  // a frame at a time: one write per frame, not per row
+  for (std::size_t frame = 0; frame < res.trajectory.size(); ++frame) {
+    const int k = res.trajectory_steps[frame];
+    buffer.clear();
+    for (std::size_t i = 0; i < res.trajectory[frame].size(); ++i) {
+      const auto& s = res.trajectory[frame][i];
+      fmt::format_to(std::back_inserter(buffer),
+                     "{},{:.6g},{},{},{:.17g},{:.17g},{:.17g},{:.17g}\n", k, k * dt, i,
+                     res.group_of[i], s.position.x(), s.position.y(), s.velocity.x(),
+                     s.velocity.y());
     }
+    out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
   }
-  if (!f) throw InputError(path, "--out", "cannot write the file");
+  if (!out) throw InputError(path, "--out", "cannot write the file");
 }
 
 }  // namespace swarmform

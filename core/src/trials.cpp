@@ -25,7 +25,7 @@ TrialRecord one_trial(const Scenario& s, std::uint64_t seed, Method method) {
     const Plan plan = make_plan(s, seed, method);
     t.plan_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     SimOptions options;
-    options.record_trajectory = false;
+    options.trajectory.record = false;
     options.threads = 1;
     const SimResult r = simulate(s, plan, options);
     t.compute_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

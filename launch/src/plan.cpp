@@ -70,7 +70,8 @@ LaunchPlan load_plan(const std::string& path) {
   text << in.rdbuf();
   const YamlReader r(path, std::filesystem::path(path).parent_path());
   const YAML::Node root = YamlReader::load(text.str(), path);  // const: lookups never insert
-  r.map(root, "", {"scenario", "seed", "method", "dds", "clock", "domain", "hosts"});
+  r.map(root, "",
+        {"scenario", "seed", "method", "dds", "clock", "domain", "trajectory_every", "hosts"});
 
   LaunchPlan plan;
   plan.file = path;
@@ -78,6 +79,9 @@ LaunchPlan load_plan(const std::string& path) {
   plan.scenario_file = r.path(r.text(scenario, "scenario"));
   if (root["seed"])
     plan.seed = static_cast<std::uint64_t>(r.integer(root["seed"], "seed", 0, 9007199254740991LL));
+  if (root["trajectory_every"])
+    plan.trajectory_every =
+        static_cast<int>(r.integer(root["trajectory_every"], "trajectory_every", 1, 1000000000));
   if (root["method"]) plan.spec.method = r.choice<Method>(root["method"], "method");
   if (root["dds"]) plan.spec.dds = r.choice<VendorMix>(root["dds"], "dds");
   if (root["clock"]) plan.spec.clock = r.choice<Clock>(root["clock"], "clock");

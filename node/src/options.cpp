@@ -41,6 +41,8 @@ void add_process_options(CLI::App& app, ProcessArgs& a, Role role) {
   switch (role) {
     case Role::kCoordinator:
       app.add_option("--out", a.out, "output folder (default ./out/<scenario name>)");
+      app.add_option("--trajectory-every", a.trajectory_every,
+                     "keep every K-th step in trajectory.csv (default 0: chosen by size)");
       break;
     case Role::kGroupAgent:
       app.add_option("--group", a.groups,
@@ -82,6 +84,8 @@ std::vector<std::string> to_argv(const std::string& program, const ProcessArgs& 
   switch (role) {
     case Role::kCoordinator:
       if (!a.out.empty()) v.insert(v.end(), {"--out", a.out});
+      if (a.trajectory_every != 0)
+        v.insert(v.end(), {"--trajectory-every", std::to_string(a.trajectory_every)});
       break;
     case Role::kGroupAgent:
       v.insert(v.end(), {"--group", a.groups});

@@ -15,15 +15,19 @@ namespace swarmform {
 std::filesystem::path out_dir(const std::string& out, const std::string& default_name);
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
 
-// The three parts of writing a run's folder: the data files (report.json with the `extra`
-// fields, trajectory.csv), the pictures and player drawn from them, and the summary lines.
+// The parts of writing a run's folder: report.json (with the `extra` fields), trajectory.csv,
+// the pictures and player (drawn from report.json and, if given, the trajectory in memory,
+// else trajectory.csv), and the summary lines.
+void write_report(const std::filesystem::path& dir, const Scenario& s, const Plan& plan,
+                  const SimResult& r, double wall_time_s, const nlohmann::json& extra);
 void write_run_files(const std::filesystem::path& dir, const Scenario& s, const Plan& plan,
                      const SimResult& r, double wall_time_s, const nlohmann::json& extra);
-void draw_run(const std::filesystem::path& dir);
+void draw_run(const std::filesystem::path& dir, const SimResult* trajectory = nullptr);
 void print_run_summary(const std::filesystem::path& dir, const Scenario& s, const Plan& plan,
                        const SimResult& r, std::uint64_t seed, double wall_time_s);
 
-// All three, as `swarmform sim` and the coordinator of `swarmform run` do.
+// All of them, as `swarmform sim` and the coordinator of `swarmform run` do: trajectory.csv is
+// written on a thread of its own while the pictures are drawn from memory.
 void write_run(const std::filesystem::path& dir, const Scenario& s, const Plan& plan,
                const SimResult& r, std::uint64_t seed, double wall_time_s,
                const nlohmann::json& extra = nlohmann::json::object());

@@ -22,12 +22,16 @@ struct RunRecord {
   std::vector<int> group_of;        // per robot
   std::vector<Points> group_goals;  // the goal set of each group
   Points final_goal;                // per robot, the goal held at the end
-  std::vector<Points> frames;       // frames[k][i]: robot i at step k
+  std::vector<Points> frames;       // frames[f][i]: robot i after step frame_steps[f]
+  std::vector<int> frame_steps;     // ascending; a trajectory may keep every k-th step only
   nlohmann::json metrics;           // formed, steps, makespan, distances...
+  double time_of(std::size_t frame) const { return frame_steps[frame] * dt; }
 };
 
-// Reads report.json and trajectory.csv of `dir`; throws InputError naming the file.
-RunRecord read_run(const std::string& dir);
+// Reads report.json and trajectory.csv of `dir`; throws InputError naming the file. With
+// `trajectory`, the frames come from it instead of the CSV (the run just made, in memory).
+struct SimResult;
+RunRecord read_run(const std::string& dir, const SimResult* trajectory = nullptr);
 
 // Writes snapshot_*.svg, figure3.svg, position_error.svg, group_error.svg and player.html into
 // `dir`; returns the files written.

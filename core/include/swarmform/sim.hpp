@@ -13,8 +13,21 @@
 
 namespace swarmform {
 
+// Which steps the trajectory keeps (trajectory.csv, the pictures, the player). `every` k >= 1:
+// every k-th step. 0 (the default) chooses by size: every step while the kept states number
+// at most kAutoTrajectoryStates, then every 2nd, 4th, 8th ... step, so that a run of any
+// length keeps between half and all of that many (about 50 to 100 MB of CSV). The last step is
+// always kept, and every figure of report.json (distances, least distances, speeds) counts
+// every step whatever is kept.
+inline constexpr std::size_t kAutoTrajectoryStates = 1'000'000;
+struct TrajectoryOptions {
+  bool record = true;
+  int every = 0;
+  std::size_t auto_states = kAutoTrajectoryStates;  // the budget of every = 0
+};
+
 struct SimOptions {
-  bool record_trajectory = true;
+  TrajectoryOptions trajectory;
   int threads = 0;  // 0: one per core for large swarms, 1 for small ones
   // Called every `progress_every` steps with (step, robots at their goals).
   std::function<void(int, int)> progress;
@@ -34,8 +47,12 @@ struct SimResult {
   std::vector<int> group_of;            // per robot
   Points goal, final_position;          // per robot: goal held at the end, final position
   std::vector<double> distance;         // per robot: path length
-  // trajectory[k][i]: robot i after step k (k = 0 is the start), if recorded.
+  // trajectory[f][i]: robot i after step trajectory_steps[f] (step 0 is the start), if
+  // recorded: every trajectory_every-th step and the last.
   std::vector<std::vector<MovingDisk>> trajectory;
+  std::vector<int> trajectory_steps;
+  int trajectory_every = 1;
+  TrajectoryOptions trajectory_options;
 };
 
 SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions& options = {});
@@ -43,17 +60,17 @@ SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions&
 // The bookkeeping of a run, shared by the simulator and the coordinator of a distributed run
 // so both report the same numbers: begin with the plan, then one call per step with the
 // goals each robot headed for during it, then end with the verdict on the last step.
-void begin_run(SimResult& res, const Scenario& scenario, const Plan& plan, bool record_trajectory);
+void begin_run(SimResult& res, const Scenario& scenario, const Plan& plan,
+               const TrajectoryOptions& trajectory);
 void record_step(SimResult& res, const Scenario& scenario, const std::vector<MovingDisk>& before,
-                 const std::vector<MovingDisk>& after, const Points& goals, int step,
-                 bool record_trajectory);
+                 const std::vector<MovingDisk>& after, const Points& goals, int step);
 void end_run(SimResult& res, const std::vector<MovingDisk>& final_state,
              const StepJudge::Verdict& last, double dt);
 
 // report.json: the plan, the run, and the scenario's geometry (workspace, radius, obstacles,
 // dt) so that pictures can be redrawn from the output folder alone.
 nlohmann::json report_json(const Scenario& scenario, const Plan& plan, const SimResult& result);
-// trajectory.csv: step,time,robot,group,x,y,vx,vy.
+// trajectory.csv: step,time,robot,group,x,y,vx,vy, the kept steps in order.
 void write_trajectory_csv(const std::string& path, const SimResult& result, double dt);
 
 }  // namespace swarmform

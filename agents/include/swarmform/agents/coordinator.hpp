@@ -18,7 +18,7 @@
 namespace swarmform::agents {
 
 struct CoordinatorOptions {
-  bool record_trajectory = true;  // keep every step's states for trajectory.csv
+  TrajectoryOptions trajectory;  // which steps' states it keeps for trajectory.csv
 };
 
 class Coordinator : public Agent {

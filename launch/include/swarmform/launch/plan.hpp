@@ -27,6 +27,7 @@ struct LaunchPlan {
   std::string scenario_file;  // resolved against the plan's folder
   Scenario scenario;          // loaded and validated once, here
   std::optional<std::uint64_t> seed;
+  int trajectory_every = 0;  // 0: by size (core/sim.hpp)
   RunSpec spec;  // method, clock, dds (default cyclonedds, the fastest here: docs/results.md)
   std::vector<HostPlan> hosts;
 };

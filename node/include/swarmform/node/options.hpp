@@ -42,8 +42,10 @@ struct ProcessArgs {
   double start_timeout_s = 30.0;
   // Where to write this process's wire counts (JSON) when it ends; "" for nowhere.
   std::string stats;
-  // The coordinator's output folder ("": ./out/<scenario name>).
+  // The coordinator's output folder ("": ./out/<scenario name>), and which steps its
+  // trajectory keeps (0: by size; core/sim.hpp).
   std::string out;
+  int trajectory_every = 0;
   // A group agent's groups ("3", "0-4", "0-1,6").
   std::string groups = "0";
   // A robot agent's robots ("0-31", "4", "0-3,8") and its id (default: its first robot).

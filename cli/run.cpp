@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <thread>
 
 #include "swarmform/error.hpp"
 #include "swarmform/launch/launcher.hpp"
@@ -26,9 +27,15 @@ using agents::Role;
 
 namespace {
 
-// Up to this many groups get a group agent each by default; beyond, groups share this many
-// agents: on a small host fewer processes are fewer wake-ups a step (docs/results.md).
-constexpr int kDefaultGroupAgents = 8;
+// The default layout. Up to kSmallSwarm robots, the paper's picture: a process per robot and
+// per group. Larger swarms: one group agent hosting every group and one robot agent per core,
+// each stepping its robots on every core; on one host fewer, fuller processes are fewer
+// wake-ups and copies a step, and so faster (docs/results.md). The layout never changes the
+// trajectory.
+constexpr int kSmallSwarm = 64;
+int default_robot_agents() {
+  return static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
+}
 
 std::string program(Role role) {
   const char* name = role == Role::kCoordinator  ? "coordinator"
@@ -136,11 +143,13 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
   node::add_enum_option(*cmd, "--dds", o.spec.dds,
                         "the DDS of every process, or mixed (processes alternate)");
   cmd->add_option("--robots-per-agent", o.robots_per_agent,
-                  "robots hosted by one robot agent (default: 1 up to 64 robots, else 8 agents)");
+                  fmt::format("robots hosted by one robot agent (default: 1 up to {} robots, "
+                              "else one agent per core, here {})",
+                              kSmallSwarm, default_robot_agents()));
   cmd->add_option("--groups-per-agent", o.groups_per_agent,
-                  fmt::format("groups hosted by one group agent (default: 1 up to {} groups, "
-                              "else {} agents)",
-                              kDefaultGroupAgents, kDefaultGroupAgents));
+                  fmt::format("groups hosted by one group agent (default: 1 up to {} robots, "
+                              "else all in one)",
+                              kSmallSwarm));
   node::add_enum_option(*cmd, "--clock", o.spec.clock,
                         "lockstep: every step waits for its inputs (the result of sim); "
                         "realtime: robots move every dt of wall time on the latest data");
@@ -157,13 +166,14 @@ int run_distributed(const RunOptions& o) {
   if (auto why = domain_problem(o.spec.domain); !why.empty())
     throw InputError("command line", "--domain", why);
   const int n = s.robots.count;
-  const int per_agent = o.robots_per_agent.value_or(n <= 64 ? 1 : (n + 7) / 8);
+  const int robot_agents_wanted = default_robot_agents();
+  const int per_agent = o.robots_per_agent.value_or(
+      n <= kSmallSwarm ? 1 : (n + robot_agents_wanted - 1) / robot_agents_wanted);
   if (per_agent < 1 || per_agent > n)
     throw InputError("command line", "--robots-per-agent",
                      fmt::format("{}: must be 1..{}", per_agent, n));
   const int groups = group_count(s, o.spec.method);
-  const int groups_per_agent =
-      o.groups_per_agent.value_or((groups + kDefaultGroupAgents - 1) / kDefaultGroupAgents);
+  const int groups_per_agent = o.groups_per_agent.value_or(n <= kSmallSwarm ? 1 : groups);
   if (groups_per_agent < 1 || groups_per_agent > groups)
     throw InputError("command line", "--groups-per-agent",
                      fmt::format("{}: must be 1..{} (this run has {} group(s))", groups_per_agent,

@@ -5,7 +5,9 @@
 # equal `swarmform sim`'s. Everything it made is removed at the end.
 # Usage: test_namespaces.sh SWARMFORM SOURCE_DIR WORK_DIR DOMAIN [DDS] [SCENARIO ROBOT_HOSTS]
 #   default: ZZU on 3 namespaces; with a scenario, its groups are dealt out to ROBOT_HOSTS
-#   robot hosts in turn (from `swarmform plan`), so each host holds whole groups.
+#   robot hosts in turn (from `swarmform plan`), so each host holds whole groups, and each host
+#   runs one process per role: one group agent hosts every group, one robot agent per host
+#   hosts its robots. It prints the run's and sim's steps/s (bench/bench_namespaces.sh).
 set -euo pipefail
 cli=$1 src=$2 work=$3 domain=$4 dds=${5:-mixed}
 scenario=${6:-} robot_hosts=${7:-2}
@@ -63,15 +65,16 @@ for i, g in enumerate(groups):
 print(f"# Written by deploy/test_namespaces.sh: {len(ns)} hosts, each a network namespace.")
 print(f"scenario: {scenario}\ndds: {dds}\ndomain: {domain}\nhosts:")
 print(f"  - {{name: a, address: {net}.1, netns: {ns[0]}, coordinator: true, "
-      f"groups: 0-{len(groups) - 1}}}")
+      f"groups: 0-{len(groups) - 1}, groups_per_agent: {len(groups)}}}")
 for h, robots in enumerate(hosts):
     print(f"  - {{name: h{h + 1}, address: {net}.{h + 2}, netns: {ns[h + 1]}, "
-          f"robots: {sorted(robots)}, robots_per_agent: 250}}")
+          f"robots: {sorted(robots)}, robots_per_agent: {len(robots)}}}")
 PY
 fi
 "$cli" launch "$work/plan.yaml" --out "$work/run" > "$work/launch.log" 2>&1 || { cat "$work/launch.log"; echo FAIL: the launch failed; exit 1; }
-"$cli" sim "$scenario" --out "$work/sim" > /dev/null
+"$cli" sim "$scenario" --out "$work/sim" > /dev/null || true  # a step-limited run is exit 1
 grep -h "steps/s\|wire:" "$work/launch.log" || true
+python3 -c "import json; print(f'sim: {json.load(open(\"$work/sim/report.json\"))[\"steps_per_s\"]:.0f} steps/s')"
 if cmp -s "$work/run/trajectory.csv" "$work/sim/trajectory.csv"; then
   echo "PASS: ${#ns[@]} namespaces, $(grep -c . "$work/run/trajectory.csv") trajectory lines identical to swarmform sim"
 else

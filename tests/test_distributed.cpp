@@ -94,7 +94,8 @@ TEST(Distributed, CycloneDdsRunIsBitIdenticalToSim) {
   expect_same_as_sim("cyclonedds", td::kRunCyclone, "--robots-per-agent 8");
 }
 TEST(Distributed, MixedVendorsRunIsBitIdenticalToSim) {
-  expect_same_as_sim("mixed", td::kRunMixed, "--robots-per-agent 4");
+  // Group agents of both vendors hosting groups 0-1 and 2.
+  expect_same_as_sim("mixed", td::kRunMixed, "--robots-per-agent 4 --groups-per-agent 2");
 }
 TEST(Distributed, OneProcessPerRobotIsBitIdenticalToSim) {
   // 36 processes, the default layout for ZZU, on the default vendor. (Fast DDS with 36
@@ -184,8 +185,8 @@ void expect_noticed(int domain, const std::string& victim_pattern, int sig,
   const std::string shm_before = shell("ls /dev/shm").output;
   const fs::path dir = temp_dir("fail" + std::to_string(domain));
   Background run("run " + scenario("uncc600.yaml") +
-                     " --robots-per-agent 150 --dds cyclonedds --domain " + std::to_string(domain) +
-                     " --out " + dir.string(),
+                     " --robots-per-agent 150 --groups-per-agent 2 --dds cyclonedds --domain " +
+                     std::to_string(domain) + " --out " + dir.string(),
                  dir);
   const auto start = std::chrono::steady_clock::now();
   while (!run.says("robots at their goals") && std::chrono::steady_clock::now() - start < 60s)
@@ -193,7 +194,7 @@ void expect_noticed(int domain, const std::string& victim_pattern, int sig,
   ASSERT_TRUE(run.says("robots at their goals")) << read(run.log);
   std::this_thread::sleep_for(1s);  // well into the steps
   const std::string pattern = victim_pattern + ".*--domai[n] " + std::to_string(domain) + " .*" +
-                              (victim_pattern == "robot_agent" ? "--agent 2$" : "--group 1$");
+                              (victim_pattern == "robot_agent" ? "--agent 2$" : "--group 2-3$");
   ASSERT_EQ(shell("pkill -" + std::to_string(sig) + " -f -- '" + pattern + "'").code, 0)
       << "no such process";
   const auto killed = std::chrono::steady_clock::now();
@@ -214,7 +215,8 @@ void expect_noticed(int domain, const std::string& victim_pattern, int sig,
 TEST(Distributed, InterruptEndsEveryProcess) {
   const int domain = td::kInterrupt;
   const fs::path dir = temp_dir("interrupt");
-  Background run("run " + scenario("uncc600.yaml") + " --robots-per-agent 150 --domain " +
+  Background run("run " + scenario("uncc600.yaml") +
+                     " --robots-per-agent 150 --groups-per-agent 1 --domain " +
                      std::to_string(domain) + " --out " + dir.string(),
                  dir);
   const auto start = std::chrono::steady_clock::now();
@@ -232,7 +234,8 @@ TEST(Distributed, KilledRobotAgentIsNoticedAndEverythingEnds) {
   expect_noticed(td::kKillRobotAgent, "robot_agent", SIGKILL, "robot agent 2 lost");
 }
 TEST(Distributed, StoppedGroupAgentIsNoticedAndEverythingEnds) {
-  expect_noticed(td::kStopGroupAgent, "group_agent", SIGSTOP, "group agent 1 lost");
+  // The group agent hosting groups 2 and 3 (its id: 2).
+  expect_noticed(td::kStopGroupAgent, "group_agent", SIGSTOP, "group agent 2 lost");
 }
 
 TEST(Distributed, ProcessStartedWithAnotherSeedStopsWithExitCode2) {
@@ -266,6 +269,10 @@ TEST(Distributed, BadConfigurationIsExitCode2WithTheField) {
       {cli() + " run " + zzu + " --dds opendds", "--dds"},
       {cli() + " run " + zzu + " --domain 300", "domain 300"},
       {cli() + " run " + zzu + " --robots-per-agent 0", "--robots-per-agent"},
+      {cli() + " run " + zzu + " --groups-per-agent 0", "--groups-per-agent"},
+      {cli() + " run " + zzu + " --groups-per-agent 4", "this run has 3 group(s)"},
+      {cli() + " run " + zzu + " --trajectory-every -2", "--trajectory-every"},
+      {cli() + " sim " + zzu + " --trajectory-every -1", "--trajectory-every"},
       // 1 + 4 + 120 processes: more participants than a host can run on one domain.
       {cli() + " run " + scenario("uncc600.yaml") + " --robots-per-agent 5 --domain 125",
        "participants"},
@@ -275,6 +282,7 @@ TEST(Distributed, BadConfigurationIsExitCode2WithTheField) {
       {bin("coordinator") + " --scenario " + zzu + " --peers 127.0.0.1,nohost", "peers"},
       {bin("coordinator") + " --scenario " + zzu + " --dds rti", "--dds"},
       {bin("group_agent") + " --scenario " + zzu + " --group 3", "--group"},
+      {bin("group_agent") + " --scenario " + zzu + " --group 1-5", "groups 0..2"},
       {bin("robot_agent") + " --scenario " + zzu + " --robots 30-40", "--robots"},
       {bin("robot_agent") + " --scenario " + zzu + " --robots 5,5", "twice"},
       {bin("robot_agent") + " --scenario " + zzu + " --robots x", "--robots"},

@@ -71,7 +71,12 @@ for h, robots in enumerate(hosts):
           f"robots: {sorted(robots)}, robots_per_agent: {len(robots)}}}")
 PY
 fi
-"$cli" launch "$work/plan.yaml" --out "$work/run" > "$work/launch.log" 2>&1 || { cat "$work/launch.log"; echo FAIL: the launch failed; exit 1; }
+code=0
+"$cli" launch "$work/plan.yaml" --out "$work/run" > "$work/launch.log" 2>&1 || code=$?
+# A scenario cut short for a benchmark ends at its step limit: exit 1 with that reason.
+if [ "$code" -ne 0 ] && ! { [ "$code" -eq 1 ] && grep -q "step limit" "$work/launch.log"; }; then
+  cat "$work/launch.log"; echo "FAIL: the launch failed (exit $code)"; exit 1
+fi
 "$cli" sim "$scenario" --out "$work/sim" > /dev/null || true  # a step-limited run is exit 1
 grep -h "steps/s\|wire:" "$work/launch.log" || true
 python3 -c "import json; print(f'sim: {json.load(open(\"$work/sim/report.json\"))[\"steps_per_s\"]:.0f} steps/s')"

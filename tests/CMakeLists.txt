@@ -40,11 +40,14 @@ add_test(NAME Browser.PlayerDrawsAndSlides
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_player_test.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/browser_test)
 # 10,000 robots (swarm10000.yaml stopped after 150 steps, so the trajectory keeps every 2nd
-# step by size): the player must draw at 30 frames per second or more.
-add_test(NAME Browser.Player10000RobotsAt30Fps
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_player_test.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/browser_test_10000 ${PROJECT_SOURCE_DIR}/scenarios/swarm10000.yaml 150 30)
-set_tests_properties(Browser.Player10000RobotsAt30Fps PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+# step by size): the player must draw at 30 frames per second or more. Not in the sanitizer
+# build: planning 10,000 robots there takes minutes, and the page is the same.
+if(NOT SWARMFORM_SANITIZE)
+  add_test(NAME Browser.Player10000RobotsAt30Fps
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_player_test.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/browser_test_10000 ${PROJECT_SOURCE_DIR}/scenarios/swarm10000.yaml 150 30)
+  set_tests_properties(Browser.Player10000RobotsAt30Fps PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()
 set_tests_properties(Browser.PlayerDrawsAndSlides PROPERTIES TIMEOUT 300)
 
 # No DDS packet leaves loopback during a mixed-vendor run (needs root and tcpdump).

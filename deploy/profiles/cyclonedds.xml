@@ -9,6 +9,9 @@
     <General>
       <Interfaces><NetworkInterface address="127.0.0.1"/></Interfaces>
       <AllowMulticast>false</AllowMulticast>
+      <!-- On 127.x only (loopback's 64 KiB MTU); leave out on a real network. -->
+      <MaxMessageSize>65500B</MaxMessageSize>
+      <FragmentSize>62000B</FragmentSize>
     </General>
     <Discovery>
       <ParticipantIndex>auto</ParticipantIndex>

@@ -298,10 +298,17 @@ Domains& domains() {
 std::string config_xml(const NetworkSpec& n) {
   std::string peers;
   for (const auto& p : n.peers) peers += fmt::format("<Peer address=\"{}\"/>", p);
+  // Loopback has a 64 KiB MTU: a 100 KB States sample goes in 2 datagrams instead of 80
+  // fragments of Cyclone's default 1344 bytes (about 10 % more steps/s at 2,000 robots,
+  // docs/results.md). On a real network the defaults stay, sized for its MTU.
+  const std::string sizes =
+      n.address.starts_with("127.")
+          ? "<MaxMessageSize>65500B</MaxMessageSize><FragmentSize>62000B</FragmentSize>"
+          : "";
   return fmt::format(
       "<CycloneDDS><Domain Id=\"any\">"
       "<General><Interfaces><NetworkInterface address=\"{}\"/></Interfaces>"
-      "<AllowMulticast>false</AllowMulticast></General>"
+      "<AllowMulticast>false</AllowMulticast>{}</General>"
       "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
       "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
       "<Peers>{}</Peers><LeaseDuration>6s</LeaseDuration><SPDPInterval>1s</SPDPInterval></"
@@ -309,7 +316,7 @@ std::string config_xml(const NetworkSpec& n) {
       "<Internal><SocketReceiveBufferSize max=\"{}B\"/></Internal>"
       "<Tracing><Verbosity>none</Verbosity></Tracing>"
       "</Domain></CycloneDDS>",
-      n.address, n.max_participants_per_host, peers, kSocketBufferBytes);
+      n.address, sizes, n.max_participants_per_host, peers, kSocketBufferBytes);
 }
 
 class CycloneBus : public TopicBus<CycloneTopic> {

@@ -29,9 +29,9 @@ namespace {
 
 // The default layout. Up to kSmallSwarm robots, the paper's picture: a process per robot and
 // per group. Larger swarms: one group agent hosting every group and one robot agent per core,
-// each stepping its robots on every core; on one host fewer, fuller processes are fewer
-// wake-ups and copies a step, and so faster (docs/results.md). The layout never changes the
-// trajectory.
+// each on one thread; on one host fewer, fuller processes are fewer wake-ups and copies a
+// step, and so faster, and thread pools beside them only compete for the cores
+// (docs/results.md). The layout never changes the trajectory.
 constexpr int kSmallSwarm = 64;
 int default_robot_agents() {
   return static_cast<int>(std::max(2u, std::thread::hardware_concurrency()));
@@ -294,6 +294,7 @@ int run_launch_plan(const LaunchOptions& o) {
     node::ProcessArgs common =
         common_args(plan.scenario_file, plan.seed.value_or(s.robots.seed), plan.spec);
     common.address = h.address;
+    common.threads = h.threads;
     common.peers = peers;
     if (h.coordinator) {
       node::ProcessArgs a = common;

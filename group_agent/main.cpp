@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <stdexcept>
-#include <thread>
 
 #include "swarmform/agents/group_agent.hpp"
 #include "swarmform/error.hpp"
@@ -36,11 +35,10 @@ int main(int argc, char** argv) {
                                                        p.domain, p.network);
     bus_options.hosted = hosted;
     auto bus = transport::open_bus(bus_options);
-    // Several groups are assigned in parallel, on every core (docs/distributed.md).
-    const int threads = hosted.size() >= 4
-                            ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
-                            : 1;
-    agents::GroupAgent agent(p.scenario, hosted, p.clock, threads);
+    if (args.threads < 1 || args.threads > 256)
+      throw InputError("command line", "--threads",
+                       fmt::format("{}: must be 1..256", args.threads));
+    agents::GroupAgent agent(p.scenario, hosted, p.clock, args.threads);
     const node::NodeResult r =
         node::run_node(agent, *bus, node::node_options(args, p, agents::Role::kGroupAgent, id));
     if (!args.stats.empty())

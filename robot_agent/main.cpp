@@ -2,9 +2,7 @@
 // moves them every step with ORCA against all their neighbours.
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <stdexcept>
-#include <thread>
 
 #include "swarmform/agents/robot_agent.hpp"
 #include "swarmform/error.hpp"
@@ -36,10 +34,10 @@ int main(int argc, char** argv) {
                                                        p.domain, p.network);
     bus_options.robots = ids;
     auto bus = transport::open_bus(bus_options);
-    // Many robots are stepped in parallel, on every core, as `swarmform sim` does.
-    const int threads =
-        ids.size() >= 256 ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) : 1;
-    agents::RobotAgent agent(p.scenario, id, ids, starts, p.clock, threads);
+    if (args.threads < 1 || args.threads > 256)
+      throw InputError("command line", "--threads",
+                       fmt::format("{}: must be 1..256", args.threads));
+    agents::RobotAgent agent(p.scenario, id, ids, starts, p.clock, args.threads);
     const node::NodeResult r =
         node::run_node(agent, *bus, node::node_options(args, p, agents::Role::kRobotAgent, id));
     if (!args.stats.empty())

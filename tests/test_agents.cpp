@@ -89,6 +89,8 @@ TEST(Agents, GroupAgentsHostingSeveralGroupsReproduceSim) {
     SCOPED_TRACE(testing::Message() << per_agent << " groups per agent");
     expect_same(agents::run_in_process(uncc, 1, Method::kGrouped, 150, per_agent).result, uncc_sim);
   }
+  // Agents stepping and assigning on thread pools: the same steps.
+  expect_same(agents::run_in_process(uncc, 1, Method::kGrouped, 300, 4, 3).result, uncc_sim);
   const Scenario zzu = scenario("zzu.yaml");
   const auto run = agents::run_in_process(zzu, 3, Method::kGrouped, 8, 2);
   expect_same(run.result, simulate(zzu, make_plan(zzu, 3, Method::kGrouped)));

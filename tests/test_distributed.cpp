@@ -286,6 +286,7 @@ TEST(Distributed, BadConfigurationIsExitCode2WithTheField) {
       {bin("robot_agent") + " --scenario " + zzu + " --robots 30-40", "--robots"},
       {bin("robot_agent") + " --scenario " + zzu + " --robots 5,5", "twice"},
       {bin("robot_agent") + " --scenario " + zzu + " --robots x", "--robots"},
+      {bin("robot_agent") + " --scenario " + zzu + " --robots 1 --threads 0", "--threads"},
       {bin("robot_agent") + " --scenario " + zzu + " --robots 1 --lost-after 0.1", "--lost-after"},
   };
   for (const auto& c : cases) {

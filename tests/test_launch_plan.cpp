@@ -53,7 +53,7 @@ TEST_F(LaunchPlanTest, GoodPlanLoadsTypedWithItsScenario) {
   const std::string path = write(
       "scenario: scene.yaml\nseed: 4\nmethod: grouped\ndds: mixed\nclock: realtime\ndomain: 9\n"
       "hosts:\n" +
-      kBase.substr(0, kBase.size() - 1) + ", groups_per_agent: 2}" +
+      kBase.substr(0, kBase.size() - 1) + ", groups_per_agent: 2, threads: 3}" +
       "\n  - {name: rack, address: 10.0.0.2, robots: [0, 1, \"2-4\"], " +
       "robots_per_agent: 2, netns: ns1}\n");
   const LaunchPlan p = load_plan(path);
@@ -72,6 +72,7 @@ TEST_F(LaunchPlanTest, GoodPlanLoadsTypedWithItsScenario) {
   EXPECT_TRUE(p.hosts[0].coordinator);
   EXPECT_EQ(p.hosts[0].groups, (std::vector<int>{0, 1}));
   EXPECT_EQ(p.hosts[0].groups_per_agent, 2);
+  EXPECT_EQ(p.hosts[0].threads, 3);
   EXPECT_TRUE(p.hosts[0].robots.empty());
   EXPECT_EQ(p.hosts[1].address, "10.0.0.2");
   EXPECT_EQ(p.hosts[1].netns, "ns1");

@@ -36,6 +36,7 @@ void expect_same(const ProcessArgs& x, const ProcessArgs& y) {
   EXPECT_EQ(x.out, y.out);
   EXPECT_EQ(x.trajectory_every, y.trajectory_every);
   EXPECT_EQ(x.groups, y.groups);
+  EXPECT_EQ(x.threads, y.threads);
   EXPECT_EQ(x.robots, y.robots);
   EXPECT_EQ(x.agent, y.agent);
 }
@@ -60,9 +61,11 @@ TEST(Node, WrittenArgumentsParseBackForEveryRole) {
   expect_same(parse(to_argv("coordinator", c, Role::kCoordinator), Role::kCoordinator), c);
   ProcessArgs g = a;
   g.groups = "2-4,7";
+  g.threads = 3;
   expect_same(parse(to_argv("group_agent", g, Role::kGroupAgent), Role::kGroupAgent), g);
   ProcessArgs r = a;
   r.robots = "0-3,8";
+  r.threads = 2;
   r.agent = 5;
   expect_same(parse(to_argv("robot_agent", r, Role::kRobotAgent), Role::kRobotAgent), r);
   ProcessArgs defaults;

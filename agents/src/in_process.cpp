@@ -33,7 +33,7 @@ class MemoryEndpoint : public Bus {
 std::unique_ptr<Bus> MemoryHub::endpoint() { return std::make_unique<MemoryEndpoint>(*this); }
 
 InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method method,
-                            int robots_per_agent, int groups_per_agent) {
+                            int robots_per_agent, int groups_per_agent, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
   MemoryHub hub;
   const Points starts = make_starts(scenario, seed);
@@ -45,7 +45,7 @@ InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method
   for (int first = 0; first < groups; first += groups_per_agent) {
     std::vector<int> hosted;
     for (int g = first; g < std::min(groups, first + groups_per_agent); ++g) hosted.push_back(g);
-    agents.emplace_back(std::make_unique<GroupAgent>(scenario, hosted, Clock::kLockstep),
+    agents.emplace_back(std::make_unique<GroupAgent>(scenario, hosted, Clock::kLockstep, threads),
                         hub.endpoint());
   }
   const int n = scenario.robots.count;
@@ -56,8 +56,9 @@ InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method
       ids.push_back(i);
       mine.push_back(starts[static_cast<std::size_t>(i)]);
     }
-    agents.emplace_back(std::make_unique<RobotAgent>(scenario, agent, ids, mine, Clock::kLockstep),
-                        hub.endpoint());
+    agents.emplace_back(
+        std::make_unique<RobotAgent>(scenario, agent, ids, mine, Clock::kLockstep, threads),
+        hub.endpoint());
   }
   for (auto& [agent, bus] : agents)
     for (const auto& m : agent->start()) bus->publish(m);

@@ -42,7 +42,7 @@ HostPlan read_host(const YamlReader& r, const YAML::Node& h, const std::string& 
                    int robots) {
   r.map(h, f,
         {"name", "address", "netns", "coordinator", "groups", "robots", "robots_per_agent",
-         "groups_per_agent"});
+         "groups_per_agent", "threads"});
   HostPlan host;
   host.name = r.text(r.required(h, f, "name"), f + ".name");
   host.address = r.text(r.required(h, f, "address"), f + ".address");
@@ -55,6 +55,8 @@ HostPlan read_host(const YamlReader& r, const YAML::Node& h, const std::string& 
   if (h["robots_per_agent"])
     host.robots_per_agent =
         static_cast<int>(r.integer(h["robots_per_agent"], f + ".robots_per_agent", 1, 1000000));
+  if (h["threads"])
+    host.threads = static_cast<int>(r.integer(h["threads"], f + ".threads", 1, 256));
   if (h["groups_per_agent"])
     host.groups_per_agent =
         static_cast<int>(r.integer(h["groups_per_agent"], f + ".groups_per_agent", 1, 1000000));

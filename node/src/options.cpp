@@ -49,11 +49,15 @@ void add_process_options(CLI::App& app, ProcessArgs& a, Role role) {
                      "the groups it hosts (0-based; one per pattern, or 0 for --method whole): "
                      "3, 0-4 or 0-1,6")
           ->required();
+      app.add_option("--threads", a.threads,
+                     "threads assigning its groups in parallel (default 1; the same result)");
       break;
     case Role::kRobotAgent:
       app.add_option("--robots", a.robots, "the robots it hosts: 0-31, 4 or 0-3,8")->required();
       app.add_option("--agent", a.agent,
                      "its id among the robot agents (default: its first robot)");
+      app.add_option("--threads", a.threads,
+                     "threads stepping its robots in parallel (default 1; the same result)");
       break;
   }
 }
@@ -89,10 +93,12 @@ std::vector<std::string> to_argv(const std::string& program, const ProcessArgs& 
       break;
     case Role::kGroupAgent:
       v.insert(v.end(), {"--group", a.groups});
+      if (a.threads != 1) v.insert(v.end(), {"--threads", std::to_string(a.threads)});
       break;
     case Role::kRobotAgent:
       v.insert(v.end(), {"--robots", a.robots});
       if (a.agent) v.insert(v.end(), {"--agent", std::to_string(*a.agent)});
+      if (a.threads != 1) v.insert(v.end(), {"--threads", std::to_string(a.threads)});
       break;
   }
   return v;

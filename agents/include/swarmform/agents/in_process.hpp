@@ -23,12 +23,12 @@ class MemoryHub {
 };
 
 // All roles over a MemoryHub, robots hosted `robots_per_agent` to a robot agent and groups
-// `groups_per_agent` to a group agent, lock step.
+// `groups_per_agent` to a group agent, each agent on `threads` threads, lock step.
 struct InProcessRun {
   Plan plan;
   SimResult result;
 };
 InProcessRun run_in_process(const Scenario& scenario, std::uint64_t seed, Method method,
-                            int robots_per_agent, int groups_per_agent = 1);
+                            int robots_per_agent, int groups_per_agent = 1, int threads = 1);
 
 }  // namespace swarmform::agents

@@ -20,6 +20,7 @@ struct HostPlan {
   std::vector<int> robots;  // hosted by robot agents of robots_per_agent robots each
   int robots_per_agent = 1;
   int groups_per_agent = 1;
+  int threads = 1;  // of each group and robot agent on the host
 };
 
 struct LaunchPlan {

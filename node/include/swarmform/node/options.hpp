@@ -48,6 +48,9 @@ struct ProcessArgs {
   int trajectory_every = 0;
   // A group agent's groups ("3", "0-4", "0-1,6").
   std::string groups = "0";
+  // Group and robot agents: threads for its groups' assignments or its robots' steps. One by
+  // default: on a host with as many agents as cores, more threads only compete.
+  int threads = 1;
   // A robot agent's robots ("0-31", "4", "0-3,8") and its id (default: its first robot).
   std::string robots;
   std::optional<int> agent;

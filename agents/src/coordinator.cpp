@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "step_recorder.hpp"
+
 namespace swarmform::agents {
 
 Coordinator::Coordinator(const Scenario& scenario, std::uint64_t seed, Method method, Clock clock,
@@ -17,6 +19,13 @@ Coordinator::Coordinator(const Scenario& scenario, std::uint64_t seed, Method me
       starts_(n_, Vec2::Zero()),
       present_(n_, 0),
       cells_(scenario, step_reach(ControllerParams::from(scenario))) {}
+
+Coordinator::~Coordinator() = default;
+
+const SimResult& Coordinator::result() const {
+  if (recorder_) recorder_->finish();
+  return result_;
+}
 
 std::vector<Message> Coordinator::handle(const Message& m) {
   if (const auto* hello = std::get_if<Hello>(&m)) return on_hello(*hello);
@@ -75,6 +84,7 @@ std::vector<Message> Coordinator::on_hello(const Hello& hello) {
   for (std::size_t i = 0; i < n_; ++i) current_[i].position = starts_[i];
   live_.states = lock_.after = current_;
   live_.goals = lock_.goals = result_.goal;
+  recorder_ = std::make_unique<StepRecorder>(result_, scenario_, current_);
   judge_.emplace(scenario_);
   for (std::size_t i = 0; i < n_; ++i) everyone_.push_back(static_cast<int>(i));
   step_ = 1;
@@ -101,13 +111,14 @@ std::vector<Message> Coordinator::finish_step(const std::vector<MovingDisk>& aft
   // states it carries.
   if (clock_ == Clock::kLockstep || cells_.count() == 1)
     out.push_back(verdict_message(after, goals));
-  record_step(result_, scenario_, current_, after, goals, step_);
+  recorder_->push(after, goals, step_);
   current_ = after;
   if (!verdict_.formed && !verdict_.limit) {
     ++step_;
     return out;
   }
   done_ = true;
+  recorder_->finish();
   end_run(result_, current_, verdict_, scenario_.controller.dt);
   Control stop;
   stop.step = step_ + 1;

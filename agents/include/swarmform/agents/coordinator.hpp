@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,8 @@
 
 namespace swarmform::agents {
 
+class StepRecorder;  // src/step_recorder.hpp
+
 struct CoordinatorOptions {
   TrajectoryOptions trajectory;  // which steps' states it keeps for trajectory.csv
 };
@@ -25,6 +28,7 @@ class Coordinator : public Agent {
  public:
   Coordinator(const Scenario& scenario, std::uint64_t seed, Method method, Clock clock,
               CoordinatorOptions options = {});
+  ~Coordinator() override;
   std::vector<Message> handle(const Message& m) override;
   std::string waiting_for() const override;
   int last_step() const override { return step_ > 0 ? step_ - 1 : 0; }
@@ -35,7 +39,7 @@ class Coordinator : public Agent {
 
   // After done(): the plan and the run, as `swarmform sim` reports them.
   const Plan& plan() const { return plan_; }
-  const SimResult& result() const { return result_; }
+  const SimResult& result() const;    // waits for the steps' bookkeeping
   int step() const { return step_; }  // the step it waits for; 0 before the grouping
   // When the steps began: everything before is discovery, grouping and planning.
   std::optional<std::chrono::steady_clock::time_point> started_at() const { return started_at_; }
@@ -70,6 +74,8 @@ class Coordinator : public Agent {
   StepJudge::Verdict verdict_;       // on the last step
   std::vector<MovingDisk> current_;  // every robot after the last step
   SimResult result_;
+  // Records every step into result_ off the critical path; after result_, so it ends first.
+  std::unique_ptr<StepRecorder> recorder_;
 
   // Lock step: each step's States gathered until complete.
   struct Lockstep {

@@ -39,5 +39,6 @@ sed -e "s|file: data/|file: $PWD/scenarios/data/|" -e 's/max_steps: [0-9]*/max_s
 cp "$out/uncc1500.yaml" scenarios/.bench_uncc1500.yaml
 trap 'rm -rf "$out" scenarios/.bench_uncc1500.yaml' EXIT
 for dds in fastdds cyclonedds mixed; do
-  run "UNCC-600 (1500 steps), 4 groups, 4 agents" .bench_uncc1500.yaml "$dds" --robots-per-agent 150
+  run "UNCC-600 (1500 steps), 4 groups, 4 agents" .bench_uncc1500.yaml "$dds" --robots-per-agent 150 \
+    --groups-per-agent 1
 done

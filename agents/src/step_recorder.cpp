@@ -8,7 +8,10 @@ namespace swarmform::agents {
 
 StepRecorder::StepRecorder(SimResult& result, const Scenario& scenario,
                            std::vector<MovingDisk> start)
-    : result_(result), scenario_(scenario), before_(std::move(start)), thread_([this] { work(); }) {}
+    : result_(result),
+      scenario_(scenario),
+      before_(std::move(start)),
+      thread_([this] { work(); }) {}
 
 StepRecorder::~StepRecorder() {
   {

@@ -23,7 +23,7 @@ std::vector<a::Message> samples() {
   return {a::Config{"zzu", "name: zzu\n", 42ull << 33, Method::kWhole, Clock::kRealtime, ""},
           a::Hello{3, {5, 6}, {{1.5, -2}, {3, 4.25}}},
           a::GroupingMsg{{0, 1, 1}, {{0, 0}, {1, 1}, {2, 2}}, {{3, 3}, {4, 4}, {5, 5}}},
-          a::PlanMsg{1, {1, 2}, {{7, 8}, {9, 10}}}, c, a::Command{9, 2, {4}, {{30, 40}}, 1},
+          a::PlanMsg{1, {1, 2}, {{7, 8}, {9, 10}}}, c, a::Command{9, 2, {4, 0, 2}, 1},
           // The three copies of a robot agent's states: the coordinator's, group 2's, cell 3's.
           a::States{11,
                     3,
@@ -58,8 +58,8 @@ bool same(const a::Message& x, const a::Message& y) {
           return l.step == r.step && l.stop == r.stop && l.formed == r.formed &&
                  l.failure == r.failure;
         else if constexpr (std::is_same_v<T, a::Command>)
-          return l.step == r.step && l.group == r.group && l.robots == r.robots &&
-                 l.goals == r.goals && l.host == r.host;
+          return l.step == r.step && l.group == r.group && l.goal_index == r.goal_index &&
+                 l.host == r.host;
         else if constexpr (std::is_same_v<T, a::Verdict>)
           return l.step == r.step && l.last == r.last && l.next.breaking == r.next.breaking &&
                  l.next.stalls == r.next.stalls && l.cell_counts == r.cell_counts &&

@@ -85,9 +85,7 @@ class GroupAgent::Steering {
 
   // Command{next_} from its robots' states after the step before (in before_). A command
   // after the last step is never used: the coordinator judges.
-  Command command() {
-    return Command{next_++, group_, controller_->group().robots, controller_->step(before_), host_};
-  }
+  Command command() { return Command{next_++, group_, controller_->assign(before_), host_}; }
 
  private:
   const Scenario& scenario_;

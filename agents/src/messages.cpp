@@ -53,7 +53,7 @@ std::size_t payload_bytes(const Message& m) {
         else if constexpr (std::is_same_v<T, Control>)
           return 2 * kInt + 2 + text(x.failure);
         else if constexpr (std::is_same_v<T, Command>)
-          return 3 * kInt + ints(x.robots) + points(x.goals);
+          return 3 * kInt + ints(x.goal_index);
         else if constexpr (std::is_same_v<T, States>)
           return 4 * kInt + ints(x.robots) + motions(x.states) + points(x.goals);
         else if constexpr (std::is_same_v<T, Heartbeat>)

@@ -39,8 +39,14 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
     return {};
   }
   if (const auto* c = std::get_if<Command>(&m)) {
-    if (c->robots.size() != c->goals.size()) throw std::runtime_error("malformed Command message");
-    if (!groups_.count(c->group)) return {};
+    const auto mine = group_goals_.find(c->group);
+    if (mine == group_goals_.end()) return {};
+    const GroupGoals& gg = mine->second;
+    if (c->goal_index.size() != gg.slots.size())
+      throw std::runtime_error("malformed Command message: one goal per robot of the group");
+    for (int j : c->goal_index)
+      if (j < 0 || static_cast<std::size_t>(j) >= gg.goals.size())
+        throw std::runtime_error("malformed Command message: no such goal");
     host_of_[c->group] = c->host;
     on_command(*c);
   } else if (const auto* s = std::get_if<States>(&m)) {
@@ -66,6 +72,14 @@ std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
     group_of_.push_back(g.group_of[static_cast<std::size_t>(id)]);
     groups_.insert(group_of_.back());
   }
+  if (g.goals.size() != n_) throw std::runtime_error("malformed Grouping message");
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (!groups_.count(g.group_of[i])) continue;
+    GroupGoals& gg = group_goals_[g.group_of[i]];
+    const auto it = slot_.find(static_cast<int>(i));
+    gg.slots.push_back(it == slot_.end() ? -1 : static_cast<int>(it->second));
+    gg.goals.push_back(g.goals[i]);
+  }
   // Step 1 starts from the starts, which the grouping gives for every robot.
   for (const auto& p : g.starts) before_.push_back(MovingDisk{p, Vec2::Zero()});
   before_goals_ = g.starts;
@@ -85,10 +99,12 @@ std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
 }
 
 void RobotAgent::on_command(const Command& c) {
+  const GroupGoals& gg = group_goals_.at(c.group);
   auto take = [&](Points& goals) {
-    for (std::size_t i = 0; i < c.robots.size(); ++i)
-      if (const auto it = slot_.find(c.robots[i]); it != slot_.end())
-        goals[it->second] = c.goals[i];
+    for (std::size_t j = 0; j < gg.slots.size(); ++j)
+      if (gg.slots[j] >= 0)
+        goals[static_cast<std::size_t>(gg.slots[j])] =
+            gg.goals[static_cast<std::size_t>(c.goal_index[j])];
   };
   if (clock_ == Clock::kRealtime) return take(live_.goals);
   if (c.step < step_ || !lock_.seen_commands.first(c.step, c.group)) return;

@@ -46,16 +46,20 @@ GroupController::GroupController(PlannedGroup group, const ControllerParams& par
   }
 }
 
-Points GroupController::step(const std::vector<MovingDisk>& before) {
+std::vector<int> GroupController::assign(const std::vector<MovingDisk>& before) {
   Points positions;
   positions.reserve(group_.robots.size());
   for (int id : group_.robots) positions.push_back(before[static_cast<std::size_t>(id)].position);
   GroupCommand cmd = group_step(positions, group_.goals, have_warm_ ? &warm_ : nullptr, params_);
   warm_ = std::move(cmd.assignment);
   have_warm_ = true;
+  return cmd.goal_of_robot;
+}
+
+Points GroupController::step(const std::vector<MovingDisk>& before) {
   Points goals;
   goals.reserve(group_.robots.size());
-  for (int g : cmd.goal_of_robot) goals.push_back(group_.goals[static_cast<std::size_t>(g)]);
+  for (int g : assign(before)) goals.push_back(group_.goals[static_cast<std::size_t>(g)]);
   return goals;
 }
 

@@ -133,12 +133,11 @@ a::Control from_wire(const swarmform_wire_RunControl& o) {
 void to_wire(const a::Command& m, swarmform_wire_Command& o, Scratch& s) {
   o.group = m.group;
   o.step = m.step;
-  lend(o.robots, m.robots, s);
-  lend(o.goals, m.goals, s);
+  lend(o.goal_index, m.goal_index, s);
   o.host = m.host;
 }
 a::Command from_wire(const swarmform_wire_Command& o) {
-  return {o.step, o.group, ints(o.robots), points(o.goals), o.host};
+  return {o.step, o.group, ints(o.goal_index), o.host};
 }
 
 void to_wire(const a::States& m, swarmform_wire_RobotStates& o, Scratch& s) {

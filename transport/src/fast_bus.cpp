@@ -132,12 +132,11 @@ a::Control from_wire(const w::RunControl& o) {
 void to_wire(const a::Command& m, w::Command& o) {
   o.group(m.group);
   o.step(m.step);
-  o.robots(m.robots);
-  o.goals(wire(m.goals));
+  o.goal_index(m.goal_index);
   o.host(m.host);
 }
 a::Command from_wire(const w::Command& o) {
-  return {o.step(), o.group(), o.robots(), plain(o.goals()), o.host()};
+  return {o.step(), o.group(), o.goal_index(), o.host()};
 }
 
 void to_wire(const a::States& m, w::RobotStates& o) {

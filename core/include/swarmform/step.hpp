@@ -51,6 +51,8 @@ class GroupController {
   // The goal of each robot of the group (in the order of group().robots) for step k, from
   // every robot's state after step k-1 (by robot id; only the group's robots are read).
   Points step(const std::vector<MovingDisk>& before);
+  // The same as indices into group().goals.
+  std::vector<int> assign(const std::vector<MovingDisk>& before);
 
  private:
   PlannedGroup group_;

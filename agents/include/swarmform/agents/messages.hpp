@@ -63,14 +63,15 @@ struct Control {
 };
 
 // Group agent -> the robot agents of its group: the goal each of its robots holds for
-// `step` (each robot computes its own preferred velocity from it). `host` is the group agent
-// that sends it (its id, its first group): robot agents send that agent one States copy for
-// all their robots of its groups.
+// `step` (each robot computes its own preferred velocity from it), as an index into the
+// group's goals, for the group's robots in ascending id order (both follow from the
+// grouping: 4 bytes a robot instead of 20). `host` is the group agent that sends it (its id,
+// its first group): robot agents send that agent one States copy for all their robots of its
+// groups.
 struct Command {
   int step = 0;
   int group = 0;
-  std::vector<int> robots;
-  Points goals;
+  std::vector<int> goal_index;
   int host = 0;
 };
 

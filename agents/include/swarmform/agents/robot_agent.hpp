@@ -57,6 +57,13 @@ class RobotAgent : public Agent {
   std::vector<int> group_of_;  // of my robots, once the grouping is in
   std::set<int> groups_;
   std::map<int, int> host_of_;  // group -> the group agent hosting it, from its commands
+  // Each of my groups, from the grouping: the slot in robots_ of each of its robots in
+  // ascending id order (-1: not mine), and its goals, which a command indexes.
+  struct GroupGoals {
+    std::vector<int> slots;
+    Points goals;
+  };
+  std::map<int, GroupGoals> group_goals_;
   std::unique_ptr<ThreadPool> pool_;
   int step_ = 1;  // the next step to compute
   // Every robot's state after step_ - 1 and the goal it headed for, by robot id: valid for

@@ -129,8 +129,8 @@ TEST(Distributed, ManyCellsRunIsBitIdenticalToSim) {
 TEST(Distributed, RealtimeClockFormsZzuWithoutOverlaps) {
   const fs::path dir = temp_dir("realtime");
   const Result r = shell(cli() + " run " + scenario("zzu.yaml") +
-                         " --clock realtime --dds mixed --robots-per-agent 4" + " --domain " +
-                         std::to_string(td::kRealtime) + " --out " + dir.string());
+                         " --clock realtime --dds mixed --robots-per-agent 4 --groups-per-agent 2" +
+                         " --domain " + std::to_string(td::kRealtime) + " --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string report = read(dir / "report.json");
   EXPECT_NE(report.find("\"formed\": true"), std::string::npos) << report;

@@ -108,6 +108,22 @@ std::vector<int> layout_groups(const Scenario& s, const Points& starts, std::uin
                                                      : std::vector<int>(starts.size(), 0);
 }
 
+// Refuses, before any process starts, more DDS participants on one host than a domain's ports
+// allow (docs/distributed.md), naming the field of the role that has more processes.
+void check_participants(const std::string& file, const std::string& host, std::size_t total,
+                        std::size_t group_agents, std::size_t robot_agents,
+                        const std::string& robots_field, const std::string& groups_field) {
+  if (total <= static_cast<std::size_t>(kMaxParticipantsPerHost)) return;
+  const bool robots_most = robot_agents >= group_agents;
+  throw InputError(
+      file, robots_most ? robots_field : groups_field,
+      fmt::format("{}{} processes ({} group agents, {} robot agents) are more DDS "
+                  "participants than one host can run on a domain ({}); host more "
+                  "{} per agent",
+                  host.empty() ? "" : "host " + host + ": ", total, group_agents, robot_agents,
+                  kMaxParticipantsPerHost, robots_most ? "robots" : "groups"));
+}
+
 int launch_and_report(const std::vector<launch::ProcessSpec>& procs, const fs::path& logs,
                       bool verbose) {
   std::fflush(stdout);
@@ -129,9 +145,8 @@ void add_trajectory_option(CLI::App* cmd, int& every) {
 }
 
 int checked_trajectory_every(int every) {
-  if (every < 0)
-    throw InputError("command line", "--trajectory-every",
-                     fmt::format("{}: must be 1 or more (0 or none: chosen by size)", every));
+  if (auto why = trajectory_every_problem(every); !why.empty())
+    throw InputError("command line", "--trajectory-every", why);
   return every;
 }
 
@@ -191,16 +206,9 @@ int run_distributed(const RunOptions& o) {
       launch::robot_agent_layout(starts, group_of, per_agent);
   const int robot_agents = static_cast<int>(layout.size());
   const int group_agent_count = static_cast<int>(group_agents.size());
-  if (const int total = 1 + group_agent_count + robot_agents; total > kMaxParticipantsPerHost) {
-    const bool robots_most = robot_agents >= group_agent_count;
-    throw InputError(
-        "command line", robots_most ? "--robots-per-agent" : "--groups-per-agent",
-        fmt::format("{} processes (1 coordinator, {} group agents, {} robot agents) are more DDS "
-                    "participants than one host can run on a domain ({}); host more {} per "
-                    "agent",
-                    total, group_agent_count, robot_agents, kMaxParticipantsPerHost,
-                    robots_most ? "robots" : "groups"));
-  }
+  check_participants("command line", "", 1 + group_agents.size() + layout.size(),
+                     group_agents.size(), layout.size(), "--robots-per-agent",
+                     "--groups-per-agent");
   node::ProcessArgs common = common_args(o.scenario, seed, o.spec);
   // Probing fewer participant indices than the default is less discovery traffic, and faster.
   common.max_participants =
@@ -321,18 +329,10 @@ int run_launch_plan(const LaunchOptions& o) {
       host_groups.push_back(group_of[static_cast<std::size_t>(id)]);
     }
     const auto agents = launch::robot_agent_layout(host_starts, host_groups, h.robots_per_agent);
-    const std::size_t on_host = agents.size() + group_agents.size() + (h.coordinator ? 1 : 0);
-    if (on_host > static_cast<std::size_t>(kMaxParticipantsPerHost)) {
-      const bool robots_most = agents.size() >= group_agents.size();
-      throw InputError(o.plan,
-                       fmt::format("hosts[{}].{}", &h - plan.hosts.data(),
-                                   robots_most ? "robots_per_agent" : "groups_per_agent"),
-                       fmt::format("host {} would run {} processes ({} group agents, {} robot "
-                                   "agents), more DDS participants than one host can run on a "
-                                   "domain ({}); host more {} per agent",
-                                   h.name, on_host, group_agents.size(), agents.size(),
-                                   kMaxParticipantsPerHost, robots_most ? "robots" : "groups"));
-    }
+    const std::string field = fmt::format("hosts[{}].", &h - plan.hosts.data());
+    check_participants(
+        o.plan, h.name, agents.size() + group_agents.size() + (h.coordinator ? 1 : 0),
+        group_agents.size(), agents.size(), field + "robots_per_agent", field + "groups_per_agent");
     for (const auto& agent : agents) {
       std::vector<int> ids;
       for (int k : agent) ids.push_back(h.robots[static_cast<std::size_t>(k)]);

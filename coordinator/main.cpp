@@ -26,10 +26,6 @@ int main(int argc, char** argv) {
                                                        p.vendor, p.domain, p.network);
     bus_options.groups = group_count(p.scenario, p.method);
     auto bus = transport::open_bus(bus_options);
-    if (args.trajectory_every < 0)
-      throw InputError(
-          "command line", "--trajectory-every",
-          fmt::format("{}: must be 1 or more (0: chosen by size)", args.trajectory_every));
     agents::CoordinatorOptions options;
     options.trajectory.every = args.trajectory_every;
     agents::Coordinator coordinator(p.scenario, p.seed, p.method, p.clock, options);

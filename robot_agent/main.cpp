@@ -34,9 +34,6 @@ int main(int argc, char** argv) {
                                                        p.domain, p.network);
     bus_options.robots = ids;
     auto bus = transport::open_bus(bus_options);
-    if (args.threads < 1 || args.threads > 256)
-      throw InputError("command line", "--threads",
-                       fmt::format("{}: must be 1..256", args.threads));
     agents::RobotAgent agent(p.scenario, id, ids, starts, p.clock, args.threads);
     const node::NodeResult r =
         node::run_node(agent, *bus, node::node_options(args, p, agents::Role::kRobotAgent, id));

@@ -81,8 +81,6 @@ class GroupAgent::Steering {
                        controller_->group().robots.size());
   }
 
-  bool planned() const { return controller_.has_value(); }
-
   // Command{next_} from its robots' states after the step before (in before_). A command
   // after the last step is never used: the coordinator judges.
   Command command() { return Command{next_++, group_, controller_->assign(before_), host_}; }

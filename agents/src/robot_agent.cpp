@@ -66,16 +66,16 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
 
 std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
   if (!group_of_.empty()) return {};
-  if (g.group_of.size() != n_ || g.starts.size() != n_)
+  if (g.group_of.size() != n_ || g.starts.size() != n_ || g.goals.size() != n_)
     throw std::runtime_error("malformed Grouping message");
   for (int id : robots_) {
     group_of_.push_back(g.group_of[static_cast<std::size_t>(id)]);
-    groups_.insert(group_of_.back());
+    group_goals_[group_of_.back()];  // one entry per group of my robots
   }
-  if (g.goals.size() != n_) throw std::runtime_error("malformed Grouping message");
   for (std::size_t i = 0; i < n_; ++i) {
-    if (!groups_.count(g.group_of[i])) continue;
-    GroupGoals& gg = group_goals_[g.group_of[i]];
+    const auto mine = group_goals_.find(g.group_of[i]);
+    if (mine == group_goals_.end()) continue;
+    GroupGoals& gg = mine->second;
     const auto it = slot_.find(static_cast<int>(i));
     gg.slots.push_back(it == slot_.end() ? -1 : static_cast<int>(it->second));
     gg.goals.push_back(g.goals[i]);
@@ -181,7 +181,7 @@ std::string RobotAgent::waiting_for() const {
   const auto it = lock_.commands.find(step_);
   std::string what =
       fmt::format("step {}: commands of {} of {} group(s)", step_,
-                  it == lock_.commands.end() ? 0 : it->second.groups_heard, groups_.size());
+                  it == lock_.commands.end() ? 0 : it->second.groups_heard, group_goals_.size());
   if (step_ > 1 && !lock_.verdicts.count(step_ - 1))
     what += fmt::format(", the verdict on step {}", step_ - 1);
   return what;
@@ -208,7 +208,7 @@ std::vector<Message> RobotAgent::try_step() {
   std::vector<Message> out;
   while (!done_) {
     const auto cmd = lock_.commands.find(step_);
-    if (cmd == lock_.commands.end() || cmd->second.groups_heard < groups_.size()) break;
+    if (cmd == lock_.commands.end() || cmd->second.groups_heard < group_goals_.size()) break;
     StepMode mode;
     if (step_ > 1) {
       const auto v = lock_.verdicts.find(step_ - 1);

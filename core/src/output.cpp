@@ -37,12 +37,6 @@ void write_report(const fs::path& dir, const Scenario& s, const Plan& plan, cons
   write_json(dir / "report.json", report);
 }
 
-void write_run_files(const fs::path& dir, const Scenario& s, const Plan& plan, const SimResult& r,
-                     double wall_time_s, const nlohmann::json& extra) {
-  write_report(dir, s, plan, r, wall_time_s, extra);
-  write_trajectory_csv((dir / "trajectory.csv").string(), r, s.controller.dt);
-}
-
 void draw_run(const fs::path& dir, const SimResult* trajectory) {
   render_run(read_run(dir.string(), trajectory), dir.string());
 }

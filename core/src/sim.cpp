@@ -47,6 +47,10 @@ void keep(SimResult& res, int step, const std::vector<MovingDisk>& state) {
 
 }  // namespace
 
+std::string trajectory_every_problem(int every) {
+  return every < 0 ? fmt::format("{}: must be 1 or more (0: chosen by size)", every) : "";
+}
+
 void begin_run(SimResult& res, const Scenario& scenario, const Plan& plan,
                const TrajectoryOptions& trajectory) {
   const std::size_t n = plan.starts.size();

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "swarmform/error.hpp"
+#include "swarmform/sim.hpp"
 
 namespace swarmform::node {
 
@@ -51,6 +52,10 @@ Process resolve(const ProcessArgs& a) {
     throw InputError("command line", "--lost-after", "must be 0.5..600 seconds");
   if (!(a.start_timeout_s >= 1 && a.start_timeout_s <= 3600))
     throw InputError("command line", "--start-timeout", "must be 1..3600 seconds");
+  if (a.threads < 1 || a.threads > 256)
+    throw InputError("command line", "--threads", fmt::format("{}: must be 1..256", a.threads));
+  if (auto why = trajectory_every_problem(a.trajectory_every); !why.empty())
+    throw InputError("command line", "--trajectory-every", why);
   return p;
 }
 

@@ -15,13 +15,11 @@ namespace swarmform {
 std::filesystem::path out_dir(const std::string& out, const std::string& default_name);
 void write_json(const std::filesystem::path& path, const nlohmann::json& j);
 
-// The parts of writing a run's folder: report.json (with the `extra` fields), trajectory.csv,
-// the pictures and player (drawn from report.json and, if given, the trajectory in memory,
-// else trajectory.csv), and the summary lines.
+// The parts of writing a run's folder: report.json (with the `extra` fields), the pictures and
+// player (drawn from report.json and, if given, the trajectory in memory, else
+// trajectory.csv), and the summary lines.
 void write_report(const std::filesystem::path& dir, const Scenario& s, const Plan& plan,
                   const SimResult& r, double wall_time_s, const nlohmann::json& extra);
-void write_run_files(const std::filesystem::path& dir, const Scenario& s, const Plan& plan,
-                     const SimResult& r, double wall_time_s, const nlohmann::json& extra);
 void draw_run(const std::filesystem::path& dir, const SimResult* trajectory = nullptr);
 void print_run_summary(const std::filesystem::path& dir, const Scenario& s, const Plan& plan,
                        const SimResult& r, std::uint64_t seed, double wall_time_s);

@@ -20,6 +20,8 @@ namespace swarmform {
 // always kept, and every figure of report.json (distances, least distances, speeds) counts
 // every step whatever is kept.
 inline constexpr std::size_t kAutoTrajectoryStates = 1'000'000;
+// "" if `every` is a valid TrajectoryOptions::every (0 or more), else the problem.
+std::string trajectory_every_problem(int every);
 struct TrajectoryOptions {
   bool record = true;
   int every = 0;

@@ -7,7 +7,6 @@
 
 #include <map>
 #include <memory>
-#include <set>
 #include <unordered_map>
 #include <vector>
 
@@ -54,10 +53,9 @@ class RobotAgent : public Agent {
   ControllerParams params_;
   std::size_t n_;
   CellGrid cells_;
-  std::vector<int> group_of_;  // of my robots, once the grouping is in
-  std::set<int> groups_;
+  std::vector<int> group_of_;   // of my robots, once the grouping is in
   std::map<int, int> host_of_;  // group -> the group agent hosting it, from its commands
-  // Each of my groups, from the grouping: the slot in robots_ of each of its robots in
+  // Each of my robots' groups, from the grouping: the slot in robots_ of each of its robots in
   // ascending id order (-1: not mine), and its goals, which a command indexes.
   struct GroupGoals {
     std::vector<int> slots;

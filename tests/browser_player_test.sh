@@ -18,9 +18,14 @@ fi
 "$bin" sim "$scenario" --out "$work/run" > "$work/sim.log" || true  # an early stop is exit 1
 [ -s "$work/run/player.html" ] || { echo "FAIL: sim wrote no player"; cat "$work/sim.log"; exit 1; }
 flags=(--headless --no-sandbox --disable-gpu --disable-background-networking --disable-component-update
-       --disable-sync --no-first-run --disable-quic --user-data-dir="$work/profile")
+       --disable-sync --no-first-run --disable-quic --user-data-dir="$work/profile"
+       --host-resolver-rules="MAP * ~NOTFOUND")  # no name lookups: Chromium asks Google's hosts
+# The page needs no network: Chromium runs in a network namespace of its own where it can (root),
+# so nothing it tries leaves this machine.
+isolate=()
+if [ "$(id -u)" -eq 0 ] && unshare --net true 2>/dev/null; then isolate=(unshare --net); fi
 url="file://$work/run/player.html#selftest"
-timeout 300 "$browser" "${flags[@]}" --virtual-time-budget=5000 --dump-dom "$url" > "$work/dom.html" 2> "$work/chromium.log"
+timeout 300 "${isolate[@]}" "$browser" "${flags[@]}" --virtual-time-budget=5000 --dump-dom "$url" > "$work/dom.html" 2> "$work/chromium.log"
 verdict=$(grep -o 'SELFTEST {[^<]*}' "$work/dom.html" || true)
 echo "$verdict"
 [ -n "$verdict" ] || { echo "FAIL: the page wrote no self-test verdict"; tail -5 "$work/chromium.log"; exit 1; }
@@ -49,7 +54,7 @@ if verdict["fps"] < min_fps: fail.append(f"{verdict['ms_per_frame']} ms per fram
 print(f"{robots} robots, {steps} steps, every {every}: {len(kept)} frames, {verdict['ms_per_frame']} ms per frame ({verdict['fps']} fps)")
 if fail: print("FAIL: " + "; ".join(fail)); sys.exit(1)
 PY
-timeout 300 "$browser" "${flags[@]}" --virtual-time-budget=3000 --window-size=1100,900 \
+timeout 300 "${isolate[@]}" "$browser" "${flags[@]}" --virtual-time-budget=3000 --window-size=1100,900 \
   --screenshot="$work/player.png" "file://$work/run/player.html" 2>> "$work/chromium.log" || true
 [ -s "$work/player.png" ] || { echo "FAIL: no screenshot"; exit 1; }
 echo "PASS: screenshot $work/player.png"

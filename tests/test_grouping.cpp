@@ -120,6 +120,46 @@ TEST(Transport, SeededPricesGiveTheSameOptimum) {
   }
 }
 
+TEST(Transport, WarmStartGivesTheSameOptimum) {
+  // Any feasible grouping under any prices: the robots kept must not stop the optimum.
+  Rng rng(27);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 2 + static_cast<int>(rng.below(7));
+    const int k = 1 + static_cast<int>(rng.below(std::min(n, 4)));
+    const Points p = random_points(rng, n);
+    const Points c = random_points(rng, k);
+    const auto sizes = random_sizes(rng, n, k);
+    std::vector<int> warm;
+    for (int g = 0; g < k; ++g) warm.insert(warm.end(), sizes[g], g);
+    for (int i = n - 1; i > 0; --i) std::swap(warm[i], warm[rng.below(i + 1)]);
+    std::vector<double> prices(k);
+    for (auto& x : prices) x = trial % 2 ? rng.uniform(-50, 50) : 0;
+    const auto group = transport_assign(p, c, sizes, &prices, &warm);
+    expect_sizes(group, sizes);
+    EXPECT_NEAR(transport_cost(p, c, group), brute_force_transport(p, c, sizes), 1e-9) << trial;
+  }
+}
+
+TEST(Transport, LargeWarmStartsAgreeWithColdSolves) {
+  // Far more robots than brute force can check: a warm solve from a K-means-like previous
+  // grouping and its prices costs the same as a cold one.
+  Rng rng(28);
+  for (int trial = 0; trial < 5; ++trial) {
+    const int n = 2000, k = 20;
+    const Points p = random_points(rng, n, 300);
+    Points c = random_points(rng, k, 300);
+    const std::vector<int> sizes(k, n / k);
+    std::vector<double> prices;
+    const auto first = transport_assign(p, c, sizes, &prices);
+    for (auto& x : c) x += Vec2(rng.uniform(-5, 5), rng.uniform(-5, 5));  // centroids move
+    const auto cold = transport_assign(p, c, sizes);
+    const auto warm = transport_assign(p, c, sizes, &prices, &first);
+    expect_sizes(warm, sizes);
+    const double a = transport_cost(p, c, cold), b = transport_cost(p, c, warm);
+    EXPECT_NEAR(a, b, 1e-9 * a) << trial;
+  }
+}
+
 TEST(Transport, RejectsSizesThatDoNotAddUp) {
   EXPECT_THROW(transport_assign({{0, 0}, {1, 1}}, {{0, 0}}, {1}), std::invalid_argument);
 }
@@ -171,4 +211,26 @@ TEST(Grouping, DeterministicAndRestartsNeverHurt) {
   EXPECT_EQ(a.objective, b.objective);
   const Grouping one = group_robots(p, sizes, {7, 1, 200});
   EXPECT_LE(a.objective, one.objective);  // restart 0 is the same in both, so more can only help
+}
+
+TEST(Grouping, TheThreadCountDoesNotChangeTheResult) {
+  Rng rng(29);
+  const Points p = random_points(rng, 1500, 200);
+  const std::vector<int> sizes(15, 100);
+  const Grouping one = group_robots(p, sizes, {3, 5, 200, 1});
+  for (int threads : {2, 3, 5}) {
+    const Grouping many = group_robots(p, sizes, {3, 5, 200, threads});
+    EXPECT_EQ(many.group_of, one.group_of) << threads;
+    EXPECT_EQ(many.objective, one.objective) << threads;
+    EXPECT_EQ(many.restart, one.restart) << threads;
+  }
+}
+
+TEST(Grouping, RestartsBySizeShrinkOnlyForVeryLargeSwarms) {
+  EXPECT_EQ(grouping_restarts_for(32, 4), 8);
+  EXPECT_EQ(grouping_restarts_for(600, 10), 8);
+  EXPECT_EQ(grouping_restarts_for(5000, 50), 8);
+  EXPECT_EQ(grouping_restarts_for(16000, 16), 7);
+  EXPECT_EQ(grouping_restarts_for(10000, 100), 2);
+  EXPECT_EQ(grouping_restarts_for(100000, 100), 2);
 }

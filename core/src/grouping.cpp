@@ -1,116 +1,216 @@
 // The transportation step is hand-written: it is the heart of the grouping and no Debian
 // library solves min-cost flow for this shape. It is successive shortest paths in which the
 // only nodes are the K groups: a path moves robots group to group, and the cheapest move from
-// group g to group h is kept in a lazy heap per (g, h), so one augmentation costs
-// O(K^2 + K log N) instead of a search over all N robots.
+// group g to group h (over g's robots) is kept per (g, h), computed when a search first needs
+// it and kept up to date as robots move, so one augmentation costs O(K^2) plus a rescan of a
+// group whose cheapest move left. Between K-means steps the previous grouping and prices are
+// kept: only the robots that are no longer in a cheapest group are re-inserted.
 #include "swarmform/grouping.hpp"
 
 #include <algorithm>
 #include <limits>
 #include <numeric>
-#include <queue>
 #include <stdexcept>
+#include <thread>
 
+#include "swarmform/parallel.hpp"
 #include "swarmform/rng.hpp"
 
 namespace swarmform {
 
 namespace {
 
-struct Move {
-  double key;  // cost(r, to) - cost(r, from)
-  int robot;
-  unsigned stamp;
-  bool operator>(const Move& o) const { return key > o.key || (key == o.key && robot > o.robot); }
+// The state of one transportation solve: robots in groups, and the cheapest move per pair.
+class Transport {
+ public:
+  // Buffers for `points` and `k` groups, kept from one K-means step to the next.
+  Transport(const Points& points, int k)
+      : points_(points),
+        n_(static_cast<int>(points.size())),
+        k_(k),
+        box_(k_),
+        cost_(static_cast<std::size_t>(n_) * k_),
+        group_(n_, -1),
+        slot_(n_, -1),
+        members_(k_),
+        best_(static_cast<std::size_t>(k_) * k_),
+        fresh_(static_cast<std::size_t>(k_) * k_, 0) {}
+
+  // No robot placed; the costs to `centroids` (k of them).
+  void reset(const Points& centroids) {
+    centroids_ = &centroids;
+    double reach = 0;  // the largest coordinate, for the rounding margin of lower_bound
+    for (int r = 0; r < n_; ++r) {
+      const Vec2 p = points_[r];
+      reach = std::max(reach, p.cwiseAbs().maxCoeff());
+      double* row = &cost_[static_cast<std::size_t>(r) * k_];
+      for (int g = 0; g < k_; ++g) row[g] = (p - centroids[g]).squaredNorm();
+    }
+    for (const auto& c : centroids) reach = std::max(reach, c.cwiseAbs().maxCoeff());
+    margin_ = 1e-9 * (1 + 16 * reach * reach);
+    std::fill(group_.begin(), group_.end(), -1);
+    for (auto& m : members_) m.clear();
+    std::fill(box_.begin(), box_.end(), Box{});
+    std::fill(fresh_.begin(), fresh_.end(), 0);
+  }
+
+  double c(int r, int g) const { return cost_[static_cast<std::size_t>(r) * k_ + g]; }
+  int group(int r) const { return group_[r]; }
+  int load(int g) const { return static_cast<int>(members_[g].size()); }
+  const std::vector<int>& groups() const { return group_; }
+
+  void place(int r, int g) {
+    if (const int old = group_[r]; old >= 0) {
+      auto& m = members_[old];
+      const int last = m.back();
+      m[slot_[r]] = last;
+      slot_[last] = slot_[r];
+      m.pop_back();
+      for (int h = 0; h < k_; ++h) {
+        const std::size_t e = pair(old, h);
+        if (fresh_[e] && best_[e].robot == r) fresh_[e] = 0;  // rescanned when next needed
+      }
+    }
+    group_[r] = g;
+    slot_[r] = static_cast<int>(members_[g].size());
+    members_[g].push_back(r);
+    box_[g].extend(points_[r]);
+    for (int h = 0; h < k_; ++h) {
+      const std::size_t e = pair(g, h);
+      if (h != g && fresh_[e]) offer(best_[e], c(r, h) - c(r, g), r);
+    }
+  }
+
+  // The cheapest move of a robot from `from` to `to`: key c(r, to) - c(r, from), ties to the
+  // lower robot; robot -1 if `from` is empty.
+  struct Move {
+    double key = std::numeric_limits<double>::infinity();
+    int robot = -1;
+  };
+  const Move& best_move(int from, int to) {
+    const std::size_t e = pair(from, to);
+    if (!fresh_[e]) rescan(from, to);
+    return best_[e];
+  }
+  bool known(int from, int to) const { return fresh_[pair(from, to)]; }
+
+  // At most the key of best_move(from, to), in O(1): the key c(r, to) - c(r, from) is linear
+  // in the robot's position, so its least value over a box around the group's robots bounds
+  // it. (The box may be larger than the group: robots that left are not taken out.)
+  double lower_bound(int from, int to) const {
+    const Box& b = box_[from];
+    if (b.empty()) return std::numeric_limits<double>::infinity();
+    const Points& c = *centroids_;
+    const Vec2 u = 2 * (c[from] - c[to]);
+    const double x = u.x() > 0 ? u.x() * b.lo.x() : u.x() * b.hi.x();
+    const double y = u.y() > 0 ? u.y() * b.lo.y() : u.y() * b.hi.y();
+    return x + y + c[to].squaredNorm() - c[from].squaredNorm() - margin_;
+  }
+
+ private:
+  std::size_t pair(int g, int h) const { return static_cast<std::size_t>(g) * k_ + h; }
+  void rescan(int from, int to) {
+    Move m;
+    for (int r : members_[from]) offer(m, c(r, to) - c(r, from), r);
+    best_[pair(from, to)] = m;
+    fresh_[pair(from, to)] = 1;
+  }
+  static void offer(Move& m, double key, int r) {
+    if (key < m.key || (key == m.key && r < m.robot)) m = Move{key, r};
+  }
+  struct Box {
+    Vec2 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+    Vec2 hi = -lo;
+    bool empty() const { return lo.x() > hi.x(); }
+    void extend(const Vec2& p) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  };
+  const Points& points_;
+  const Points* centroids_ = nullptr;
+  int n_, k_;
+  std::vector<Box> box_;      // around each group's robots
+  std::vector<double> cost_;  // robot-major
+  std::vector<int> group_, slot_;
+  std::vector<std::vector<int>> members_;
+  std::vector<Move> best_;
+  std::vector<char> fresh_;
+  double margin_ = 0;
 };
-using MoveHeap = std::priority_queue<Move, std::vector<Move>, std::greater<Move>>;
 
-}  // namespace
-
-std::vector<int> transport_assign(const Points& points, const Points& centroids,
-                                  const std::vector<int>& sizes, std::vector<double>* prices) {
+// transport_assign on t's buffers.
+std::vector<int> solve(Transport& t, const Points& points, const Points& centroids,
+                       const std::vector<int>& sizes, std::vector<double>* prices,
+                       const std::vector<int>* warm) {
   const int n = static_cast<int>(points.size());
   const int k = static_cast<int>(centroids.size());
   if (static_cast<int>(sizes.size()) != k || std::accumulate(sizes.begin(), sizes.end(), 0) != n)
     throw std::invalid_argument("transport_assign: group sizes must add up to the point count");
-  std::vector<double> cost(static_cast<std::size_t>(n) * k);
-  auto c = [&](int r, int g) -> double& { return cost[static_cast<std::size_t>(r) * k + g]; };
-  for (int r = 0; r < n; ++r)
-    for (int g = 0; g < k; ++g) c(r, g) = (points[r] - centroids[g]).squaredNorm();
-
-  std::vector<int> group(n, -1), load(k, 0);
-  std::vector<unsigned> stamp(n, 0);
+  t.reset(centroids);
   // Robot r in g: c(r,g) + price[g] <= c(r,h) + price[h]. Before any robot is placed there is
   // no residual edge, so any prices are valid to start from.
   std::vector<double> price =
       prices && static_cast<int>(prices->size()) == k ? *prices : std::vector<double>(k, 0);
-  std::vector<MoveHeap> heaps(static_cast<std::size_t>(k) * k);
-  auto heap = [&](int from, int to) -> MoveHeap& {
-    return heaps[static_cast<std::size_t>(from) * k + to];
+  auto cheapest = [&](int r) {
+    double base = std::numeric_limits<double>::infinity();
+    for (int g = 0; g < k; ++g) base = std::min(base, t.c(r, g) + price[g]);
+    return base;
   };
-  // The heaps of group g are built only when a search first leaves g (most robots go straight
-  // to a group with room, and then no heap is ever needed), and kept up to date after that.
-  std::vector<char> built(k, 0);
-  auto push_moves = [&](int r, int g) {
-    for (int h = 0; h < k; ++h)
-      if (h != g) heap(g, h).push(Move{c(r, h) - c(r, g), r, stamp[r]});
-  };
-  auto ensure_built = [&](int g) {
-    if (built[g]) return;
-    built[g] = 1;
-    for (int r = 0; r < n; ++r)
-      if (group[r] == g) push_moves(r, g);
-  };
-  auto place = [&](int r, int g) {
-    if (group[r] >= 0) --load[group[r]];
-    group[r] = g;
-    ++load[g];
-    ++stamp[r];
-    if (built[g]) push_moves(r, g);
-  };
-  auto best_move = [&](int from, int to) -> const Move* {
-    MoveHeap& hp = heap(from, to);
-    while (!hp.empty() &&
-           (group[hp.top().robot] != from || hp.top().stamp != stamp[hp.top().robot]))
-      hp.pop();
-    return hp.empty() ? nullptr : &hp.top();
-  };
+  // A warm start keeps every robot that sits in a cheapest group under the prices (so the
+  // invariant holds); the others are inserted as if new.
+  std::vector<int> pending;
+  bool warm_ok = warm && static_cast<int>(warm->size()) == n;
+  if (warm_ok) {
+    std::vector<int> load(k, 0);
+    for (int g : *warm) warm_ok = warm_ok && g >= 0 && g < k && ++load[g] <= sizes[g];
+  }
+  for (int r = 0; r < n; ++r) {
+    if (warm_ok) {
+      const int g = (*warm)[r];
+      if (t.c(r, g) + price[g] <= cheapest(r)) {
+        t.place(r, g);
+        continue;
+      }
+    }
+    pending.push_back(r);
+  }
 
-  const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> dist(k);
-  std::vector<int> via_group(k), via_robot(k);
+  std::vector<int> via_group(k), via_robot(k), order;
   std::vector<char> settled(k);
-  for (int i = 0; i < n; ++i) {
-    double base = inf;
-    for (int g = 0; g < k; ++g) base = std::min(base, c(i, g) + price[g]);
+  for (int i : pending) {
+    const double base = cheapest(i);
     for (int g = 0; g < k; ++g) {
-      dist[g] = c(i, g) + price[g] - base;
+      dist[g] = t.c(i, g) + price[g] - base;
       via_group[g] = -1;
       via_robot[g] = i;
       settled[g] = 0;
     }
     int target = -1;
-    std::vector<int> order;
+    order.clear();
     while (target < 0) {
       int g = -1;
       for (int h = 0; h < k; ++h)
         if (!settled[h] && (g < 0 || dist[h] < dist[g])) g = h;
-      if (load[g] < sizes[g]) {
+      if (t.load(g) < sizes[g]) {
         target = g;
         break;
       }
       settled[g] = 1;
       order.push_back(g);
-      ensure_built(g);
       for (int h = 0; h < k; ++h) {
         if (settled[h]) continue;
-        const Move* m = best_move(g, h);
-        if (!m) continue;
-        const double d = dist[g] + m->key + price[h] - price[g];
+        // Most pairs are far apart: the bound shows that no move of theirs can shorten a path.
+        if (!t.known(g, h) && dist[g] + t.lower_bound(g, h) + price[h] - price[g] >= dist[h])
+          continue;
+        const auto& m = t.best_move(g, h);
+        if (m.robot < 0) continue;
+        const double d = dist[g] + m.key + price[h] - price[g];
         if (d < dist[h]) {
           dist[h] = d;
           via_group[h] = g;
-          via_robot[h] = m->robot;
+          via_robot[h] = m.robot;
         }
       }
     }
@@ -118,12 +218,21 @@ std::vector<int> transport_assign(const Points& points, const Points& centroids,
     // Walk the path back: each robot on it moves one group along.
     for (int h = target; h >= 0;) {
       const int from = via_group[h];
-      place(via_robot[h], h);
+      t.place(via_robot[h], h);
       h = from;
     }
   }
   if (prices) *prices = price;
-  return group;
+  return t.groups();
+}
+
+}  // namespace
+
+std::vector<int> transport_assign(const Points& points, const Points& centroids,
+                                  const std::vector<int>& sizes, std::vector<double>* prices,
+                                  const std::vector<int>* warm) {
+  Transport t(points, static_cast<int>(centroids.size()));
+  return solve(t, points, centroids, sizes, prices, warm);
 }
 
 namespace {
@@ -173,10 +282,12 @@ Run kmeans(const Points& starts, Points centroids, const std::vector<int>& sizes
   const int k = static_cast<int>(sizes.size());
   Run run;
   run.centroids = std::move(centroids);
-  std::vector<double> prices;  // carried from one step to the next
+  std::vector<double> prices;  // carried from one step to the next, with the grouping
+  Transport transport(starts, k);
   while (run.iterations < max_iterations) {
     ++run.iterations;
-    std::vector<int> next = transport_assign(starts, run.centroids, sizes, &prices);
+    std::vector<int> next = solve(transport, starts, run.centroids, sizes, &prices,
+                                  run.group.empty() ? nullptr : &run.group);
     if (next == run.group) break;  // same groups, so the same centroids: a fixed point
     Points next_centroids = centroids_of(starts, next, k);
     const double next_objective = objective_of(starts, next, next_centroids);
@@ -192,35 +303,72 @@ Run kmeans(const Points& starts, Points centroids, const std::vector<int>& sizes
 
 }  // namespace
 
+int grouping_restarts_for(int robots, int groups) {
+  const double work = static_cast<double>(robots) * groups;
+  if (work <= 250'000) return 8;
+  return std::max(2, static_cast<int>(8 * 250'000 / work));
+}
+
+namespace {
+
+// One restart: K-means from `centroids`, then swaps of the centroids of groups of different
+// sizes while that lowers the objective (which cluster gets which size is fixed by the start,
+// and Lloyd steps cannot undo a bad pairing, such as a cluster of 11 robots labelled for 10).
+Run restart(const Points& starts, Points centroids, const std::vector<int>& sizes,
+            int max_iterations) {
+  const int k = static_cast<int>(sizes.size());
+  Run run = kmeans(starts, std::move(centroids), sizes, max_iterations);
+  for (bool improved = true; improved;) {
+    improved = false;
+    for (int a = 0; a < k; ++a) {
+      for (int b = a + 1; b < k; ++b) {
+        if (sizes[a] == sizes[b]) continue;
+        Points swapped = run.centroids;
+        std::swap(swapped[a], swapped[b]);
+        Run other = kmeans(starts, std::move(swapped), sizes, max_iterations);
+        if (other.objective < run.objective - 1e-12 * run.objective) {
+          run = std::move(other);
+          improved = true;
+        }
+      }
+    }
+  }
+  return run;
+}
+
+}  // namespace
+
 Grouping group_robots(const Points& starts, const std::vector<int>& sizes,
                       const GroupingOptions& options) {
   const int k = static_cast<int>(sizes.size());
   if (k == 0 || starts.empty()) throw std::invalid_argument("group_robots: nothing to group");
+  const int n = static_cast<int>(starts.size());
+  const int restarts = options.restarts > 0 ? options.restarts : grouping_restarts_for(n, k);
+  // The starts are drawn in order from one seed, so each restart is the same on any thread.
+  Rng rng(options.seed);
+  std::vector<Points> first;
+  for (int r = 0; r < restarts; ++r) first.push_back(dispersed_start(starts, k, rng));
+  const int threads = options.threads > 0 ? options.threads
+                      : static_cast<double>(n) * k >= 100'000
+                          ? static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))
+                          : 1;
+  std::vector<Run> runs(static_cast<std::size_t>(restarts));
+  auto one = [&](std::size_t r) {
+    runs[r] = restart(starts, std::move(first[r]), sizes, options.max_iterations);
+  };
+  if (threads > 1 && restarts > 1) {
+    ThreadPool pool(std::min(threads, restarts));
+    pool.parallel_for(runs.size(), one);
+  } else {
+    for (std::size_t r = 0; r < runs.size(); ++r) one(r);
+  }
   Grouping best;
   best.objective = std::numeric_limits<double>::infinity();
-  Rng rng(options.seed);
-  for (int restart = 0; restart < std::max(1, options.restarts); ++restart) {
-    Run run = kmeans(starts, dispersed_start(starts, k, rng), sizes, options.max_iterations);
-    // Which cluster gets which size is fixed by the start, and Lloyd steps cannot undo a bad
-    // pairing (a cluster of 11 robots labelled for 10). Swap the centroids of two groups of
-    // different sizes and iterate again while that lowers the objective.
-    for (bool improved = true; improved;) {
-      improved = false;
-      for (int a = 0; a < k; ++a) {
-        for (int b = a + 1; b < k; ++b) {
-          if (sizes[a] == sizes[b]) continue;
-          Points swapped = run.centroids;
-          std::swap(swapped[a], swapped[b]);
-          Run other = kmeans(starts, std::move(swapped), sizes, options.max_iterations);
-          if (other.objective < run.objective - 1e-12 * run.objective) {
-            run = std::move(other);
-            improved = true;
-          }
-        }
-      }
-    }
+  for (int r = 0; r < restarts; ++r) {
+    Run& run = runs[static_cast<std::size_t>(r)];
     if (run.objective < best.objective)
-      best = Grouping{run.group, run.centroids, run.objective, run.iterations, restart};
+      best = Grouping{std::move(run.group), std::move(run.centroids), run.objective, run.iterations,
+                      r};
   }
   // Among groups of equal size the labels are interchangeable: order them left to right.
   std::vector<int> relabel(k);

@@ -52,7 +52,7 @@ struct ControllerSpec {
 
 struct SolverSpec {
   ObstacleModel obstacle_model;
-  int grouping_restarts = 8;
+  int grouping_restarts = 0;  // 0: by size (grouping_restarts_for)
   // The letters read left to right in scenario order when that costs at most this fraction
   // more than the best layout in any order.
   double reading_order_tolerance = 0.10;

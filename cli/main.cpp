@@ -61,11 +61,16 @@ int run_plan(const CommonOptions& o) {
         "  group {} -> {:<8} {:>4} robots  alpha {:8.4f}  offset ({:8.3f}, {:8.3f})  cost "
         "{:10.3f}{}\n",
         g.id, label, g.robots.size(), g.alpha, g.offset.x(), g.offset.y(), g.cost,
-        g.proven_optimal ? "" : "  (node limit: not proven optimal)");
+        g.proven_optimal ? "" : "  (a limit was reached: not proven optimal)");
   }
   fmt::print("  layout {}, total cost {:.3f}; grouping {:.3f} ms, patterns {:.3f} ms\n",
              to_string(plan.layout), plan.total_cost(), plan.grouping_time_s * 1e3,
              plan.pattern_time_s * 1e3);
+  if (plan.gap() > 0)
+    fmt::print(
+        "  not proven optimal: gap {:.2f} % (lower bound {:.3f}; {} letters competed for room{})\n",
+        100 * plan.gap(), plan.lower_bound, plan.largest_component,
+        plan.greedy_cost > 0 ? fmt::format(", greedy placement {:.3f}", plan.greedy_cost) : "");
   fmt::print("  wrote {}\n", (dir / "plan.json").string());
   return kExitDone;
 }

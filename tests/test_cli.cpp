@@ -183,6 +183,19 @@ TEST(Cli, DegenerateInputsGiveCleanErrorsNotNan) {
   r = run("plan " + (dir / "gap.yaml").string() + " --out " + dir.string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("solver.letter_gap: must be at least"), std::string::npos) << r.output;
+  // So is a time limit that is not a positive number of seconds.
+  for (const char* limit : {"0", "-1", "soon", "100000"}) {
+    std::ofstream(dir / "limit.yaml")
+        << "name: limit\nworkspace: {min: [0, 0], max: [30, 30]}\n"
+           "robots: {count: 4, radius: 0.5, start: {random: {seed: 2}}}\n"
+           "patterns: [{glyph: I, robots: 2}, {glyph: I, robots: 2}]\n"
+           "solver: {time_limit: "
+        << limit << "}\n";
+    r = run("plan " + (dir / "limit.yaml").string() + " --out " + dir.string());
+    EXPECT_EQ(r.code, 2) << limit;
+    EXPECT_NE(r.output.find("solver.time_limit"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("limit.yaml"), std::string::npos) << r.output;
+  }
   // Trials where starts cannot be placed: every run reports it, nothing aborts.
   std::ofstream(dir / "crowded.yaml")
       << "name: crowded\nworkspace: {min: [0, 0], max: [9, 9]}\n"

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <chrono>
 #include <numbers>
 #include <numeric>
 
@@ -263,4 +264,92 @@ TEST(PlacePatterns, ReadingOrderWhenItCostsLittle) {
   EXPECT_LE(layout.cost, 11 * unordered.cost);
   EXPECT_LT(bounding_box(layout.groups[0].goals).max.x() + st.letter_gap - 1e-7,
             bounding_box(layout.groups[1].goals).min.x() + 1e-6);
+}
+
+namespace {
+
+// `count` groups of a 4-point unit square whose starts all crowd the middle of a 60 x 60
+// workspace, so that every group's own optimum lands on the others'.
+std::vector<GroupTask> crowded_squares(int count, Rng& rng) {
+  std::vector<GroupTask> tasks(static_cast<std::size_t>(count));
+  for (int g = 0; g < count; ++g) {
+    tasks[g].label = "G" + std::to_string(g);
+    for (int i = 0; i < 4; ++i) {
+      tasks[g].starts.emplace_back(30 + rng.uniform(-6, 6), 30 + rng.uniform(-6, 6));
+      tasks[g].pattern.emplace_back(i % 2, i / 2);
+    }
+  }
+  return tasks;
+}
+
+void expect_apart(const Layout& layout, double gap) {
+  for (std::size_t a = 0; a < layout.groups.size(); ++a)
+    for (std::size_t b = a + 1; b < layout.groups.size(); ++b) {
+      const Box p = bounding_box(layout.groups[a].goals), q = bounding_box(layout.groups[b].goals);
+      EXPECT_GE(std::max({q.min.x() - p.max.x(), p.min.x() - q.max.x(), q.min.y() - p.max.y(),
+                          p.min.y() - q.max.y()}),
+                gap - 1e-7)
+          << a << " " << b;
+    }
+}
+
+}  // namespace
+
+TEST(PlacePatterns, ALargeCrowdedComponentGetsAValidLayoutAndABound) {
+  // More groups in one conflict than the exact search takes: the heuristic layout must keep
+  // every rule, cost no less than its bound, the bound no less than the groups' own optima,
+  // and no more than the greedy placement it may start from.
+  PatternSettings st;
+  st.workspace = {{0, 0}, {60, 60}};
+  st.radius = 0.25;
+  st.letter_gap = 1;
+  Rng rng(41);
+  const auto tasks = crowded_squares(kExactComponentGroups + 6, rng);
+  double own = 0;
+  for (const auto& t : tasks) own += optimal_pattern(t, st).cost;
+  const Layout layout = place_patterns(tasks, st);
+  EXPECT_EQ(layout.largest_component, static_cast<int>(tasks.size()));
+  for (std::size_t g = 0; g < tasks.size(); ++g) expect_valid(layout.groups[g], tasks[g], st);
+  expect_apart(layout, st.letter_gap);
+  EXPECT_FALSE(layout.proven_optimal);
+  EXPECT_NEAR(layout.lower_bound, own, 1e-9 * own);
+  EXPECT_LE(layout.lower_bound, layout.cost);
+  if (layout.greedy_cost > 0) {
+    EXPECT_LE(layout.cost, layout.greedy_cost + 1e-9);
+  }
+}
+
+TEST(PlacePatterns, ProvenLayoutsReportTheirCostAsTheBound) {
+  PatternSettings st;
+  st.workspace = {{0, 0}, {60, 60}};
+  st.radius = 0.25;
+  st.letter_gap = 1;
+  Rng rng(42);
+  const auto tasks = crowded_squares(3, rng);
+  const Layout layout = place_patterns(tasks, st);
+  EXPECT_TRUE(layout.proven_optimal);
+  EXPECT_EQ(layout.lower_bound, layout.cost);
+  expect_apart(layout, st.letter_gap);
+}
+
+TEST(PlacePatterns, TheTimeLimitEndsTheSearch) {
+  // A conflict the exact search takes long over, with almost no time: it must end at once,
+  // with a valid layout and a bound, or with an error naming the limit.
+  PatternSettings st;
+  st.workspace = {{0, 0}, {60, 60}};
+  st.radius = 0.25;
+  st.letter_gap = 1;
+  st.time_limit = 0.05;
+  Rng rng(43);
+  const auto tasks = crowded_squares(kExactComponentGroups, rng);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const Layout layout = place_patterns(tasks, st);
+    expect_apart(layout, st.letter_gap);
+    EXPECT_LE(layout.lower_bound, layout.cost + 1e-9);
+  } catch (const InfeasibleError& e) {
+    EXPECT_NE(std::string(e.what()).find("solver.time_limit"), std::string::npos) << e.what();
+  }
+  // The limit plus the heuristic's last QP: far below what the search would take.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
 }

@@ -148,3 +148,63 @@ TEST(Miqp, NodeLimitReportsUnproven) {
   const auto limited = solve_miqp(qp, {d}, 1);
   EXPECT_FALSE(limited.proven_optimal);
 }
+
+namespace {
+// The point outside the square around the origin of NodeLimitReportsUnproven, with a second
+// such square per extra coordinate pair, so the tree has more than one level.
+void squares(DiagonalQp& qp, std::vector<Disjunction>& ds, int pairs) {
+  qp.weight = Eigen::VectorXd::Ones(2 * pairs);
+  qp.target = Eigen::VectorXd::Constant(2 * pairs, 0.1);
+  for (int p = 0; p < pairs; ++p) {
+    Disjunction d;
+    for (int axis = 0; axis < 2; ++axis)
+      for (double sign : {1.0, -1.0}) {
+        Eigen::VectorXd a = Eigen::VectorXd::Zero(2 * pairs);
+        a(2 * p + axis) = sign;
+        d.options.push_back({a, 1});
+      }
+    ds.push_back(std::move(d));
+  }
+}
+}  // namespace
+
+TEST(Miqp, LimitsGiveABoundBelowTheOptimum) {
+  DiagonalQp qp;
+  std::vector<Disjunction> ds;
+  squares(qp, ds, 4);
+  const auto full = solve_miqp(qp, ds, 100000);
+  ASSERT_TRUE(full.proven_optimal);
+  EXPECT_EQ(full.lower_bound, full.solution.objective);
+  for (long nodes : {1L, 2L, 5L, 20L}) {
+    const auto limited = solve_miqp(qp, ds, nodes);
+    EXPECT_LE(limited.lower_bound, full.solution.objective + 1e-12) << nodes;
+    if (limited.feasible) {
+      EXPECT_GE(limited.solution.objective, full.solution.objective - 1e-12);
+    }
+  }
+  MiqpLimits past;
+  past.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  const auto late = solve_miqp(qp, ds, past);
+  EXPECT_TRUE(late.time_limit_reached);
+  EXPECT_FALSE(late.proven_optimal);
+  EXPECT_LE(late.lower_bound, full.solution.objective + 1e-12);
+}
+
+TEST(Miqp, ACutoffSearchesOnlyForBetter) {
+  DiagonalQp qp;
+  std::vector<Disjunction> ds;
+  squares(qp, ds, 3);
+  const auto full = solve_miqp(qp, ds, 100000);
+  ASSERT_TRUE(full.proven_optimal);
+  MiqpLimits above;
+  above.cutoff = full.solution.objective + 1;
+  const auto better = solve_miqp(qp, ds, above);
+  ASSERT_TRUE(better.feasible);
+  EXPECT_NEAR(better.solution.objective, full.solution.objective, 1e-12);
+  EXPECT_TRUE(better.proven_optimal);
+  MiqpLimits below;
+  below.cutoff = full.solution.objective - 0.5;  // as if a better solution were known
+  const auto none = solve_miqp(qp, ds, below);
+  EXPECT_FALSE(none.feasible);
+  EXPECT_EQ(none.lower_bound, below.cutoff);
+}

@@ -3,9 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <future>
+#include <limits>
+#include <map>
 #include <numbers>
+#include <numeric>
+#include <optional>
 
 #include "swarmform/assignment.hpp"
 #include "swarmform/error.hpp"
@@ -21,6 +26,7 @@ PatternSettings PatternSettings::from(const Scenario& s) {
   p.obstacles = s.obstacles;
   p.obstacle_model = s.solver.obstacle_model;
   p.max_nodes = s.solver.max_nodes;
+  p.time_limit = s.solver.time_limit;
   p.letter_gap = s.solver.letter_gap > 0 ? s.solver.letter_gap : 4 * s.robots.radius;
   p.reading_order_tolerance = s.solver.reading_order_tolerance;
   return p;
@@ -204,19 +210,55 @@ PlacedPattern place(const GroupModel& g, const Eigen::VectorXd& x, std::size_t k
   return p;
 }
 
-std::vector<PlacedPattern> solve_joint(const std::vector<GroupModel>& groups, JointProblem jp,
-                                       const PatternSettings& settings) {
-  const MiqpResult r = solve_miqp(jp.qp, jp.disjunctions, settings.max_nodes);
-  if (!r.feasible && r.node_limit_reached)
-    throw InfeasibleError(fmt::format(
-        "the pattern search reached solver.max_nodes = {} before it found a feasible placement; "
-        "raise solver.max_nodes",
-        settings.max_nodes));
-  if (!r.feasible) return {};
-  std::vector<PlacedPattern> placed;
-  for (std::size_t k = 0; k < groups.size(); ++k)
-    placed.push_back(place(groups[k], r.solution.x, k, r));
-  return placed;
+using Clock = std::chrono::steady_clock;
+
+MiqpLimits limits_of(const PatternSettings& settings, Clock::time_point deadline,
+                     double cutoff = std::numeric_limits<double>::infinity()) {
+  return MiqpLimits{settings.max_nodes, deadline, cutoff};
+}
+
+// The limit that stopped a search without a feasible placement, for the message.
+std::string limit_reached(const MiqpResult& r, const PatternSettings& settings) {
+  if (r.time_limit_reached) return fmt::format("solver.time_limit = {:g} s", settings.time_limit);
+  return fmt::format("solver.max_nodes = {}", settings.max_nodes);
+}
+
+struct JointResult {
+  std::vector<PlacedPattern> placed;  // empty: nothing feasible found
+  MiqpResult miqp;
+};
+
+JointResult solve_joint(const std::vector<GroupModel>& groups, const JointProblem& jp,
+                        const MiqpLimits& limits) {
+  JointResult out;
+  out.miqp = solve_miqp(jp.qp, jp.disjunctions, limits);
+  if (out.miqp.feasible)
+    for (std::size_t k = 0; k < groups.size(); ++k)
+      out.placed.push_back(place(groups[k], out.miqp.solution.x, k, out.miqp));
+  return out;
+}
+
+// The four ways group `left` and group `right` of a joint problem can keep `gap` apart.
+Disjunction apart(Eigen::Index n, const std::vector<GroupModel>& groups, std::size_t a,
+                  std::size_t b, double gap) {
+  Disjunction d;
+  for (int axis = 0; axis < 2; ++axis) {
+    d.options.push_back(before(n, groups, a, b, axis, gap));
+    d.options.push_back(before(n, groups, b, a, axis, gap));
+  }
+  return d;
+}
+
+// The four ways group k of a joint problem keeps `gap` clear of the fixed box `box`.
+Disjunction clear_of(Eigen::Index n, const GroupModel& g, std::size_t k, const Box& box,
+                     double gap) {
+  Disjunction d;
+  for (int axis = 0; axis < 2; ++axis) {
+    const Eigen::Index a = var(k, 0), c = var(k, 1 + axis);
+    d.options.push_back(constraint(n, {{a, -g.extent.max(axis)}, {c, -1}}, gap - box.min(axis)));
+    d.options.push_back(constraint(n, {{a, g.extent.min(axis)}, {c, 1}}, box.max(axis) + gap));
+  }
+  return d;
 }
 
 double gap_between(const Box& a, const Box& b) {
@@ -238,15 +280,226 @@ double total_cost(const std::vector<PlacedPattern>& placed) {
   return sum;
 }
 
-PlacedPattern optimal_of(const GroupModel& model, const PatternSettings& settings) {
+PlacedPattern optimal_of(const GroupModel& model, const PatternSettings& settings,
+                         Clock::time_point deadline) {
   const std::vector<GroupModel> groups{model};
-  auto placed = solve_joint(groups, build(groups, settings), settings);
-  if (placed.empty())
+  const JointResult r = solve_joint(groups, build(groups, settings), limits_of(settings, deadline));
+  if (r.placed.empty() && (r.miqp.node_limit_reached || r.miqp.time_limit_reached))
+    throw InfeasibleError(fmt::format(
+        "the pattern search for {} reached {} before it found a feasible placement; raise it",
+        model.task->label, limit_reached(r.miqp, settings)));
+  if (r.placed.empty())
     throw InfeasibleError(fmt::format(
         "pattern {} cannot fit: with {} robots of radius {} it needs a scale of at least {:.4g}, "
         "and no such placement keeps every goal inside the workspace and clear of the obstacles",
         model.task->label, model.task->pattern.size(), settings.radius, model.alpha_min));
-  return placed[0];
+  PlacedPattern p = r.placed[0];
+  p.lower_bound = r.miqp.lower_bound;
+  return p;
+}
+
+// The joint vector of placed groups: alpha and the centre of each.
+Eigen::VectorXd joint_x(const std::vector<GroupModel>& groups,
+                        const std::vector<PlacedPattern>& placed) {
+  Eigen::VectorXd x(static_cast<Eigen::Index>(3 * groups.size()));
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    const Vec2 centre = placed[k].offset + placed[k].alpha * groups[k].mean;
+    x(var(k, 0)) = placed[k].alpha;
+    x(var(k, 1)) = centre.x();
+    x(var(k, 2)) = centre.y();
+  }
+  return x;
+}
+
+// How far x is inside the half-plane of c (negative: outside), in workspace units.
+double slack(const LinearConstraint& c, const Eigen::VectorXd& x) {
+  const double norm = c.a.norm();
+  return norm > 0 ? (c.a.dot(x) - c.b) / norm : -c.b;
+}
+
+// Greedy sequential placement: each group in turn at its best placement clear of the groups
+// placed before it. Empty if a group finds no room. With `area` > 0 no group's goal box may
+// cover more than that (unless its least scale does): early letters then leave room for the
+// later ones.
+// `order` (default: index order) is the order of placement; `failed` gets the position in it
+// of the group that found no room.
+std::vector<PlacedPattern> greedy(const std::vector<GroupModel>& groups,
+                                  const PatternSettings& settings, Clock::time_point deadline,
+                                  double area = 0, std::vector<std::size_t> order = {},
+                                  std::size_t* failed = nullptr) {
+  if (order.empty())
+    for (std::size_t k = 0; k < groups.size(); ++k) order.push_back(k);
+  std::vector<PlacedPattern> placed(groups.size());
+  std::vector<Box> boxes;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const GroupModel& g = groups[order[i]];
+    const std::vector<GroupModel> one{g};
+    JointProblem jp = build(one, settings);
+    const Vec2 size = g.extent.size();
+    const double unit_area = std::max(size.x() * size.y(), 0.1 * size.squaredNorm());
+    if (area > 0 && unit_area > 0) {
+      const double cap = std::max(g.alpha_min, std::sqrt(area / unit_area));
+      jp.qp.constraints.push_back(constraint(3, {{var(0, 0), -1}}, -cap));
+    }
+    for (const Box& b : boxes) jp.disjunctions.push_back(clear_of(3, g, 0, b, settings.letter_gap));
+    const JointResult r = solve_joint(one, jp, limits_of(settings, deadline));
+    if (r.placed.empty()) {
+      if (failed) *failed = i;
+      return {};
+    }
+    placed[order[i]] = r.placed[0];
+    boxes.push_back(bounding_box(r.placed[0].goals));
+  }
+  return placed;
+}
+
+// Greedy placements in changing orders: a group that found no room is placed first next time
+// (at most once per group, within the deadline). Empty if none fits them all.
+std::vector<PlacedPattern> greedy_reordered(const std::vector<GroupModel>& groups,
+                                            const PatternSettings& settings,
+                                            Clock::time_point deadline, double area) {
+  std::vector<std::size_t> order(groups.size());
+  std::iota(order.begin(), order.end(), 0);
+  for (std::size_t attempt = 0; attempt < groups.size() && Clock::now() < deadline; ++attempt) {
+    std::size_t failed = 0;
+    auto placed = greedy(groups, settings, deadline, area, order, &failed);
+    if (!placed.empty()) return placed;
+    const std::size_t k = order[failed];
+    order.erase(order.begin() + static_cast<std::ptrdiff_t>(failed));
+    order.insert(order.begin(), k);
+  }
+  return {};
+}
+
+// The joint QP with every disjunction fixed to the option x satisfies best (or breaks least):
+// convex, and feasible for x if x satisfies the disjunctions. Options farther than `near` from
+// binding are left out, and added back only if the optimum breaks them.
+std::optional<QpSolution> fixed_choice_qp(const JointProblem& jp, const Eigen::VectorXd& x,
+                                          double near) {
+  std::vector<const LinearConstraint*> chosen(jp.disjunctions.size(), nullptr);
+  std::vector<char> used(jp.disjunctions.size(), 0);
+  for (std::size_t d = 0; d < jp.disjunctions.size(); ++d) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (const auto& o : jp.disjunctions[d].options)
+      if (const double sl = slack(o, x); sl > best) best = sl, chosen[d] = &o;
+    used[d] = best < near;
+  }
+  while (true) {
+    std::vector<const LinearConstraint*> extra;
+    for (std::size_t d = 0; d < chosen.size(); ++d)
+      if (used[d]) extra.push_back(chosen[d]);
+    auto sol = solve_qp(jp.qp, extra);
+    if (!sol) return sol;
+    bool complete = true;
+    for (std::size_t d = 0; d < chosen.size(); ++d)
+      if (!used[d] && slack(*chosen[d], sol->x) < -kFeasibilityTolerance)
+        used[d] = 1, complete = false;
+    if (complete) return sol;
+  }
+}
+
+// Options within this of binding are kept in fixed_choice_qp: two letter sizes.
+double near_of(const std::vector<GroupModel>& groups, const Eigen::VectorXd& x) {
+  double near = 0;
+  for (std::size_t k = 0; k < groups.size(); ++k)
+    near = std::max(near, 2 * groups[k].extent.size().norm() * x(var(k, 0)));
+  return near;
+}
+
+std::vector<PlacedPattern> placements(const std::vector<GroupModel>& groups,
+                                      const Eigen::VectorXd& x) {
+  const MiqpResult unproven;
+  std::vector<PlacedPattern> placed;
+  for (std::size_t k = 0; k < groups.size(); ++k)
+    placed.push_back(place(groups[k], x, k, unproven));
+  return placed;
+}
+
+// A layout with the relative position of every two letters taken from `start` (each
+// disjunction fixed to the option `start` comes closest to): one convex QP. Empty if those
+// choices leave no room.
+std::vector<PlacedPattern> arranged(const std::vector<GroupModel>& groups, const JointProblem& jp,
+                                    const std::vector<PlacedPattern>& start) {
+  const Eigen::VectorXd x = joint_x(groups, start);
+  const auto sol = fixed_choice_qp(jp, x, near_of(groups, x));
+  if (!sol) return {};
+  return placements(groups, sol->x);
+}
+
+// Every letter at its least scale, packed bottom-left on a skyline (tallest first, or in the
+// order of their places in `start`, each then as low as it fits, preferring its own x), then
+// the fixed-choice QP from there: a layout where a greedy placement finds no room. Empty if
+// the letters do not fit.
+std::vector<PlacedPattern> packed(const std::vector<GroupModel>& groups, const JointProblem& jp,
+                                  const std::vector<PlacedPattern>& start,
+                                  const PatternSettings& settings, bool tallest_first) {
+  const double r = settings.radius, gap = settings.letter_gap;
+  const Box& ws = settings.workspace;
+  const double left = ws.min.x() + r, right = ws.max.x() - r, top = ws.max.y() - r;
+  const Eigen::VectorXd at = joint_x(groups, start);
+  auto size = [&](std::size_t k) { return Vec2(groups[k].alpha_min * groups[k].extent.size()); };
+  std::vector<std::size_t> order(groups.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return tallest_first ? size(a).y() > size(b).y() : at(var(a, 2)) < at(var(b, 2));
+  });
+  // The skyline: the height of the packed letters (plus the gap) over x, as steps.
+  std::vector<std::pair<double, double>> sky{{left, ws.min.y() + r}};  // (x from, height)
+  auto height_over = [&](double x0, double x1) {
+    double h = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < sky.size(); ++i) {
+      const double to = i + 1 < sky.size() ? sky[i + 1].first : right;
+      if (to > x0 && sky[i].first < x1) h = std::max(h, sky[i].second);
+    }
+    return h;
+  };
+  Eigen::VectorXd x = at;
+  for (std::size_t k : order) {
+    const Vec2 s = size(k);
+    const double want = at(var(k, 1)) + groups[k].alpha_min * groups[k].extent.min.x();
+    double best_y = std::numeric_limits<double>::infinity(), best_x = left;
+    for (const auto& step : sky) {
+      for (double x0 : {step.first, std::clamp(want, left, right - s.x())}) {
+        if (x0 + s.x() > right + 1e-9) continue;
+        const double y0 = height_over(x0, x0 + s.x());
+        const double score = y0 + 1e-3 * std::abs(x0 - want);
+        if (score < best_y + 1e-3 * std::abs(best_x - want)) best_y = y0, best_x = x0;
+      }
+    }
+    if (!(best_y + s.y() <= top + 1e-9)) return {};
+    x(var(k, 0)) = groups[k].alpha_min;
+    x(var(k, 1)) = best_x - groups[k].alpha_min * groups[k].extent.min.x();
+    x(var(k, 2)) = best_y - groups[k].alpha_min * groups[k].extent.min.y();
+    // Raise the skyline over [best_x, best_x + width + gap) to the letter's top plus the gap.
+    const double x0 = best_x, x1 = std::min(right, best_x + s.x() + gap), h = best_y + s.y() + gap;
+    const double after = height_over(x1, x1 + 1e-9);
+    std::vector<std::pair<double, double>> next;
+    for (std::size_t i = 0; i < sky.size(); ++i)
+      if (sky[i].first < x0) next.push_back(sky[i]);
+    next.push_back({x0, h});
+    if (x1 < right) next.push_back({x1, after});
+    for (std::size_t i = 0; i < sky.size(); ++i)
+      if (sky[i].first > x1) next.push_back(sky[i]);
+    sky = std::move(next);
+  }
+  const auto sol = fixed_choice_qp(jp, x, near_of(groups, x));
+  if (!sol) return {};
+  return placements(groups, sol->x);
+}
+
+// Improves a feasible joint layout: the fixed-choice QP at the layout costs no more, so repeat
+// it from its optimum while it gains.
+std::vector<PlacedPattern> polish(const std::vector<GroupModel>& groups, const JointProblem& jp,
+                                  std::vector<PlacedPattern> placed, Clock::time_point deadline) {
+  Eigen::VectorXd x = joint_x(groups, placed);
+  double cost = jp.qp.objective(x);
+  for (int round = 0; round < 8 && Clock::now() < deadline; ++round) {
+    const auto sol = fixed_choice_qp(jp, x, near_of(groups, x));
+    if (!sol || !(sol->objective < cost - 1e-9 * std::abs(cost))) break;
+    x = sol->x;
+    cost = sol->objective;
+  }
+  return placements(groups, x);
 }
 
 }  // namespace
@@ -285,15 +538,88 @@ PlacedPattern fixed_pattern(const GroupModel& g, const PatternSettings& settings
   return p;
 }
 
-PlacedPattern place_one(const GroupModel& g, const PatternSettings& settings) {
-  return g.task->fixed ? fixed_pattern(g, settings) : optimal_of(g, settings);
+PlacedPattern optimal_pattern(const GroupTask& task, const PatternSettings& settings) {
+  const GroupModel g = model_group(task, settings);
+  if (task.fixed) return fixed_pattern(g, settings);
+  return optimal_of(g, settings,
+                    Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(settings.time_limit)));
 }
 
-PlacedPattern optimal_pattern(const GroupTask& task, const PatternSettings& settings) {
-  return place_one(model_group(task, settings), settings);
+namespace {
+
+// One conflict component solved jointly: exact when it is small enough and the limits allow,
+// else the greedy layout polished, with the bound that the groups' own optima give.
+struct ComponentResult {
+  std::vector<PlacedPattern> placed;
+  double lower_bound = 0;
+  bool proven = false;
+  double greedy_cost = 0;  // when the heuristic was used
+};
+
+ComponentResult solve_component(const std::vector<GroupModel>& sub,
+                                const std::vector<PlacedPattern>& current,
+                                const std::vector<double>& own_bounds,
+                                const PatternSettings& settings, Clock::time_point deadline) {
+  const auto m = static_cast<Eigen::Index>(3 * sub.size());
+  JointProblem jp = build(sub, settings);
+  for (std::size_t a = 0; a < sub.size(); ++a)
+    for (std::size_t b = a + 1; b < sub.size(); ++b)
+      jp.disjunctions.push_back(apart(m, sub, a, b, settings.letter_gap));
+  ComponentResult out;
+  for (double b : own_bounds) out.lower_bound += b;
+  std::string limit;
+  if (static_cast<int>(sub.size()) <= kExactComponentGroups) {
+    // Half the time left, so that the heuristic has the rest if the tree is too large.
+    const auto now = Clock::now();
+    JointResult r = solve_joint(sub, jp, limits_of(settings, now + (deadline - now) / 2));
+    if (!r.placed.empty()) {
+      out.placed = std::move(r.placed);
+      out.proven = r.miqp.proven_optimal;
+      out.lower_bound = std::max(out.lower_bound, r.miqp.lower_bound);
+      return out;
+    }
+    if (!r.miqp.node_limit_reached && !r.miqp.time_limit_reached)
+      throw InfeasibleError(fmt::format(
+          "the patterns fit one by one but not together: no placement keeps every two of them "
+          "{:.4g} apart inside the workspace",
+          settings.letter_gap));
+    limit = limit_reached(r.miqp, settings);
+  }
+  // The heuristic: the better of the greedy placement and the arrangement of the letters'
+  // current places, then polished.
+  std::vector<PlacedPattern> greedy_layout = greedy(sub, settings, deadline);
+  if (!greedy_layout.empty()) out.greedy_cost = total_cost(greedy_layout);
+  // Letters at their own scale take too much room: cap each at a share of the workspace.
+  const double area = settings.workspace.size().x() * settings.workspace.size().y();
+  for (double fill : {0.5, 0.3, 0.15}) {
+    if (!greedy_layout.empty() || Clock::now() >= deadline) break;
+    greedy_layout = greedy_reordered(sub, settings, deadline, fill * area / sub.size());
+  }
+  std::vector<PlacedPattern> start = arranged(sub, jp, current);
+  auto consider = [&](std::vector<PlacedPattern> other) {
+    if (!other.empty() && (start.empty() || total_cost(other) < total_cost(start)))
+      start = std::move(other);
+  };
+  consider(std::move(greedy_layout));
+  if (start.empty()) consider(packed(sub, jp, current, settings, false));
+  if (start.empty()) consider(packed(sub, jp, current, settings, true));
+  if (start.empty())
+    throw InfeasibleError(fmt::format(
+        "no layout found that keeps {} letters {:.4g} apart: neither a greedy placement nor the "
+        "letters' own arrangement leaves room for all{}",
+        sub.size(), settings.letter_gap,
+        limit.empty() ? "" : fmt::format(", and the exact search reached {}", limit)));
+  out.placed = polish(sub, jp, std::move(start), deadline);
+  out.lower_bound = std::min(out.lower_bound, total_cost(out.placed));
+  return out;
 }
+
+}  // namespace
 
 Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings& settings) {
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(settings.time_limit));
   std::vector<GroupModel> groups;
   for (const auto& task : tasks) groups.push_back(model_group(task, settings));
   Layout layout;
@@ -305,10 +631,24 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
       groups.size() > 1 && robots >= 200 ? std::launch::async : std::launch::deferred;
   std::vector<std::future<PlacedPattern>> solving;
   for (const auto& g : groups)
-    solving.push_back(std::async(policy, [&settings, &g] { return place_one(g, settings); }));
+    solving.push_back(std::async(policy, [&settings, &g, deadline] {
+      return g.task->fixed ? fixed_pattern(g, settings) : optimal_of(g, settings, deadline);
+    }));
   for (auto& f : solving) layout.groups.push_back(f.get());
-  layout.cost = total_cost(layout.groups);
-  if (tasks.size() < 2) return layout;
+  std::vector<double> own_bound;  // each group alone: a bound on its cost in any layout
+  for (auto& p : layout.groups) {
+    if (p.proven_optimal) p.lower_bound = p.cost;
+    own_bound.push_back(p.lower_bound);
+  }
+  auto finish = [&](Layout& l) {
+    l.cost = total_cost(l.groups);
+    l.proven_optimal = l.lower_bound >= l.cost - 1e-9 * std::abs(l.cost);
+    if (l.proven_optimal) l.lower_bound = l.cost;
+    return l;
+  };
+  layout.lower_bound = 0;
+  for (double b : own_bound) layout.lower_bound += b;
+  if (tasks.size() < 2) return finish(layout);
   const bool any_fixed =
       std::any_of(tasks.begin(), tasks.end(), [](const GroupTask& t) { return t.fixed; });
   if (any_fixed) {
@@ -319,7 +659,7 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
       throw InfeasibleError(
           "with fixed patterns, goals of different groups come closer than 2 * radius * (1 + "
           "controller.safety_margin)");
-    return layout;
+    return finish(layout);
   }
 
   const auto n = static_cast<Eigen::Index>(3 * groups.size());
@@ -327,9 +667,14 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
   // Groups whose optima come too close are solved together, with a four-way disjunction per
   // pair (left of, right of, below, above); merging repeats until no two components conflict.
   // Each joint solve is a relaxation of the whole problem whose optimum is feasible at the end,
-  // so the result is the global optimum.
+  // so the result is the global optimum when every component was solved exactly. A component
+  // too large for that gets the greedy layout polished, and the sum of its groups' own optima
+  // as its bound; so does one whose search hit solver.time_limit or solver.max_nodes.
   std::vector<int> component(groups.size());
   for (std::size_t g = 0; g < groups.size(); ++g) component[g] = static_cast<int>(g);
+  std::map<int, std::vector<std::size_t>> solved;  // component id -> its members, as solved
+  std::map<int, double> bound_of;                  // and its lower bound
+  std::map<int, bool> proven_of;
   while (true) {
     bool merged = false;
     for (std::size_t i = 0; i < groups.size(); ++i)
@@ -343,44 +688,50 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
           merged = true;
         }
     if (!merged) break;
-    std::vector<int> ids;
-    for (std::size_t g = 0; g < groups.size(); ++g) ids.push_back(component[g]);
-    std::sort(ids.begin(), ids.end());
-    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-    for (int id : ids) {
-      std::vector<std::size_t> members;
-      for (std::size_t g = 0; g < groups.size(); ++g)
-        if (component[g] == id) members.push_back(g);
-      if (members.size() < 2) continue;
+    std::map<int, std::vector<std::size_t>> members;
+    for (std::size_t g = 0; g < groups.size(); ++g) members[component[g]].push_back(g);
+    for (const auto& [id, in] : members) {
+      if (in.size() < 2) continue;
+      if (const auto it = solved.find(id); it != solved.end() && it->second == in) continue;
       std::vector<GroupModel> sub;
-      for (std::size_t g : members) sub.push_back(groups[g]);
-      const auto m = static_cast<Eigen::Index>(3 * sub.size());
-      JointProblem jp = build(sub, settings);
-      for (std::size_t a = 0; a < sub.size(); ++a) {
-        for (std::size_t b = a + 1; b < sub.size(); ++b) {
-          Disjunction d;
-          for (int axis = 0; axis < 2; ++axis) {
-            d.options.push_back(before(m, sub, a, b, axis, settings.letter_gap));
-            d.options.push_back(before(m, sub, b, a, axis, settings.letter_gap));
-          }
-          jp.disjunctions.push_back(std::move(d));
-        }
+      std::vector<double> bounds;
+      for (std::size_t g : in) {
+        sub.push_back(groups[g]);
+        bounds.push_back(own_bound[g]);
       }
-      auto placed = solve_joint(sub, std::move(jp), settings);
-      if (placed.empty())
-        throw InfeasibleError(fmt::format(
-            "the patterns fit one by one but not together: no placement keeps every two of them "
-            "{:.4g} apart inside the workspace",
-            settings.letter_gap));
-      for (std::size_t a = 0; a < members.size(); ++a)
-        layout.groups[members[a]] = std::move(placed[a]);
+      layout.largest_component = std::max(layout.largest_component, static_cast<int>(in.size()));
+      std::vector<PlacedPattern> current;
+      for (std::size_t g : in) current.push_back(layout.groups[g]);
+      ComponentResult r = solve_component(sub, current, bounds, settings, deadline);
+      for (std::size_t a = 0; a < in.size(); ++a) layout.groups[in[a]] = std::move(r.placed[a]);
+      layout.greedy_cost += r.greedy_cost;
+      solved[id] = in;
+      bound_of[id] = r.lower_bound;
+      proven_of[id] = r.proven;
     }
     layout.rule = LayoutRule::kSeparated;
   }
-  layout.cost = total_cost(layout.groups);
+  // The bound: each final component's, or a single group's own.
+  layout.lower_bound = 0;
+  bool all_proven = true;
+  std::map<int, std::vector<std::size_t>> final_members;
+  for (std::size_t g = 0; g < groups.size(); ++g) final_members[component[g]].push_back(g);
+  for (const auto& [id, in] : final_members) {
+    if (in.size() == 1) {
+      layout.lower_bound += own_bound[in[0]];
+      all_proven = all_proven && layout.groups[in[0]].proven_optimal;
+    } else {
+      layout.lower_bound += bound_of.at(id);
+      all_proven = all_proven && proven_of.at(id);
+    }
+  }
+  finish(layout);
+  layout.proven_optimal = layout.proven_optimal || all_proven;
+  if (layout.proven_optimal) layout.lower_bound = layout.cost;
   if (in_reading_order(layout.groups, settings.letter_gap)) return layout;
 
-  // Left to right in scenario order, if that costs little more.
+  // Left to right in scenario order, if that costs little more (an optional search: a limit
+  // it hits keeps the separated layout).
   JointProblem ordered = build(groups, settings);
   for (std::size_t i = 0; i + 1 < groups.size(); ++i)
     ordered.qp.constraints.push_back(before(n, groups, i, i + 1, 0, settings.letter_gap));
@@ -388,17 +739,13 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
   const auto relaxed = solve_qp(ordered.qp);
   if (!relaxed || relaxed->objective > (1 + settings.reading_order_tolerance) * layout.cost)
     return layout;
-  std::vector<PlacedPattern> placed;
-  try {
-    placed = solve_joint(groups, std::move(ordered), settings);
-  } catch (const InfeasibleError&) {
-    return layout;  // the node limit hit this optional search: keep the valid layout found
-  }
-  const double cost = total_cost(placed);
-  if (!placed.empty() && cost <= (1 + settings.reading_order_tolerance) * layout.cost) {
-    layout.groups = std::move(placed);
+  const JointResult r = solve_joint(groups, ordered, limits_of(settings, deadline));
+  if (!r.placed.empty() &&
+      total_cost(r.placed) <= (1 + settings.reading_order_tolerance) * layout.cost) {
+    layout.groups = r.placed;
     layout.rule = LayoutRule::kReadingOrder;
-    layout.cost = cost;
+    layout.lower_bound = r.miqp.lower_bound;
+    finish(layout);
   }
   return layout;
 }

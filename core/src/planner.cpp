@@ -1,5 +1,6 @@
 #include "swarmform/planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "swarmform/error.hpp"
@@ -11,6 +12,12 @@ double Plan::total_cost() const {
   double sum = 0;
   for (const auto& g : groups) sum += g.cost;
   return sum;
+}
+
+double Plan::gap() const {
+  const double cost = total_cost();
+  if (proven_optimal || cost <= 0) return 0;
+  return std::max(0.0, (cost - lower_bound) / cost);
 }
 
 Points Plan::goal_of_robot() const {
@@ -106,6 +113,8 @@ Plan plan_groups(const Scenario& scenario, const Points& starts, std::uint64_t s
     for (std::size_t i = 0; i < robots.size(); ++i) robots[i] = static_cast<int>(i);
     plan.groups.push_back(planned(0, -1, std::move(robots), task.pattern, placed));
     plan.groups[0].point_pattern = std::move(point_pattern);
+    plan.proven_optimal = placed.proven_optimal;
+    plan.lower_bound = placed.proven_optimal ? placed.cost : placed.lower_bound;
     plan.pattern_time_s = seconds_since(t0);
     return plan;
   }
@@ -126,6 +135,10 @@ Plan plan_groups(const Scenario& scenario, const Points& starts, std::uint64_t s
   }
   const Layout layout = place_patterns(tasks, settings);
   plan.layout = layout.rule;
+  plan.lower_bound = layout.lower_bound;
+  plan.proven_optimal = layout.proven_optimal;
+  plan.largest_component = layout.largest_component;
+  plan.greedy_cost = layout.greedy_cost;
   for (std::size_t g = 0; g < k; ++g)
     plan.groups.push_back(planned(static_cast<int>(g), static_cast<int>(g), robots[g],
                                   scenario.patterns[g].points, layout.groups[g]));
@@ -174,6 +187,11 @@ nlohmann::json to_json(const Plan& plan) {
   j["pattern_time_s"] = plan.pattern_time_s;
   j["layout"] = to_string(plan.layout);
   j["total_cost"] = plan.total_cost();
+  j["lower_bound"] = plan.lower_bound;
+  j["gap"] = plan.gap();
+  j["proven_optimal"] = plan.proven_optimal;
+  j["largest_component"] = plan.largest_component;
+  j["greedy_cost"] = plan.greedy_cost > 0 ? nlohmann::json(plan.greedy_cost) : nlohmann::json();
   j["starts"] = pairs(plan.starts);
   auto groups = nlohmann::json::array();
   for (const auto& g : plan.groups) {

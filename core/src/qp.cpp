@@ -200,7 +200,7 @@ long most_violated(const ConstraintPool& pool, const std::vector<PooledDisjuncti
 }  // namespace
 
 MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disjunctions,
-                      long max_nodes) {
+                      const MiqpLimits& limits) {
   if ((qp.weight.array() <= 0).any()) throw std::invalid_argument("QP weights must be positive");
   MiqpResult result;
   ConstraintPool pool(qp);
@@ -226,7 +226,8 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
       open.push(std::move(root));
     }
   }
-  double incumbent = std::numeric_limits<double>::infinity();
+  double incumbent = limits.cutoff;  // a solution of this cost is known (elsewhere, at first)
+  bool found = false;
   DualState best;
   auto improves = [&](double bound) {
     return !std::isfinite(incumbent) || bound < incumbent - 1e-12 * std::abs(incumbent);
@@ -236,6 +237,7 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     result.proven_optimal = proven;
     result.solution.x = pool.to_x(s.y);
     result.solution.objective = qp.objective(result.solution.x);
+    if (proven) result.lower_bound = result.solution.objective;
     return result;
   };
 
@@ -247,8 +249,13 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     const long d = most_violated(pool, pooled, node.state.y);
     // Best first: no open node can do better than this feasible one.
     if (d < 0) return finish(node.state, true);
-    if (result.nodes >= max_nodes) {
-      result.node_limit_reached = true;
+    const bool out_of_nodes = result.nodes >= limits.max_nodes;
+    const bool out_of_time = (result.nodes & 15) == 0 && limits.deadline &&
+                             std::chrono::steady_clock::now() >= *limits.deadline;
+    if (out_of_nodes || out_of_time) {
+      result.node_limit_reached = out_of_nodes;
+      result.time_limit_reached = !out_of_nodes;
+      result.lower_bound = node.bound;  // best first: the least bound still open
       break;
     }
     for (int k : pooled[static_cast<std::size_t>(d)].options) {
@@ -260,13 +267,21 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
       if (most_violated(pool, pooled, child.state.y) < 0) {
         incumbent = child.bound;
         best = child.state;
+        found = true;
       }
       open.push(std::move(child));
     }
   }
-  // The tree is exhausted (infeasible unless an incumbent was found), or the node limit was
-  // reached: then the best feasible solution seen, if any, is returned unproven.
-  if (std::isfinite(incumbent)) return finish(best, open.empty() || !improves(open.top().bound));
+  // The tree is exhausted (infeasible unless an incumbent was found), or a limit was reached:
+  // then the best feasible solution seen, if any, is returned unproven.
+  const bool exhausted = open.empty() || !improves(open.top().bound);
+  if (exhausted && !result.node_limit_reached && !result.time_limit_reached)
+    result.lower_bound = incumbent;  // nothing below it; infinite when nothing is feasible
+  if (found) {
+    const double bound = result.lower_bound;
+    finish(best, exhausted && !result.node_limit_reached && !result.time_limit_reached);
+    if (!result.proven_optimal) result.lower_bound = std::min(bound, result.solution.objective);
+  }
   return result;
 }
 

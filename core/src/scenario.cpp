@@ -202,7 +202,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
   if (const YAML::Node sv = root["solver"]) {
     r.map(sv, "solver",
           {"obstacle_sides", "grouping_restarts", "reading_order_tolerance", "max_nodes",
-           "letter_gap"});
+           "letter_gap", "time_limit"});
     if (sv["obstacle_sides"])
       s.solver.obstacle_model.sides =
           static_cast<int>(r.integer(sv["obstacle_sides"], "solver.obstacle_sides", 4, 64));
@@ -220,6 +220,11 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
       s.solver.max_nodes =
           static_cast<long>(r.integer(sv["max_nodes"], "solver.max_nodes", 1, 1000000000));
     if (sv["letter_gap"]) s.solver.letter_gap = r.positive(sv["letter_gap"], "solver.letter_gap");
+    if (sv["time_limit"]) {
+      s.solver.time_limit = r.positive(sv["time_limit"], "solver.time_limit");
+      if (s.solver.time_limit > 86400)
+        r.fail("solver.time_limit", sv["time_limit"], "must be at most 86400 (a day)");
+    }
   }
   validate_scenario(s);
   return s;

@@ -1,11 +1,13 @@
-# Planning benchmark (bench/bench_plan_scale.sh): 10,000 robots of radius 1 at random starts,
+# Planning benchmark (bench/bench_plan_scale.sh): 10,000 robots of radius 0.9 at random starts,
 # 100 letters of 100, crowded into 1400 x 900 (about half the room of swarm10000.yaml), so the
-# letters' own optimal layouts overlap and the letters-apart rule couples many of them.
+# letters' own optimal layouts overlap and the letters-apart rule couples most of them. At
+# their least scale the letters' goal boxes cover 64 % of the workspace; with radius 1 they
+# would cover 79 %, more than a packing of 100 boxes can reach.
 name: crowded10000
 workspace: {min: [0, 0], max: [1400, 900]}
 robots:
   count: 10000
-  radius: 1.0
+  radius: 0.9
   max_speed: 2.0
   max_accel: 4.0
   start: {random: {seed: 1}}

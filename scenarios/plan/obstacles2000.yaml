@@ -1,5 +1,5 @@
 # Planning benchmark (bench/bench_plan_scale.sh): swarm2000.yaml (2,000 robots, 20 letters of
-# 100, 600 x 400) with a dozen round obstacles of radius 8 to 20 scattered over the workspace.
+# 100, 600 x 400) with a dozen round obstacles of radius 3 to 6 scattered over the workspace.
 name: obstacles2000
 workspace: {min: [0, 0], max: [600, 400]}
 robots:
@@ -9,18 +9,18 @@ robots:
   max_accel: 4.0
   start: {random: {seed: 1}}
 obstacles:
-  - {center: [286.8, 250.4], radius: 16.0}
-  - {center: [114.2, 43.5], radius: 12.5}
-  - {center: [182.5, 299.3], radius: 16.3}
-  - {center: [352.8, 218.6], radius: 15.9}
-  - {center: [115.6, 180.8], radius: 9.9}
-  - {center: [511.1, 58.8], radius: 17.8}
-  - {center: [78.8, 259.8], radius: 12.0}
-  - {center: [250.4, 309.6], radius: 8.2}
-  - {center: [71.6, 332.8], radius: 14.1}
-  - {center: [202.5, 238.9], radius: 10.0}
-  - {center: [402.4, 56.4], radius: 10.1}
-  - {center: [464.2, 168.2], radius: 13.0}
+  - {center: [286.8, 250.4], radius: 5.0}
+  - {center: [114.2, 43.5], radius: 4.1}
+  - {center: [182.5, 299.3], radius: 5.1}
+  - {center: [352.8, 218.6], radius: 5.0}
+  - {center: [115.6, 180.8], radius: 3.5}
+  - {center: [511.1, 58.8], radius: 5.5}
+  - {center: [78.8, 259.8], radius: 4.0}
+  - {center: [250.4, 309.6], radius: 3.1}
+  - {center: [71.6, 332.8], radius: 4.5}
+  - {center: [202.5, 238.9], radius: 3.5}
+  - {center: [402.4, 56.4], radius: 3.5}
+  - {center: [464.2, 168.2], radius: 4.3}
 patterns:
   - {glyph: A, robots: 100}
   - {glyph: B, robots: 100}

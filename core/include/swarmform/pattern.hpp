@@ -20,7 +20,8 @@ struct PatternSettings {
   std::vector<Disk> obstacles;
   ObstacleModel obstacle_model;
   long max_nodes = 200000;
-  double letter_gap = 4;  // least gap between the goal boxes of two groups
+  double time_limit = 10;  // seconds for the whole layout search; then the best found is used
+  double letter_gap = 4;   // least gap between the goal boxes of two groups
   double reading_order_tolerance = 0.10;
 
   static PatternSettings from(const Scenario& scenario);
@@ -42,7 +43,8 @@ struct PlacedPattern {
   Vec2 offset{0, 0};
   double cost = 0;  // sum of squared start-to-goal distances
   bool proven_optimal = true;
-  long nodes = 0;  // branch-and-bound nodes
+  long nodes = 0;          // branch-and-bound nodes
+  double lower_bound = 0;  // no placement of the group alone costs less (cost when proven)
 };
 
 // Algorithm 1 for one group: the assignment with pseudo-cost -p_i.s_j, then the MIQP (13)
@@ -60,10 +62,27 @@ struct Layout {
   std::vector<PlacedPattern> groups;
   LayoutRule rule = LayoutRule::kIndependent;
   double cost = 0;
+  // No layout under `rule` costs less; equal to `cost` when proven optimal.
+  double lower_bound = 0;
+  bool proven_optimal = true;
+  // Groups solved together because their own optima came too close: the largest such set, and
+  // whether one was too large for the exact search (then a heuristic layout and the bound).
+  int largest_component = 1;
+  // The cost of the greedy sequential placement of the components that were too large for the
+  // exact search (0 if there were none, or greedy found no room): the heuristic starts from
+  // the better of it and an arrangement of the letters' own optima, so it is never worse.
+  double greedy_cost = 0;
 };
+
+// Components of more groups than this get the bounded heuristic search, not branch and bound
+// over every pair's four sides (its tree grows like 4^(groups^2 / 2)).
+inline constexpr int kExactComponentGroups = 24;
 
 // Every group's optimal pattern such that no two groups' goal boxes come closer than
 // settings.letter_gap (so goals of different groups are >= 2r apart); see docs/method.md.
+// Exact where the search is affordable; otherwise, or when settings.time_limit runs out, the
+// best layout found with a certified lower bound (Layout::lower_bound). Throws InfeasibleError
+// when no layout is found, naming the limit that stopped the search if one did.
 Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings& settings);
 
 }  // namespace swarmform

@@ -36,8 +36,15 @@ struct Plan {
   std::vector<PlannedGroup> groups;
   LayoutRule layout = LayoutRule::kIndependent;
   double grouping_objective = 0;
+  // The layout search (Layout): no plan under `layout` costs less than lower_bound; proven
+  // when it equals the cost. gap() is (cost - lower_bound) / cost, 0 when proven.
+  double lower_bound = 0;
+  bool proven_optimal = true;
+  int largest_component = 1;
+  double greedy_cost = 0;
 
   double total_cost() const;
+  double gap() const;
   // Goal of every robot, by robot id.
   Points goal_of_robot() const;
   // Group of every robot, by robot id.

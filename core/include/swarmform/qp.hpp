@@ -4,6 +4,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <chrono>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -42,16 +44,34 @@ struct Disjunction {
 
 struct MiqpResult {
   bool feasible = false;
-  bool proven_optimal = false;  // false only if the node limit was reached
+  bool proven_optimal = false;  // false only if a limit was reached
   bool node_limit_reached = false;
+  bool time_limit_reached = false;
   QpSolution solution;
   long nodes = 0;
+  // No solution costs less: the optimum when proven, else the least bound of the open nodes
+  // (with a cutoff that nothing beat: the cutoff, if the tree was exhausted).
+  double lower_bound = -std::numeric_limits<double>::infinity();
+};
+
+struct MiqpLimits {
+  long max_nodes = 200000;
+  // Stop when this passes (the best solution found so far is returned, unproven).
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  // A solution of this cost is known elsewhere: only better ones are searched for. If none is
+  // found, `feasible` is false and `lower_bound` bounds every solution (it is at most cutoff
+  // when the tree was exhausted, as then none is better).
+  double cutoff = std::numeric_limits<double>::infinity();
 };
 
 // Global optimum of the QP under every disjunction, by best-first branch and bound: each node
 // solves the QP with the options chosen so far; the most violated disjunction is branched on.
 MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disjunctions,
-                      long max_nodes);
+                      const MiqpLimits& limits);
+inline MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disjunctions,
+                             long max_nodes) {
+  return solve_miqp(qp, disjunctions, MiqpLimits{max_nodes, std::nullopt});
+}
 
 // Tolerance on constraint violation, in the constraint's own units after normalising a to
 // unit length (distances in workspace units).

@@ -57,6 +57,7 @@ struct SolverSpec {
   // more than the best layout in any order.
   double reading_order_tolerance = 0.10;
   long max_nodes = 200000;  // branch-and-bound node limit per solve
+  double time_limit = 10;   // seconds for the layout search; then the best found is used
   double letter_gap = 0;    // least gap between two groups' goal boxes; 0 means 4 * radius
 };
 

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Planning at record scale: `swarmform plan` on the five cases of scenarios/plan/ and
-# scenarios/swarm10000.yaml, printing the wall time, the time per phase, the plan's cost and
-# the peak memory. A case that does not finish within TIMEOUT seconds (default 120) is
+# scenarios/swarm10000.yaml, printing the wall time, the time per phase, the plan's cost, its
+# gap to the lower bound (0: proven optimal), the cost of the greedy sequential placement where
+# the heuristic layout search ran (it starts from the better of that and other layouts, so it
+# is never worse), and the peak memory. A case that does not finish within TIMEOUT seconds (default 120) is
 # reported as such.
 # Usage: [TIMEOUT=S] [BIN=DIR] bench/bench_plan_scale.sh [SCENARIO ...]   (BIN: build/bin)
 set -euo pipefail
@@ -12,11 +14,11 @@ cases=("$@")
   scenarios/plan/obstacles2000.yaml)
 work=$(mktemp -d /tmp/swarmform_bench_plan.XXXXXX)
 trap 'rm -rf "$work"' EXIT
-printf '%-20s %8s %12s %12s %16s %10s  %s\n' scenario "wall s" "grouping ms" "patterns ms" cost "peak MB" \
-  result
+printf '%-16s %7s %11s %11s %15s %8s %15s %8s  %s\n' scenario "wall s" "grouping ms" \
+  "patterns ms" cost "gap %" "greedy cost" "peak MB" result
 for f in "${cases[@]}"; do
   python3 - "$f" "$work" "${TIMEOUT:-120}" <<'PY'
-import os, re, resource, subprocess, sys, time
+import json, os, re, resource, subprocess, sys, time
 f, work, limit = sys.argv[1], sys.argv[2], float(sys.argv[3])
 name = os.path.basename(f).removesuffix(".yaml")
 t0 = time.monotonic()
@@ -35,6 +37,11 @@ elif code != 0:
 else:
     result = "ok"
 g, pt, cost = (m.group(2), m.group(3), m.group(1)) if m else ("-", "-", "-")
-print(f"{name:<20} {wall:>8.2f} {g:>12} {pt:>12} {cost:>16} {peak:>10.0f}  {result}")
+gap = greedy = "-"
+if code == 0:
+    plan = json.load(open(f"{work}/{name}/plan.json"))
+    gap = f"{100 * plan['gap']:.2f}"
+    greedy = f"{plan['greedy_cost']:.3f}" if plan.get("greedy_cost") else "-"
+print(f"{name:<16} {wall:>7.2f} {g:>11} {pt:>11} {cost:>15} {gap:>8} {greedy:>15} {peak:>8.0f}  {result}")
 PY
 done

@@ -241,6 +241,37 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     return result;
   };
 
+  // A dive first: depth first from the root, always into the child of least bound, until a
+  // feasible node (the first incumbent, so that best first can prune from the start and a
+  // search stopped by a limit still has a solution) or a dead end. It does not change the
+  // optimum: the best-first search below still covers the whole tree.
+  if (!open.empty()) {
+    Node cur = open.top();
+    while (result.nodes < limits.max_nodes &&
+           !(limits.deadline && std::chrono::steady_clock::now() >= *limits.deadline)) {
+      const long d = most_violated(pool, pooled, cur.state.y);
+      if (d < 0) {
+        if (improves(cur.bound)) {
+          incumbent = cur.bound;
+          best = cur.state;
+          found = true;
+        }
+        break;
+      }
+      std::optional<Node> next;
+      for (int k : pooled[static_cast<std::size_t>(d)].options) {
+        ++result.nodes;
+        Node child{0, next_id++, cur.set, cur.state};
+        child.set.push_back(k);
+        if (!solve_ldp(pool, child.set, child.state)) continue;
+        child.bound = objective(child.state);
+        if (improves(child.bound) && (!next || child.bound < next->bound)) next = std::move(child);
+      }
+      if (!next) break;
+      cur = std::move(*next);
+    }
+  }
+
   while (!open.empty()) {
     Node node = open.top();
     open.pop();

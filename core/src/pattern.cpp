@@ -426,16 +426,19 @@ std::vector<PlacedPattern> arranged(const std::vector<GroupModel>& groups, const
   return placements(groups, sol->x);
 }
 
-// Every letter at its least scale, packed bottom-left on a skyline (tallest first, or in the
-// order of their places in `start`, each then as low as it fits, preferring its own x), then
-// the fixed-choice QP from there: a layout where a greedy placement finds no room. Empty if
-// the letters do not fit.
+// Every letter at its least scale, packed bottom-left around the obstacles (tallest first, or
+// in the order of their places in `start` by y, each then at the lowest, leftmost free spot
+// with a slight pull toward its own x), then the fixed-choice QP from there: a layout where a
+// greedy placement finds no room. The packed letters keep every rule (their boxes clear of
+// each other by the gap and of the square around each obstacle's polygon), so the QP is
+// feasible. Empty if the letters do not fit.
 std::vector<PlacedPattern> packed(const std::vector<GroupModel>& groups, const JointProblem& jp,
                                   const std::vector<PlacedPattern>& start,
                                   const PatternSettings& settings, bool tallest_first) {
   const double r = settings.radius, gap = settings.letter_gap;
   const Box& ws = settings.workspace;
-  const double left = ws.min.x() + r, right = ws.max.x() - r, top = ws.max.y() - r;
+  const double left = ws.min.x() + r, right = ws.max.x() - r;
+  const double bottom = ws.min.y() + r, top = ws.max.y() - r;
   const Eigen::VectorXd at = joint_x(groups, start);
   auto size = [&](std::size_t k) { return Vec2(groups[k].alpha_min * groups[k].extent.size()); };
   std::vector<std::size_t> order(groups.size());
@@ -443,44 +446,55 @@ std::vector<PlacedPattern> packed(const std::vector<GroupModel>& groups, const J
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return tallest_first ? size(a).y() > size(b).y() : at(var(a, 2)) < at(var(b, 2));
   });
-  // The skyline: the height of the packed letters (plus the gap) over x, as steps.
-  std::vector<std::pair<double, double>> sky{{left, ws.min.y() + r}};  // (x from, height)
-  auto height_over = [&](double x0, double x1) {
-    double h = -std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < sky.size(); ++i) {
-      const double to = i + 1 < sky.size() ? sky[i + 1].first : right;
-      if (to > x0 && sky[i].first < x1) h = std::max(h, sky[i].second);
-    }
-    return h;
+  // Boxes in the way: each obstacle's polygon fits in this square.
+  std::vector<Box> blocked;
+  const double reach = 1 / std::cos(std::numbers::pi / settings.obstacle_model.sides);
+  for (const Disk& o : settings.obstacles) {
+    const double half = (settings.avoid() + o.radius) * reach + 1e-9;
+    blocked.push_back({o.center - Vec2(half, half), o.center + Vec2(half, half)});
+  }
+  std::vector<Box> letters;
+  auto free = [&](const Box& b) {
+    if (b.min.x() < left - 1e-9 || b.max.x() > right + 1e-9 || b.min.y() < bottom - 1e-9 ||
+        b.max.y() > top + 1e-9)
+      return false;
+    for (const Box& o : blocked)
+      if (b.min.x() < o.max.x() && o.min.x() < b.max.x() && b.min.y() < o.max.y() &&
+          o.min.y() < b.max.y())
+        return false;
+    for (const Box& l : letters)
+      if (b.min.x() < l.max.x() + gap && l.min.x() < b.max.x() + gap &&
+          b.min.y() < l.max.y() + gap && l.min.y() < b.max.y() + gap)
+        return false;
+    return true;
   };
   Eigen::VectorXd x = at;
   for (std::size_t k : order) {
     const Vec2 s = size(k);
     const double want = at(var(k, 1)) + groups[k].alpha_min * groups[k].extent.min.x();
-    double best_y = std::numeric_limits<double>::infinity(), best_x = left;
-    for (const auto& step : sky) {
-      for (double x0 : {step.first, std::clamp(want, left, right - s.x())}) {
-        if (x0 + s.x() > right + 1e-9) continue;
-        const double y0 = height_over(x0, x0 + s.x());
-        const double score = y0 + 1e-3 * std::abs(x0 - want);
-        if (score < best_y + 1e-3 * std::abs(best_x - want)) best_y = y0, best_x = x0;
-      }
+    std::vector<double> xs{left, std::clamp(want, left, std::max(left, right - s.x()))}, ys{bottom};
+    for (const Box& l : letters) {
+      xs.push_back(l.max.x() + gap + 1e-9);
+      ys.push_back(l.max.y() + gap + 1e-9);
     }
-    if (!(best_y + s.y() <= top + 1e-9)) return {};
+    for (const Box& o : blocked) {
+      xs.push_back(o.max.x());
+      ys.push_back(o.max.y());
+    }
+    double best = std::numeric_limits<double>::infinity();
+    Vec2 corner;
+    for (double y0 : ys)
+      for (double x0 : xs) {
+        const double score = y0 + 1e-3 * std::abs(x0 - want);
+        if (score >= best) continue;
+        const Box b{{x0, y0}, {x0 + s.x(), y0 + s.y()}};
+        if (free(b)) best = score, corner = b.min;
+      }
+    if (!std::isfinite(best)) return {};
+    letters.push_back({corner, corner + s});
     x(var(k, 0)) = groups[k].alpha_min;
-    x(var(k, 1)) = best_x - groups[k].alpha_min * groups[k].extent.min.x();
-    x(var(k, 2)) = best_y - groups[k].alpha_min * groups[k].extent.min.y();
-    // Raise the skyline over [best_x, best_x + width + gap) to the letter's top plus the gap.
-    const double x0 = best_x, x1 = std::min(right, best_x + s.x() + gap), h = best_y + s.y() + gap;
-    const double after = height_over(x1, x1 + 1e-9);
-    std::vector<std::pair<double, double>> next;
-    for (std::size_t i = 0; i < sky.size(); ++i)
-      if (sky[i].first < x0) next.push_back(sky[i]);
-    next.push_back({x0, h});
-    if (x1 < right) next.push_back({x1, after});
-    for (std::size_t i = 0; i < sky.size(); ++i)
-      if (sky[i].first > x1) next.push_back(sky[i]);
-    sky = std::move(next);
+    x(var(k, 1)) = corner.x() - groups[k].alpha_min * groups[k].extent.min.x();
+    x(var(k, 2)) = corner.y() - groups[k].alpha_min * groups[k].extent.min.y();
   }
   const auto sol = fixed_choice_qp(jp, x, near_of(groups, x));
   if (!sol) return {};

@@ -25,7 +25,9 @@ namespace {
 class ConstraintPool {
  public:
   explicit ConstraintPool(const DiagonalQp& qp)
-      : qp_(qp), inv_sqrt_w_(qp.weight.array().sqrt().inverse()) {}
+      : qp_(qp), inv_sqrt_w_(qp.weight.array().sqrt().inverse()) {
+    start_.push_back(0);
+  }
 
   // Index of the added constraint, or kAlwaysTrue / kNeverTrue for a zero row.
   static constexpr int kAlwaysTrue = -1, kNeverTrue = -2;
@@ -36,13 +38,30 @@ class ConstraintPool {
     if (!std::isfinite(rhs) || !std::isfinite(norm))
       throw std::invalid_argument("QP constraint is not finite");
     if (norm == 0) return rhs > kFeasibilityTolerance ? kNeverTrue : kAlwaysTrue;
-    g_.push_back(scaled / norm);
+    // Kept sparse: the search evaluates options of every disjunction at every node, and each
+    // touches a few of many variables.
+    for (Eigen::Index i = 0; i < scaled.size(); ++i)
+      if (scaled(i) != 0) {
+        index_.push_back(static_cast<int>(i));
+        value_.push_back(scaled(i) / norm);
+      }
+    start_.push_back(index_.size());
     h_.push_back(rhs / norm);
-    return static_cast<int>(g_.size()) - 1;
+    return static_cast<int>(h_.size()) - 1;
   }
-  double slack(int k, const Eigen::VectorXd& y) const { return g_[k].dot(y) - h_[k]; }
-  const Eigen::VectorXd& g(int k) const { return g_[k]; }
-  double h(int k) const { return h_[k]; }
+  double slack(int k, const Eigen::VectorXd& y) const {
+    const auto i = static_cast<std::size_t>(k);
+    double sum = -h_[i];
+    for (std::size_t e = start_[i]; e < start_[i + 1]; ++e) sum += value_[e] * y(index_[e]);
+    return sum;
+  }
+  Eigen::VectorXd g(int k) const {
+    const auto i = static_cast<std::size_t>(k);
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(dim());
+    for (std::size_t e = start_[i]; e < start_[i + 1]; ++e) out(index_[e]) = value_[e];
+    return out;
+  }
+  double h(int k) const { return h_[static_cast<std::size_t>(k)]; }
   Eigen::VectorXd to_x(const Eigen::VectorXd& y) const {
     return qp_.target + (y.array() * inv_sqrt_w_).matrix();
   }
@@ -51,7 +70,11 @@ class ConstraintPool {
  private:
   const DiagonalQp& qp_;
   Eigen::ArrayXd inv_sqrt_w_;
-  std::vector<Eigen::VectorXd> g_;
+  // Constraint k: the sum over e in [start_[k], start_[k+1]) of value_[e] y[index_[e]] is at
+  // least h_[k].
+  std::vector<std::size_t> start_;
+  std::vector<int> index_;
+  std::vector<double> value_;
   std::vector<double> h_;
 };
 
@@ -81,7 +104,7 @@ bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualStat
       }
     }
     if (p < 0) return true;
-    const Eigen::VectorXd& np = pool.g(p);
+    const Eigen::VectorXd np = pool.g(p);
     double up = 0;
     while (true) {
       if (++iterations > max_iterations) throw std::runtime_error("QP solver did not converge");
@@ -241,34 +264,40 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     return result;
   };
 
-  // A dive first: depth first from the root, always into the child of least bound, until a
+  // A dive first: depth first from the root, into the child of least bound first, until a
   // feasible node (the first incumbent, so that best first can prune from the start and a
-  // search stopped by a limit still has a solution) or a dead end. It does not change the
-  // optimum: the best-first search below still covers the whole tree.
+  // search stopped by a limit still has a solution), for at most half the nodes and half the
+  // time. It does not change the optimum: the best-first search below covers the whole tree.
   if (!open.empty()) {
-    Node cur = open.top();
-    while (result.nodes < limits.max_nodes &&
-           !(limits.deadline && std::chrono::steady_clock::now() >= *limits.deadline)) {
+    const long dive_nodes = std::max(1L, limits.max_nodes / 2);
+    const auto now = std::chrono::steady_clock::now();
+    const auto dive_end = limits.deadline ? now + (*limits.deadline - now) / 2
+                                          : std::chrono::steady_clock::time_point::max();
+    std::vector<Node> stack{open.top()};
+    while (!stack.empty() && result.nodes < dive_nodes &&
+           ((result.nodes & 15) != 0 || std::chrono::steady_clock::now() < dive_end)) {
+      Node cur = std::move(stack.back());
+      stack.pop_back();
+      if (!improves(cur.bound)) continue;
       const long d = most_violated(pool, pooled, cur.state.y);
       if (d < 0) {
-        if (improves(cur.bound)) {
-          incumbent = cur.bound;
-          best = cur.state;
-          found = true;
-        }
+        incumbent = cur.bound;
+        best = cur.state;
+        found = true;
         break;
       }
-      std::optional<Node> next;
+      std::vector<Node> children;
       for (int k : pooled[static_cast<std::size_t>(d)].options) {
         ++result.nodes;
         Node child{0, next_id++, cur.set, cur.state};
         child.set.push_back(k);
         if (!solve_ldp(pool, child.set, child.state)) continue;
         child.bound = objective(child.state);
-        if (improves(child.bound) && (!next || child.bound < next->bound)) next = std::move(child);
+        if (improves(child.bound)) children.push_back(std::move(child));
       }
-      if (!next) break;
-      cur = std::move(*next);
+      std::sort(children.begin(), children.end(),
+                [](const Node& x, const Node& y) { return x.bound > y.bound; });
+      for (auto& c : children) stack.push_back(std::move(c));
     }
   }
 

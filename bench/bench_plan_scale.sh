@@ -40,7 +40,7 @@ g, pt, cost = (m.group(2), m.group(3), m.group(1)) if m else ("-", "-", "-")
 gap = greedy = "-"
 if code == 0:
     plan = json.load(open(f"{work}/{name}/plan.json"))
-    gap = f"{100 * plan['gap']:.2f}"
+    gap = f"{100 * plan['gap']:.2f}" if 'gap' in plan else '-'
     greedy = f"{plan['greedy_cost']:.3f}" if plan.get("greedy_cost") else "-"
 print(f"{name:<16} {wall:>7.2f} {g:>11} {pt:>11} {cost:>15} {gap:>8} {greedy:>15} {peak:>8.0f}  {result}")
 PY

@@ -67,7 +67,7 @@ TEST(Agents, ManyCellsStillReproduceSimBitForBit) {
   // 600 robots: the robot agents hear each other by cell, not through the coordinator. Short
   // stall windows make the stall breaking (which looks at neighbours' goals) run too.
   Scenario s = scenario("uncc600.yaml");
-  s.controller.max_steps = 300;
+  s.controller.max_steps = 450;  // stalls from about step 400 on (the count is chaotic)
   s.controller.stall_steps = 20;
   const CellGrid cells(s, step_reach(ControllerParams::from(s)));
   ASSERT_GT(cells.count(), 1);

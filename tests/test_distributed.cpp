@@ -115,7 +115,7 @@ TEST(Distributed, ManyCellsRunIsBitIdenticalToSim) {
   const Result r = shell(cli() + " run " + scenario(scen) + " --dds mixed --domain " +
                          std::to_string(td::kManyCells) + " --out " + dir.string());
   EXPECT_EQ(r.code, 1) << r.output;  // the step limit, by design of the scenario
-  EXPECT_NE(r.output.find("step limit 300"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("step limit 450"), std::string::npos) << r.output;
   const fs::path sim = temp_dir("sim_cells");
   const Result s = shell(cli() + " sim " + scenario(scen) + " --out " + sim.string());
   EXPECT_EQ(s.output.find("(0 stalls)"), std::string::npos) << "the stall breaking must run";

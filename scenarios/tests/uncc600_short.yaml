@@ -1,4 +1,4 @@
-# UNCC-600 for 300 steps with short stall windows (tests): a distributed run with many cells
+# UNCC-600 for 450 steps with short stall windows (tests): a distributed run with many cells
 # and stall breaking, quick.
 name: uncc600_short
 workspace: {min: [-10, -10], max: [80, 40]}
@@ -13,4 +13,4 @@ patterns:
   - {file: ../data/uncc600/goals.csv, column: pattern, value: 1}   # N
   - {file: ../data/uncc600/goals.csv, column: pattern, value: 2}   # C
   - {file: ../data/uncc600/goals.csv, column: pattern, value: 3}   # C
-controller: {dt: 0.05, goal_tolerance: 0.02, max_steps: 300, stall_steps: 20}
+controller: {dt: 0.05, goal_tolerance: 0.02, max_steps: 450, stall_steps: 20}

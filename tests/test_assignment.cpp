@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "swarmform/assignment.hpp"
+#include "swarmform/geometry.hpp"
+#include "swarmform/rng.hpp"
 
 namespace swarmform {
 namespace {
@@ -432,4 +434,31 @@ TEST(AssignmentWarm, ControlLoopOfMovingRobots) {
 }
 
 }  // namespace
+}  // namespace swarmform
+
+namespace swarmform {
+
+TEST(Assignment, AuctionPricesGiveTheSameOptimumOnPointCosts) {
+  // Robots in a square against points on a letter's strokes, the planner's large case: from the
+  // auction's prices, JV must reach the cold optimum.
+  Rng rng(31);
+  for (int n : {2, 3, 50, 400, 700}) {
+    std::vector<Vec2> p, q;
+    for (int i = 0; i < n; ++i) p.emplace_back(rng.uniform(0, 100), rng.uniform(0, 100));
+    for (int i = 0; i < n; ++i) {
+      const double t = rng.uniform(0, 1);
+      q.emplace_back(i % 2 ? 20 + 60 * t : 30, i % 2 ? 70 : 10 + 60 * t);
+    }
+    CostMatrix c(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) c(i, j) = (p[i] - q[j]).squaredNorm();
+    const Assignment cold = solve_assignment(c);
+    const Assignment warm = solve_assignment(c, auction_prices(c));
+    EXPECT_NEAR(warm.cost, cold.cost, 1e-9 * cold.cost) << n;
+  }
+  // Degenerate costs (all equal) may make the auction give up; the solve is then cold.
+  const CostMatrix flat = CostMatrix::Constant(30, 30, 5.0);
+  EXPECT_NEAR(solve_assignment(flat, auction_prices(flat)).cost, 150.0, 1e-9);
+}
+
 }  // namespace swarmform

@@ -495,6 +495,50 @@ Assignment trivial(const CostMatrix& cost) {
 
 }  // namespace
 
+Assignment auction_prices(const CostMatrix& cost) {
+  Assignment out;
+  double max_abs = 0;
+  const int n = validate(cost, &max_abs);
+  if (n < 2 || max_abs == 0) return out;
+  std::vector<double> v(static_cast<std::size_t>(n), 0.0);
+  std::vector<int> row_to_col(static_cast<std::size_t>(n)), col_to_row(static_cast<std::size_t>(n));
+  std::vector<int> waiting;
+  // Forward auction (Bertsekas), Gauss-Seidel: a free row takes its cheapest column under the
+  // prices and lowers that column's price by its margin over the second cheapest plus eps, the
+  // owner it evicts bids next. eps shrinks 6-fold per phase down to 1e-5 of the cost range:
+  // close enough that JV's paths become short, coarse enough to take few bids.
+  const double eps_final = 1e-5 * max_abs;
+  long budget = 400L * n;  // bids; degenerate costs could take many more: then solve cold
+  for (double eps = max_abs / 8;; eps = std::max(eps_final, eps / 6)) {
+    std::fill(row_to_col.begin(), row_to_col.end(), -1);
+    std::fill(col_to_row.begin(), col_to_row.end(), -1);
+    waiting.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) waiting[static_cast<std::size_t>(i)] = n - 1 - i;
+    while (!waiting.empty()) {
+      if (--budget < 0) return out;
+      const int i = waiting.back();
+      waiting.pop_back();
+      double umin, usub;
+      int j1, j2;
+      two_smallest(cost.data() + static_cast<std::size_t>(i) * n, v.data(), n, &umin, &j1, &usub,
+                   &j2);
+      v[static_cast<std::size_t>(j1)] -= (usub - umin) + eps;
+      const int owner = col_to_row[static_cast<std::size_t>(j1)];
+      col_to_row[static_cast<std::size_t>(j1)] = i;
+      row_to_col[static_cast<std::size_t>(i)] = j1;
+      if (owner >= 0) {
+        row_to_col[static_cast<std::size_t>(owner)] = -1;
+        waiting.push_back(owner);
+      }
+    }
+    if (eps <= eps_final) break;
+  }
+  out.row_to_col = std::move(row_to_col);
+  out.col_to_row = std::move(col_to_row);
+  out.v = std::move(v);
+  return out;
+}
+
 Assignment solve_assignment(const CostMatrix& cost) {
   double max_abs = 0;
   const int n = validate(cost, &max_abs);

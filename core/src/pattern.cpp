@@ -59,6 +59,9 @@ struct GroupModel {
   Box extent;  // of the centred pattern
 };
 
+// From this many points, the pattern's assignment starts from auction prices.
+constexpr Eigen::Index kAuctionPoints = 400;
+
 GroupModel model_group(const GroupTask& task, const PatternSettings& settings) {
   GroupModel g;
   g.task = &task;
@@ -86,7 +89,10 @@ GroupModel model_group(const GroupTask& task, const PatternSettings& settings) {
       cost(i, j) = (task.starts[static_cast<std::size_t>(i)] - mean_p -
                     l * g.centred[static_cast<std::size_t>(j)])
                        .squaredNorm();
-  g.point_of_robot = solve_assignment(cost).row_to_col;
+  // Large patterns: from auction prices (the same optimum, several times faster at 1,000).
+  g.point_of_robot =
+      (n >= kAuctionPoints ? solve_assignment(cost, auction_prices(cost)) : solve_assignment(cost))
+          .row_to_col;
 
   double correlation = 0, square_sum = 0;
   Vec2 sum{0, 0};

@@ -25,4 +25,12 @@ Assignment solve_assignment(const CostMatrix& cost);
 // the earlier matching are kept, and only the rest is re-augmented.
 Assignment solve_assignment(const CostMatrix& cost, const Assignment& warm);
 
+// A warm start for solve_assignment from an epsilon-scaling auction: column prices within a
+// small epsilon of optimal and the matching they give (no u, no cost). For costs between two
+// point sets (a glyph's points and a group's robots), JV's start-up phases settle few rows and
+// its shortest paths then scan most of the matrix; from these prices they are short (1,000
+// points: docs/results.md). Empty if the auction gave up on degenerate costs: then
+// solve_assignment(cost, warm) solves cold. The optimum is JV's either way.
+Assignment auction_prices(const CostMatrix& cost);
+
 }  // namespace swarmform

@@ -140,23 +140,28 @@ TEST(Transport, WarmStartGivesTheSameOptimum) {
   }
 }
 
-TEST(Transport, LargeWarmStartsAgreeWithColdSolves) {
-  // Far more robots than brute force can check: a warm solve from a K-means-like previous
-  // grouping and its prices costs the same as a cold one.
+TEST(Transport, WarmStartsAgreeWithTheAssignmentOnReplicatedCentroids) {
+  // Sizes brute force cannot reach: a warm solve from a K-means-like previous grouping and its
+  // prices (the centroids then move) costs what the assignment problem with each centroid
+  // repeated once per place costs, an independent exact solver.
   Rng rng(28);
-  for (int trial = 0; trial < 5; ++trial) {
-    const int n = 2000, k = 20;
-    const Points p = random_points(rng, n, 300);
-    Points c = random_points(rng, k, 300);
-    const std::vector<int> sizes(k, n / k);
+  for (int trial = 0; trial < 6; ++trial) {
+    const int n = 300 + static_cast<int>(rng.below(300)), k = 3 + static_cast<int>(rng.below(10));
+    const Points p = random_points(rng, n, 100);
+    Points c = random_points(rng, k, 100);
+    const auto sizes = random_sizes(rng, n, k);
     std::vector<double> prices;
     const auto first = transport_assign(p, c, sizes, &prices);
     for (auto& x : c) x += Vec2(rng.uniform(-5, 5), rng.uniform(-5, 5));  // centroids move
-    const auto cold = transport_assign(p, c, sizes);
     const auto warm = transport_assign(p, c, sizes, &prices, &first);
     expect_sizes(warm, sizes);
-    const double a = transport_cost(p, c, cold), b = transport_cost(p, c, warm);
-    EXPECT_NEAR(a, b, 1e-9 * a) << trial;
+    CostMatrix cost(n, n);
+    int col = 0;
+    for (int g = 0; g < k; ++g)
+      for (int s = 0; s < sizes[g]; ++s, ++col)
+        for (int i = 0; i < n; ++i) cost(i, col) = (p[i] - c[g]).squaredNorm();
+    const double expected = solve_assignment(cost).cost;
+    EXPECT_NEAR(transport_cost(p, c, warm), expected, 1e-9 * expected) << trial;
   }
 }
 

@@ -353,3 +353,23 @@ TEST(PlacePatterns, TheTimeLimitEndsTheSearch) {
   // The limit plus the heuristic's last QP: far below what the search would take.
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
 }
+
+TEST(PlacePatterns, TheTimeLimitEndsTheHeuristicToo) {
+  // A conflict far too large for the exact search, with one second: the heuristic stops
+  // between its QPs when the limit passes (a layout, or an error naming the limit).
+  PatternSettings st;
+  st.workspace = {{0, 0}, {60, 60}};
+  st.radius = 0.25;
+  st.letter_gap = 1;
+  st.time_limit = 1;
+  Rng rng(44);
+  const auto tasks = crowded_squares(120, rng);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const Layout layout = place_patterns(tasks, st);
+    expect_apart(layout, st.letter_gap);
+  } catch (const InfeasibleError& e) {
+    EXPECT_NE(std::string(e.what()).find("solver.time_limit"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 4.0);
+}

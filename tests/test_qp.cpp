@@ -178,6 +178,10 @@ TEST(Miqp, LimitsGiveABoundBelowTheOptimum) {
   for (long nodes : {1L, 2L, 5L, 20L}) {
     const auto limited = solve_miqp(qp, ds, nodes);
     EXPECT_LE(limited.lower_bound, full.solution.objective + 1e-12) << nodes;
+    if (limited.node_limit_reached) {
+      EXPECT_TRUE(std::isfinite(limited.lower_bound)) << nodes;
+      EXPECT_GE(limited.lower_bound, 0);  // at least the root's, the unconstrained optimum
+    }
     if (limited.feasible) {
       EXPECT_GE(limited.solution.objective, full.solution.objective - 1e-12);
     }

@@ -343,6 +343,10 @@ Grouping group_robots(const Points& starts, const std::vector<int>& sizes,
   const int k = static_cast<int>(sizes.size());
   if (k == 0 || starts.empty()) throw std::invalid_argument("group_robots: nothing to group");
   const int n = static_cast<int>(starts.size());
+  // Checked here, not in the restarts: an exception must not leave a pool's worker thread.
+  if (std::accumulate(sizes.begin(), sizes.end(), 0) != n ||
+      std::any_of(sizes.begin(), sizes.end(), [](int z) { return z < 0; }))
+    throw std::invalid_argument("group_robots: group sizes must add up to the robot count");
   const int restarts = options.restarts > 0 ? options.restarts : grouping_restarts_for(n, k);
   // The starts are drawn in order from one seed, so each restart is the same on any thread.
   Rng rng(options.seed);

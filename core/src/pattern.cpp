@@ -285,6 +285,11 @@ double total_cost(const std::vector<PlacedPattern>& placed) {
   for (const auto& p : placed) sum += p.cost;
   return sum;
 }
+double total_cost(const std::vector<PlacedPattern>& placed, const std::vector<std::size_t>& of) {
+  double sum = 0;
+  for (std::size_t k : of) sum += placed[k].cost;
+  return sum;
+}
 
 PlacedPattern optimal_of(const GroupModel& model, const PatternSettings& settings,
                          Clock::time_point deadline) {
@@ -381,7 +386,7 @@ std::vector<PlacedPattern> greedy_reordered(const std::vector<GroupModel>& group
 // convex, and feasible for x if x satisfies the disjunctions. Options farther than `near` from
 // binding are left out, and added back only if the optimum breaks them.
 std::optional<QpSolution> fixed_choice_qp(const JointProblem& jp, const Eigen::VectorXd& x,
-                                          double near) {
+                                          double near, Clock::time_point deadline) {
   std::vector<const LinearConstraint*> chosen(jp.disjunctions.size(), nullptr);
   std::vector<char> used(jp.disjunctions.size(), 0);
   for (std::size_t d = 0; d < jp.disjunctions.size(); ++d) {
@@ -391,10 +396,11 @@ std::optional<QpSolution> fixed_choice_qp(const JointProblem& jp, const Eigen::V
     used[d] = best < near;
   }
   while (true) {
+    if (Clock::now() >= deadline) return std::nullopt;  // the time limit: give up, no layout
     std::vector<const LinearConstraint*> extra;
     for (std::size_t d = 0; d < chosen.size(); ++d)
       if (used[d]) extra.push_back(chosen[d]);
-    auto sol = solve_qp(jp.qp, extra);
+    auto sol = solve_qp(jp.qp, extra, deadline);
     if (!sol) return sol;
     bool complete = true;
     for (std::size_t d = 0; d < chosen.size(); ++d)
@@ -425,9 +431,10 @@ std::vector<PlacedPattern> placements(const std::vector<GroupModel>& groups,
 // disjunction fixed to the option `start` comes closest to): one convex QP. Empty if those
 // choices leave no room.
 std::vector<PlacedPattern> arranged(const std::vector<GroupModel>& groups, const JointProblem& jp,
-                                    const std::vector<PlacedPattern>& start) {
+                                    const std::vector<PlacedPattern>& start,
+                                    Clock::time_point deadline) {
   const Eigen::VectorXd x = joint_x(groups, start);
-  const auto sol = fixed_choice_qp(jp, x, near_of(groups, x));
+  const auto sol = fixed_choice_qp(jp, x, near_of(groups, x), deadline);
   if (!sol) return {};
   return placements(groups, sol->x);
 }
@@ -440,7 +447,8 @@ std::vector<PlacedPattern> arranged(const std::vector<GroupModel>& groups, const
 // feasible. Empty if the letters do not fit.
 std::vector<PlacedPattern> packed(const std::vector<GroupModel>& groups, const JointProblem& jp,
                                   const std::vector<PlacedPattern>& start,
-                                  const PatternSettings& settings, bool tallest_first) {
+                                  const PatternSettings& settings, bool tallest_first,
+                                  Clock::time_point deadline) {
   const double r = settings.radius, gap = settings.letter_gap;
   const Box& ws = settings.workspace;
   const double left = ws.min.x() + r, right = ws.max.x() - r;
@@ -502,7 +510,7 @@ std::vector<PlacedPattern> packed(const std::vector<GroupModel>& groups, const J
     x(var(k, 1)) = corner.x() - groups[k].alpha_min * groups[k].extent.min.x();
     x(var(k, 2)) = corner.y() - groups[k].alpha_min * groups[k].extent.min.y();
   }
-  const auto sol = fixed_choice_qp(jp, x, near_of(groups, x));
+  const auto sol = fixed_choice_qp(jp, x, near_of(groups, x), deadline);
   if (!sol) return {};
   return placements(groups, sol->x);
 }
@@ -514,7 +522,7 @@ std::vector<PlacedPattern> polish(const std::vector<GroupModel>& groups, const J
   Eigen::VectorXd x = joint_x(groups, placed);
   double cost = jp.qp.objective(x);
   for (int round = 0; round < 8 && Clock::now() < deadline; ++round) {
-    const auto sol = fixed_choice_qp(jp, x, near_of(groups, x));
+    const auto sol = fixed_choice_qp(jp, x, near_of(groups, x), deadline);
     if (!sol || !(sol->objective < cost - 1e-9 * std::abs(cost))) break;
     x = sol->x;
     cost = sol->objective;
@@ -574,7 +582,8 @@ struct ComponentResult {
   std::vector<PlacedPattern> placed;
   double lower_bound = 0;
   bool proven = false;
-  double greedy_cost = 0;  // when the heuristic was used
+  bool heuristic = false;  // the layout is the heuristic's
+  double greedy_cost = 0;  // then: the greedy placement's cost, 0 if it found no room
 };
 
 ComponentResult solve_component(const std::vector<GroupModel>& sub,
@@ -589,16 +598,18 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
   ComponentResult out;
   for (double b : own_bounds) out.lower_bound += b;
   std::string limit;
+  std::vector<PlacedPattern> exact;  // the exact search's best, when a limit stopped it
   if (static_cast<int>(sub.size()) <= kExactComponentGroups) {
     // Half the time left, so that the heuristic has the rest if the tree is too large.
     const auto now = Clock::now();
     JointResult r = solve_joint(sub, jp, limits_of(settings, now + (deadline - now) / 2));
-    if (!r.placed.empty()) {
+    out.lower_bound = std::max(out.lower_bound, r.miqp.lower_bound);
+    if (r.miqp.proven_optimal) {
       out.placed = std::move(r.placed);
-      out.proven = r.miqp.proven_optimal;
-      out.lower_bound = std::max(out.lower_bound, r.miqp.lower_bound);
+      out.proven = true;
       return out;
     }
+    exact = std::move(r.placed);  // a limit stopped it: the heuristic may do better
     if (!r.miqp.node_limit_reached && !r.miqp.time_limit_reached)
       throw InfeasibleError(fmt::format(
           "the patterns fit one by one but not together: no placement keeps every two of them "
@@ -616,14 +627,15 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
     if (!greedy_layout.empty() || Clock::now() >= deadline) break;
     greedy_layout = greedy_reordered(sub, settings, deadline, fill * area / sub.size());
   }
-  std::vector<PlacedPattern> start = arranged(sub, jp, current);
+  std::vector<PlacedPattern> start = arranged(sub, jp, current, deadline);
   auto consider = [&](std::vector<PlacedPattern> other) {
     if (!other.empty() && (start.empty() || total_cost(other) < total_cost(start)))
       start = std::move(other);
   };
   consider(std::move(greedy_layout));
-  if (start.empty()) consider(packed(sub, jp, current, settings, false));
-  if (start.empty()) consider(packed(sub, jp, current, settings, true));
+  consider(std::move(exact));
+  if (start.empty()) consider(packed(sub, jp, current, settings, false, deadline));
+  if (start.empty()) consider(packed(sub, jp, current, settings, true, deadline));
   if (start.empty())
     throw InfeasibleError(fmt::format(
         "no layout found that keeps {} letters {:.4g} apart: neither a greedy placement nor the "
@@ -631,7 +643,12 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
         sub.size(), settings.letter_gap,
         limit.empty() ? "" : fmt::format(", and the exact search reached {}", limit)));
   out.placed = polish(sub, jp, std::move(start), deadline);
-  out.lower_bound = std::min(out.lower_bound, total_cost(out.placed));
+  out.heuristic = true;
+  const double cost = total_cost(out.placed);
+  if (out.lower_bound > cost + 1e-9 * std::abs(cost))
+    throw std::logic_error(fmt::format(
+        "layout search: a bound {} above a layout of cost {} (internal)", out.lower_bound, cost));
+  out.lower_bound = std::min(out.lower_bound, cost);  // rounding only
   return out;
 }
 
@@ -664,11 +681,13 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
     l.cost = total_cost(l.groups);
     l.proven_optimal = l.lower_bound >= l.cost - 1e-9 * std::abs(l.cost);
     if (l.proven_optimal) l.lower_bound = l.cost;
-    return l;
   };
   layout.lower_bound = 0;
   for (double b : own_bound) layout.lower_bound += b;
-  if (tasks.size() < 2) return finish(layout);
+  if (tasks.size() < 2) {
+    finish(layout);
+    return layout;
+  }
   const bool any_fixed =
       std::any_of(tasks.begin(), tasks.end(), [](const GroupTask& t) { return t.fixed; });
   if (any_fixed) {
@@ -679,7 +698,8 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
       throw InfeasibleError(
           "with fixed patterns, goals of different groups come closer than 2 * radius * (1 + "
           "controller.safety_margin)");
-    return finish(layout);
+    finish(layout);
+    return layout;
   }
 
   const auto n = static_cast<Eigen::Index>(3 * groups.size());
@@ -695,6 +715,7 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
   std::map<int, std::vector<std::size_t>> solved;  // component id -> its members, as solved
   std::map<int, double> bound_of;                  // and its lower bound
   std::map<int, bool> proven_of;
+  std::map<int, double> greedy_of;
   while (true) {
     bool merged = false;
     for (std::size_t i = 0; i < groups.size(); ++i)
@@ -724,7 +745,10 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
       for (std::size_t g : in) current.push_back(layout.groups[g]);
       ComponentResult r = solve_component(sub, current, bounds, settings, deadline);
       for (std::size_t a = 0; a < in.size(); ++a) layout.groups[in[a]] = std::move(r.placed[a]);
-      layout.greedy_cost += r.greedy_cost;
+      // What greedy would have cost more here; NaN if it found no room.
+      greedy_of[id] = !r.heuristic        ? 0
+                      : r.greedy_cost > 0 ? r.greedy_cost - total_cost(layout.groups, in)
+                                          : std::numeric_limits<double>::quiet_NaN();
       solved[id] = in;
       bound_of[id] = r.lower_bound;
       proven_of[id] = r.proven;
@@ -733,7 +757,8 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
   }
   // The bound: each final component's, or a single group's own.
   layout.lower_bound = 0;
-  bool all_proven = true;
+  bool all_proven = true, any_heuristic = false;
+  double greedy_extra = 0;
   std::map<int, std::vector<std::size_t>> final_members;
   for (std::size_t g = 0; g < groups.size(); ++g) final_members[component[g]].push_back(g);
   for (const auto& [id, in] : final_members) {
@@ -743,9 +768,12 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
     } else {
       layout.lower_bound += bound_of.at(id);
       all_proven = all_proven && proven_of.at(id);
+      greedy_extra += greedy_of.at(id);
+      any_heuristic = any_heuristic || greedy_of.at(id) != 0;
     }
   }
   finish(layout);
+  if (any_heuristic && std::isfinite(greedy_extra)) layout.greedy_cost = layout.cost + greedy_extra;
   layout.proven_optimal = layout.proven_optimal || all_proven;
   if (layout.proven_optimal) layout.lower_bound = layout.cost;
   if (in_reading_order(layout.groups, settings.letter_gap)) return layout;
@@ -764,7 +792,8 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
       total_cost(r.placed) <= (1 + settings.reading_order_tolerance) * layout.cost) {
     layout.groups = r.placed;
     layout.rule = LayoutRule::kReadingOrder;
-    layout.lower_bound = r.miqp.lower_bound;
+    // Every reading-order layout keeps the letters apart too: the separated bound holds.
+    layout.lower_bound = std::max(layout.lower_bound, r.miqp.lower_bound);
     finish(layout);
   }
   return layout;

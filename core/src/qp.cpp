@@ -88,12 +88,18 @@ struct DualState {
 // Goldfarb-Idnani with the identity Hessian: from a dual feasible state, add the most violated
 // constraint of `set` at a time, dropping active ones whose multiplier would turn negative.
 // Infeasibility shows up as a direction in which the dual grows without bound.
-bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualState& s) {
+// With a deadline that passes it gives up and returns false.
+bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualState& s,
+               std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt) {
   const Eigen::Index n = pool.dim();
   const long max_iterations = 50 * static_cast<long>(set.size() + n) + 100;
   long iterations = 0;
-  Eigen::MatrixXd nm;
+  // The active constraints' normals as columns, kept in step with s.active.
+  Eigen::MatrixXd nm(n, static_cast<Eigen::Index>(s.active.size()));
+  for (std::size_t j = 0; j < s.active.size(); ++j)
+    nm.col(static_cast<Eigen::Index>(j)) = pool.g(s.active[j]);
   while (true) {
+    if (deadline && std::chrono::steady_clock::now() >= *deadline) return false;
     int p = -1;
     double worst = -kFeasibilityTolerance;
     for (int k : set) {
@@ -112,8 +118,6 @@ bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualStat
       Eigen::VectorXd z = np;
       Eigen::VectorXd r(k);
       if (k > 0) {
-        nm.resize(n, k);
-        for (Eigen::Index j = 0; j < k; ++j) nm.col(j) = pool.g(s.active[j]);
         r = (nm.transpose() * nm).ldlt().solve(nm.transpose() * np);
         z.noalias() -= nm * r;
       }
@@ -137,10 +141,14 @@ bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualStat
       if (t2 <= t1) {
         s.active.push_back(p);
         s.u.push_back(up);
+        nm.conservativeResize(n, k + 1);
+        nm.col(k) = np;
         break;
       }
       s.active.erase(s.active.begin() + drop);
       s.u.erase(s.u.begin() + drop);
+      if (drop + 1 < k) nm.middleCols(drop, k - drop - 1) = nm.rightCols(k - drop - 1).eval();
+      nm.conservativeResize(n, k - 1);
     }
   }
 }
@@ -160,7 +168,8 @@ std::optional<std::vector<int>> add_all(ConstraintPool& pool,
 }  // namespace
 
 std::optional<QpSolution> solve_qp(const DiagonalQp& qp,
-                                   const std::vector<const LinearConstraint*>& extra) {
+                                   const std::vector<const LinearConstraint*>& extra,
+                                   std::optional<std::chrono::steady_clock::time_point> deadline) {
   if ((qp.weight.array() <= 0).any()) throw std::invalid_argument("QP weights must be positive");
   ConstraintPool pool(qp);
   auto set = add_all(pool, qp.constraints);
@@ -171,7 +180,7 @@ std::optional<QpSolution> solve_qp(const DiagonalQp& qp,
     if (k >= 0) set->push_back(k);
   }
   DualState s{Eigen::VectorXd::Zero(qp.weight.size()), {}, {}};
-  if (!solve_ldp(pool, *set, s)) return std::nullopt;
+  if (!solve_ldp(pool, *set, s, deadline)) return std::nullopt;
   QpSolution out;
   out.x = pool.to_x(s.y);
   out.objective = qp.objective(out.x);
@@ -275,7 +284,7 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
                                           : std::chrono::steady_clock::time_point::max();
     std::vector<Node> stack{open.top()};
     while (!stack.empty() && result.nodes < dive_nodes &&
-           ((result.nodes & 15) != 0 || std::chrono::steady_clock::now() < dive_end)) {
+           std::chrono::steady_clock::now() < dive_end) {
       Node cur = std::move(stack.back());
       stack.pop_back();
       if (!improves(cur.bound)) continue;
@@ -310,8 +319,8 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     // Best first: no open node can do better than this feasible one.
     if (d < 0) return finish(node.state, true);
     const bool out_of_nodes = result.nodes >= limits.max_nodes;
-    const bool out_of_time = (result.nodes & 15) == 0 && limits.deadline &&
-                             std::chrono::steady_clock::now() >= *limits.deadline;
+    const bool out_of_time =
+        limits.deadline && std::chrono::steady_clock::now() >= *limits.deadline;
     if (out_of_nodes || out_of_time) {
       result.node_limit_reached = out_of_nodes;
       result.time_limit_reached = !out_of_nodes;

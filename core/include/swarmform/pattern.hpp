@@ -68,9 +68,10 @@ struct Layout {
   // Groups solved together because their own optima came too close: the largest such set, and
   // whether one was too large for the exact search (then a heuristic layout and the bound).
   int largest_component = 1;
-  // The cost of the greedy sequential placement of the components that were too large for the
-  // exact search (0 if there were none, or greedy found no room): the heuristic starts from
-  // the better of it and an arrangement of the letters' own optima, so it is never worse.
+  // Where the heuristic placed a set of letters: what the whole layout would cost with the
+  // greedy sequential placement in those sets instead (0 if none needed the heuristic, or the
+  // greedy placement found no room). The heuristic starts from the better of it and other
+  // layouts, so `cost` is never higher.
   double greedy_cost = 0;
 };
 

@@ -34,8 +34,10 @@ struct QpSolution {
 
 // Exact solution (dual active-set method of Goldfarb and Idnani); nullopt if infeasible.
 // `extra` constraints are added to qp.constraints (the branch-and-bound's choices).
-std::optional<QpSolution> solve_qp(const DiagonalQp& qp,
-                                   const std::vector<const LinearConstraint*>& extra = {});
+// With a deadline, nullopt also when it passes first (the layout heuristics' QPs can be large).
+std::optional<QpSolution> solve_qp(
+    const DiagonalQp& qp, const std::vector<const LinearConstraint*>& extra = {},
+    std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt);
 
 // At least one of `options` must hold.
 struct Disjunction {

@@ -275,12 +275,14 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
 
   // A dive first: depth first from the root, into the child of least bound first, until a
   // feasible node (the first incumbent, so that best first can prune from the start and a
-  // search stopped by a limit still has a solution), for at most half the nodes and half the
-  // time. It does not change the optimum: the best-first search below covers the whole tree.
+  // search stopped by a limit still has a solution), for at most an eighth of the nodes and
+  // of the time (the best-first search needs the rest: a dive of half the budget made the
+  // 12-obstacle benchmark miss a limit it met without). It does not change the optimum: the
+  // best-first search below covers the whole tree.
   if (!open.empty()) {
-    const long dive_nodes = std::max(1L, limits.max_nodes / 2);
+    const long dive_nodes = std::max(1L, limits.max_nodes / 8);
     const auto now = std::chrono::steady_clock::now();
-    const auto dive_end = limits.deadline ? now + (*limits.deadline - now) / 2
+    const auto dive_end = limits.deadline ? now + (*limits.deadline - now) / 8
                                           : std::chrono::steady_clock::time_point::max();
     std::vector<Node> stack{open.top()};
     while (!stack.empty() && result.nodes < dive_nodes &&

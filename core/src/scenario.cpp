@@ -296,15 +296,18 @@ Points make_starts(const Scenario& s, std::uint64_t seed) {
   if (!s.robots.random_start) return s.robots.start_points;
   const double r = s.robots.radius;
   const Vec2 lo = s.workspace.min + Vec2(r, r), hi = s.workspace.max - Vec2(r, r);
-  // A uniform grid of cells 2r wide: a new start is checked against the 3 x 3 cells around it.
-  const double cell = 2 * r;
-  const double cells_x = std::floor((hi.x() - lo.x()) / cell) + 1,
-               cells_y = std::floor((hi.y() - lo.y()) / cell) + 1;
+  // A uniform grid of cells at least 2r wide (wider in a sparse workspace: about one robot a
+  // cell, so the grid stays small): a new start is checked against the 3 x 3 cells around it,
+  // each a linked list of the starts in it.
+  const Vec2 span = hi - lo;
+  const double cell = std::max(2 * r, std::sqrt(std::max(0.0, span.x()) * std::max(0.0, span.y()) /
+                                                std::max(1, s.robots.count)));
+  const double cells_x = std::floor(span.x() / cell) + 1, cells_y = std::floor(span.y() / cell) + 1;
   if (cells_x * cells_y > 5e7)
     throw InputError(s.file, "robots.radius",
                      "is too small for the workspace (over 5e7 grid cells)");
   const auto nx = static_cast<long>(cells_x), ny = static_cast<long>(cells_y);
-  std::vector<std::vector<int>> grid(static_cast<std::size_t>(nx * ny));
+  std::vector<int> head(static_cast<std::size_t>(nx * ny), -1), next;
   Rng rng(seed);
   Points pts;
   const long long max_tries = 2000LL * s.robots.count + 100000;
@@ -326,10 +329,13 @@ Points make_starts(const Scenario& s, std::uint64_t seed) {
     const long cy = std::min(ny - 1, static_cast<long>((y - lo.y()) / cell));
     for (long gx = std::max(0L, cx - 1); ok && gx <= std::min(nx - 1, cx + 1); ++gx)
       for (long gy = std::max(0L, cy - 1); ok && gy <= std::min(ny - 1, cy + 1); ++gy)
-        for (int j : grid[static_cast<std::size_t>(gx * ny + gy)])
+        for (int j = head[static_cast<std::size_t>(gx * ny + gy)]; ok && j >= 0;
+             j = next[static_cast<std::size_t>(j)])
           if ((pts[static_cast<std::size_t>(j)] - p).norm() < 2 * r) ok = false;
     if (!ok) continue;
-    grid[static_cast<std::size_t>(cx * ny + cy)].push_back(static_cast<int>(pts.size()));
+    int& first = head[static_cast<std::size_t>(cx * ny + cy)];
+    next.push_back(first);
+    first = static_cast<int>(pts.size());
     pts.push_back(p);
   }
   return pts;

@@ -60,16 +60,39 @@ void expect_sizes(const std::vector<int>& group, const std::vector<int>& sizes) 
   EXPECT_EQ(load, sizes);
 }
 
+// A case small enough for brute force: 2 to 8 points in 1 to 4 groups.
+struct SmallCase {
+  int n, k;
+  Points p, c;
+  std::vector<int> sizes;
+};
+SmallCase small_case(Rng& rng) {
+  const int n = 2 + static_cast<int>(rng.below(7));
+  const int k = 1 + static_cast<int>(rng.below(std::min(n, 4)));
+  Points p = random_points(rng, n);
+  Points c = random_points(rng, k);
+  return {n, k, std::move(p), std::move(c), random_sizes(rng, n, k)};
+}
+
+// The transportation problem as an assignment problem, each centroid repeated once per place
+// of its group: an independent exact solver.
+double replicated_assignment_cost(const Points& p, const Points& c, const std::vector<int>& sizes) {
+  const auto n = static_cast<Eigen::Index>(p.size());
+  CostMatrix cost(n, n);
+  Eigen::Index col = 0;
+  for (std::size_t g = 0; g < c.size(); ++g)
+    for (int s = 0; s < sizes[g]; ++s, ++col)
+      for (Eigen::Index i = 0; i < n; ++i)
+        cost(i, col) = (p[static_cast<std::size_t>(i)] - c[g]).squaredNorm();
+  return solve_assignment(cost).cost;
+}
+
 }  // namespace
 
 TEST(Transport, EqualsBruteForceOnSmallCases) {
   Rng rng(21);
   for (int trial = 0; trial < 300; ++trial) {
-    const int n = 2 + static_cast<int>(rng.below(7));
-    const int k = 1 + static_cast<int>(rng.below(std::min(n, 4)));
-    const Points p = random_points(rng, n);
-    const Points c = random_points(rng, k);
-    const auto sizes = random_sizes(rng, n, k);
+    const auto [n, k, p, c, sizes] = small_case(rng);
     const auto group = transport_assign(p, c, sizes);
     expect_sizes(group, sizes);
     EXPECT_NEAR(transport_cost(p, c, group), brute_force_transport(p, c, sizes), 1e-9) << trial;
@@ -86,12 +109,7 @@ TEST(Transport, EqualsAssignmentOnReplicatedCentroids) {
     const Points p = random_points(rng, n, 45);
     const Points c = random_points(rng, k, 45);
     const auto sizes = random_sizes(rng, n, k);
-    CostMatrix cost(n, n);
-    int col = 0;
-    for (int g = 0; g < k; ++g)
-      for (int s = 0; s < sizes[g]; ++s, ++col)
-        for (int i = 0; i < n; ++i) cost(i, col) = (p[i] - c[g]).squaredNorm();
-    const double expected = solve_assignment(cost).cost;
+    const double expected = replicated_assignment_cost(p, c, sizes);
     const auto group = transport_assign(p, c, sizes);
     expect_sizes(group, sizes);
     EXPECT_NEAR(transport_cost(p, c, group), expected, 1e-9 * expected);
@@ -102,11 +120,7 @@ TEST(Transport, SeededPricesGiveTheSameOptimum) {
   // Any starting prices are valid (no residual edge exists yet): the optimum must not change.
   Rng rng(26);
   for (int trial = 0; trial < 100; ++trial) {
-    const int n = 2 + static_cast<int>(rng.below(7));
-    const int k = 1 + static_cast<int>(rng.below(std::min(n, 4)));
-    const Points p = random_points(rng, n);
-    const Points c = random_points(rng, k);
-    const auto sizes = random_sizes(rng, n, k);
+    const auto [n, k, p, c, sizes] = small_case(rng);
     std::vector<double> prices(k);
     for (auto& x : prices) x = rng.uniform(-50, 50);
     const auto group = transport_assign(p, c, sizes, &prices);
@@ -124,11 +138,7 @@ TEST(Transport, WarmStartGivesTheSameOptimum) {
   // Any feasible grouping under any prices: the robots kept must not stop the optimum.
   Rng rng(27);
   for (int trial = 0; trial < 200; ++trial) {
-    const int n = 2 + static_cast<int>(rng.below(7));
-    const int k = 1 + static_cast<int>(rng.below(std::min(n, 4)));
-    const Points p = random_points(rng, n);
-    const Points c = random_points(rng, k);
-    const auto sizes = random_sizes(rng, n, k);
+    const auto [n, k, p, c, sizes] = small_case(rng);
     std::vector<int> warm;
     for (int g = 0; g < k; ++g) warm.insert(warm.end(), sizes[g], g);
     for (int i = n - 1; i > 0; --i) std::swap(warm[i], warm[rng.below(i + 1)]);
@@ -155,12 +165,7 @@ TEST(Transport, WarmStartsAgreeWithTheAssignmentOnReplicatedCentroids) {
     for (auto& x : c) x += Vec2(rng.uniform(-5, 5), rng.uniform(-5, 5));  // centroids move
     const auto warm = transport_assign(p, c, sizes, &prices, &first);
     expect_sizes(warm, sizes);
-    CostMatrix cost(n, n);
-    int col = 0;
-    for (int g = 0; g < k; ++g)
-      for (int s = 0; s < sizes[g]; ++s, ++col)
-        for (int i = 0; i < n; ++i) cost(i, col) = (p[i] - c[g]).squaredNorm();
-    const double expected = solve_assignment(cost).cost;
+    const double expected = replicated_assignment_cost(p, c, sizes);
     EXPECT_NEAR(transport_cost(p, c, warm), expected, 1e-9 * expected) << trial;
   }
 }

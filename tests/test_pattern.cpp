@@ -282,6 +282,15 @@ std::vector<GroupTask> crowded_squares(int count, Rng& rng) {
   return tasks;
 }
 
+// The workspace crowded_squares fills.
+PatternSettings crowded_world() {
+  PatternSettings st;
+  st.workspace = {{0, 0}, {60, 60}};
+  st.radius = 0.25;
+  st.letter_gap = 1;
+  return st;
+}
+
 void expect_apart(const Layout& layout, double gap) {
   for (std::size_t a = 0; a < layout.groups.size(); ++a)
     for (std::size_t b = a + 1; b < layout.groups.size(); ++b) {
@@ -299,10 +308,7 @@ TEST(PlacePatterns, ALargeCrowdedComponentGetsAValidLayoutAndABound) {
   // More groups in one conflict than the exact search takes: the heuristic layout must keep
   // every rule, cost no less than its bound, the bound no less than the groups' own optima,
   // and no more than the greedy placement it may start from.
-  PatternSettings st;
-  st.workspace = {{0, 0}, {60, 60}};
-  st.radius = 0.25;
-  st.letter_gap = 1;
+  PatternSettings st = crowded_world();
   Rng rng(41);
   const auto tasks = crowded_squares(kExactComponentGroups + 6, rng);
   double own = 0;
@@ -320,10 +326,7 @@ TEST(PlacePatterns, ALargeCrowdedComponentGetsAValidLayoutAndABound) {
 }
 
 TEST(PlacePatterns, ProvenLayoutsReportTheirCostAsTheBound) {
-  PatternSettings st;
-  st.workspace = {{0, 0}, {60, 60}};
-  st.radius = 0.25;
-  st.letter_gap = 1;
+  PatternSettings st = crowded_world();
   Rng rng(42);
   const auto tasks = crowded_squares(3, rng);
   const Layout layout = place_patterns(tasks, st);
@@ -335,10 +338,7 @@ TEST(PlacePatterns, ProvenLayoutsReportTheirCostAsTheBound) {
 TEST(PlacePatterns, TheTimeLimitEndsTheSearch) {
   // A conflict the exact search takes long over, with almost no time: it must end at once,
   // with a valid layout and a bound, or with an error naming the limit.
-  PatternSettings st;
-  st.workspace = {{0, 0}, {60, 60}};
-  st.radius = 0.25;
-  st.letter_gap = 1;
+  PatternSettings st = crowded_world();
   st.time_limit = 0.05;
   Rng rng(43);
   const auto tasks = crowded_squares(kExactComponentGroups, rng);
@@ -357,10 +357,7 @@ TEST(PlacePatterns, TheTimeLimitEndsTheSearch) {
 TEST(PlacePatterns, TheTimeLimitEndsTheHeuristicToo) {
   // A conflict far too large for the exact search, with one second: the heuristic stops
   // between its QPs when the limit passes (a layout, or an error naming the limit).
-  PatternSettings st;
-  st.workspace = {{0, 0}, {60, 60}};
-  st.radius = 0.25;
-  st.letter_gap = 1;
+  PatternSettings st = crowded_world();
   st.time_limit = 1;
   Rng rng(44);
   const auto tasks = crowded_squares(120, rng);

@@ -152,7 +152,14 @@ TEST(Miqp, NodeLimitReportsUnproven) {
 namespace {
 // The point outside the square around the origin of NodeLimitReportsUnproven, with a second
 // such square per extra coordinate pair, so the tree has more than one level.
-void squares(DiagonalQp& qp, std::vector<Disjunction>& ds, int pairs) {
+struct Squares {
+  DiagonalQp qp;
+  std::vector<Disjunction> ds;
+};
+Squares squares(int pairs) {
+  Squares sq;
+  DiagonalQp& qp = sq.qp;
+  std::vector<Disjunction>& ds = sq.ds;
   qp.weight = Eigen::VectorXd::Ones(2 * pairs);
   qp.target = Eigen::VectorXd::Constant(2 * pairs, 0.1);
   for (int p = 0; p < pairs; ++p) {
@@ -165,13 +172,12 @@ void squares(DiagonalQp& qp, std::vector<Disjunction>& ds, int pairs) {
       }
     ds.push_back(std::move(d));
   }
+  return sq;
 }
 }  // namespace
 
 TEST(Miqp, LimitsGiveABoundBelowTheOptimum) {
-  DiagonalQp qp;
-  std::vector<Disjunction> ds;
-  squares(qp, ds, 4);
+  const auto [qp, ds] = squares(4);
   const auto full = solve_miqp(qp, ds, 100000);
   ASSERT_TRUE(full.proven_optimal);
   EXPECT_EQ(full.lower_bound, full.solution.objective);
@@ -195,9 +201,7 @@ TEST(Miqp, LimitsGiveABoundBelowTheOptimum) {
 }
 
 TEST(Miqp, ACutoffSearchesOnlyForBetter) {
-  DiagonalQp qp;
-  std::vector<Disjunction> ds;
-  squares(qp, ds, 3);
+  const auto [qp, ds] = squares(3);
   const auto full = solve_miqp(qp, ds, 100000);
   ASSERT_TRUE(full.proven_optimal);
   MiqpLimits above;

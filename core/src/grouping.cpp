@@ -55,7 +55,7 @@ class Transport {
   }
 
   double c(int r, int g) const { return cost_[static_cast<std::size_t>(r) * k_ + g]; }
-  int group(int r) const { return group_[r]; }
+  int robots() const { return n_; }
   int load(int g) const { return static_cast<int>(members_[g].size()); }
   const std::vector<int>& groups() const { return group_; }
 
@@ -140,10 +140,9 @@ class Transport {
 };
 
 // transport_assign on t's buffers.
-std::vector<int> solve(Transport& t, const Points& points, const Points& centroids,
-                       const std::vector<int>& sizes, std::vector<double>* prices,
-                       const std::vector<int>* warm) {
-  const int n = static_cast<int>(points.size());
+std::vector<int> solve(Transport& t, const Points& centroids, const std::vector<int>& sizes,
+                       std::vector<double>* prices, const std::vector<int>* warm) {
+  const int n = t.robots();
   const int k = static_cast<int>(centroids.size());
   if (static_cast<int>(sizes.size()) != k || std::accumulate(sizes.begin(), sizes.end(), 0) != n)
     throw std::invalid_argument("transport_assign: group sizes must add up to the point count");
@@ -232,7 +231,7 @@ std::vector<int> transport_assign(const Points& points, const Points& centroids,
                                   const std::vector<int>& sizes, std::vector<double>* prices,
                                   const std::vector<int>* warm) {
   Transport t(points, static_cast<int>(centroids.size()));
-  return solve(t, points, centroids, sizes, prices, warm);
+  return solve(t, centroids, sizes, prices, warm);
 }
 
 namespace {
@@ -286,8 +285,8 @@ Run kmeans(const Points& starts, Points centroids, const std::vector<int>& sizes
   Transport transport(starts, k);
   while (run.iterations < max_iterations) {
     ++run.iterations;
-    std::vector<int> next = solve(transport, starts, run.centroids, sizes, &prices,
-                                  run.group.empty() ? nullptr : &run.group);
+    std::vector<int> next =
+        solve(transport, run.centroids, sizes, &prices, run.group.empty() ? nullptr : &run.group);
     if (next == run.group) break;  // same groups, so the same centroids: a fixed point
     Points next_centroids = centroids_of(starts, next, k);
     const double next_objective = objective_of(starts, next, next_centroids);

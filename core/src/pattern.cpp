@@ -218,9 +218,14 @@ PlacedPattern place(const GroupModel& g, const Eigen::VectorXd& x, std::size_t k
 
 using Clock = std::chrono::steady_clock;
 
-MiqpLimits limits_of(const PatternSettings& settings, Clock::time_point deadline,
-                     double cutoff = std::numeric_limits<double>::infinity()) {
-  return MiqpLimits{settings.max_nodes, deadline, cutoff};
+MiqpLimits limits_of(const PatternSettings& settings, Clock::time_point deadline) {
+  return MiqpLimits{settings.max_nodes, deadline};
+}
+
+// When a search that starts now must end: solver.time_limit from now.
+Clock::time_point deadline_of(const PatternSettings& settings) {
+  return Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                            std::chrono::duration<double>(settings.time_limit));
 }
 
 // The limit that stopped a search without a feasible placement, for the message.
@@ -473,13 +478,9 @@ std::vector<PlacedPattern> packed(const std::vector<GroupModel>& groups, const J
         b.max.y() > top + 1e-9)
       return false;
     for (const Box& o : blocked)
-      if (b.min.x() < o.max.x() && o.min.x() < b.max.x() && b.min.y() < o.max.y() &&
-          o.min.y() < b.max.y())
-        return false;
+      if (gap_between(b, o) < 0) return false;
     for (const Box& l : letters)
-      if (b.min.x() < l.max.x() + gap && l.min.x() < b.max.x() + gap &&
-          b.min.y() < l.max.y() + gap && l.min.y() < b.max.y() + gap)
-        return false;
+      if (gap_between(b, l) < gap) return false;
     return true;
   };
   Eigen::VectorXd x = at;
@@ -569,9 +570,7 @@ PlacedPattern fixed_pattern(const GroupModel& g, const PatternSettings& settings
 PlacedPattern optimal_pattern(const GroupTask& task, const PatternSettings& settings) {
   const GroupModel g = model_group(task, settings);
   if (task.fixed) return fixed_pattern(g, settings);
-  return optimal_of(g, settings,
-                    Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                       std::chrono::duration<double>(settings.time_limit)));
+  return optimal_of(g, settings, deadline_of(settings));
 }
 
 namespace {
@@ -655,8 +654,7 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
 }  // namespace
 
 Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings& settings) {
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(settings.time_limit));
+  const auto deadline = deadline_of(settings);
   std::vector<GroupModel> groups;
   for (const auto& task : tasks) groups.push_back(model_group(task, settings));
   Layout layout;

@@ -264,6 +264,15 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
   auto improves = [&](double bound) {
     return !std::isfinite(incumbent) || bound < incumbent - 1e-12 * std::abs(incumbent);
   };
+  // A child of `parent` with option k in force; none if infeasible or not below the incumbent.
+  auto child_of = [&](const Node& parent, int k) -> std::optional<Node> {
+    Node child{0, next_id++, parent.set, parent.state};
+    child.set.push_back(k);
+    if (!solve_ldp(pool, child.set, child.state)) return std::nullopt;
+    child.bound = objective(child.state);
+    if (!improves(child.bound)) return std::nullopt;
+    return child;
+  };
   auto finish = [&](const DualState& s, bool proven) {
     result.feasible = true;
     result.proven_optimal = proven;
@@ -300,11 +309,7 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
       std::vector<Node> children;
       for (int k : pooled[static_cast<std::size_t>(d)].options) {
         ++result.nodes;
-        Node child{0, next_id++, cur.set, cur.state};
-        child.set.push_back(k);
-        if (!solve_ldp(pool, child.set, child.state)) continue;
-        child.bound = objective(child.state);
-        if (improves(child.bound)) children.push_back(std::move(child));
+        if (auto child = child_of(cur, k)) children.push_back(std::move(*child));
       }
       std::sort(children.begin(), children.end(),
                 [](const Node& x, const Node& y) { return x.bound > y.bound; });
@@ -330,17 +335,14 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
       break;
     }
     for (int k : pooled[static_cast<std::size_t>(d)].options) {
-      Node child{0, next_id++, node.set, node.state};
-      child.set.push_back(k);
-      if (!solve_ldp(pool, child.set, child.state)) continue;
-      child.bound = objective(child.state);
-      if (!improves(child.bound)) continue;
-      if (most_violated(pool, pooled, child.state.y) < 0) {
-        incumbent = child.bound;
-        best = child.state;
+      auto child = child_of(node, k);
+      if (!child) continue;
+      if (most_violated(pool, pooled, child->state.y) < 0) {
+        incumbent = child->bound;
+        best = child->state;
         found = true;
       }
-      open.push(std::move(child));
+      open.push(std::move(*child));
     }
   }
   // The tree is exhausted (infeasible unless an incumbent was found), or a limit was reached:

@@ -635,12 +635,14 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
   consider(std::move(exact));
   if (start.empty()) consider(packed(sub, jp, current, settings, false, deadline));
   if (start.empty()) consider(packed(sub, jp, current, settings, true, deadline));
+  if (start.empty() && limit.empty() && Clock::now() >= deadline)
+    limit = fmt::format("solver.time_limit = {:g} s", settings.time_limit);
   if (start.empty())
     throw InfeasibleError(fmt::format(
         "no layout found that keeps {} letters {:.4g} apart: neither a greedy placement nor the "
         "letters' own arrangement leaves room for all{}",
         sub.size(), settings.letter_gap,
-        limit.empty() ? "" : fmt::format(", and the exact search reached {}", limit)));
+        limit.empty() ? "" : fmt::format(", and the search reached {}", limit)));
   out.placed = polish(sub, jp, std::move(start), deadline);
   out.heuristic = true;
   const double cost = total_cost(out.placed);

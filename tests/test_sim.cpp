@@ -18,11 +18,15 @@ void check_run(const Scenario& s, const SimResult& res) {
   const double r = s.robots.radius, dt = s.controller.dt, tol = 1e-9;
   ASSERT_EQ(static_cast<int>(res.trajectory.size()), res.steps + 1);
   double total = 0, least_gap = std::numeric_limits<double>::infinity();
+  std::size_t contacts = 0;
   for (std::size_t k = 0; k < res.trajectory.size(); ++k) {
     const auto& now = res.trajectory[k];
     for (std::size_t i = 0; i < now.size(); ++i) {
-      for (std::size_t j = i + 1; j < now.size(); ++j)
-        least_gap = std::min(least_gap, (now[i].position - now[j].position).norm());
+      for (std::size_t j = i + 1; j < now.size(); ++j) {
+        const double d = (now[i].position - now[j].position).norm();
+        least_gap = std::min(least_gap, d);
+        contacts += k > 0 && d < 2 * r;
+      }
       for (const Disk& o : s.obstacles)
         ASSERT_GE((now[i].position - o.center).norm(), r + o.radius - tol)
             << "robot " << i << " in an obstacle, step " << k;
@@ -38,6 +42,7 @@ void check_run(const Scenario& s, const SimResult& res) {
     }
   }
   EXPECT_GE(least_gap, 2 * r - tol) << "two robots overlapped";
+  EXPECT_EQ(contacts, res.contacts);
   if (std::isfinite(least_gap)) {
     EXPECT_NEAR(least_gap, res.min_robot_distance, 1e-9);
   }
@@ -107,6 +112,16 @@ TEST(Sim, AntipodalSwapOfOneHundredRobots) {
   for (std::size_t i = 0; i < 100; ++i)  // no re-assignment: robot i ends opposite its start
     EXPECT_LT((res.final_position[i] - (Vec2(86, 86) - res.trajectory[0][i].position)).norm(),
               0.06);
+}
+
+TEST(Sim, Rvo2CircleSettingsFormWithoutContact) {
+  // RVO2's own Circle example and settings (no safety margin, dt 0.25, horizons 10, 10
+  // neighbours): RVO2 and the plain ORCA let robots overlap in the crowd at the centre.
+  const Scenario s = scenario("rvo2_circle250.yaml");
+  const SimResult res = run(s, 1, Method::kGrouped);
+  EXPECT_TRUE(res.formed) << res.reason;
+  check_run(s, res);
+  EXPECT_EQ(res.contacts, 0u);
 }
 
 TEST(Sim, StepLimitIsReportedNotFormed) {

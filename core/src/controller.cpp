@@ -107,13 +107,28 @@ Vec2 nudge(const Vec2& preferred, std::size_t robot, int step, double max_speed)
   return preferred + 1e-4 * max_speed * Vec2(std::cos(angle), std::sin(angle));
 }
 
+bool obstructed(const Vec2& velocity, const Vec2& preferred, const Vec2& chosen,
+                const OrcaParams& p) {
+  if (preferred.norm() <= 0.1 * p.max_speed) return false;  // arriving: slow is right
+  const VelocityLens lens{Vec2::Zero(), p.max_speed, velocity, p.max_accel * p.dt};
+  return chosen.dot(preferred) < 0.5 * lens.project(preferred).dot(preferred);
+}
+
+Vec2 keep_right(const Vec2& v) {
+  const double c = std::cos(std::numbers::pi / 4), s = -std::sin(std::numbers::pi / 4);
+  return Vec2(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+}
+
 MovingDisk robot_step(std::size_t self, int step, const std::vector<MovingDisk>& robots,
                       const NeighborGrid& grid, const std::vector<Disk>& obstacles,
                       const Vec2& preferred, const ControllerParams& params) {
-  const auto neighbors = grid.near(self, params.orca.neighbor_dist, params.orca.max_neighbors);
+  const auto neighbors = grid.near(self, params.orca.neighbor_dist, params.orca.max_neighbors,
+                                   contact_reach(params.orca));
   MovingDisk next;
-  next.velocity = orca_velocity(self, robots, neighbors, obstacles,
-                                nudge(preferred, self, step, params.orca.max_speed), params.orca);
+  const Vec2 want = nudge(preferred, self, step, params.orca.max_speed);
+  next.velocity = orca_velocity(self, robots, neighbors, obstacles, want, params.orca);
+  if (obstructed(robots[self].velocity, want, next.velocity, params.orca))
+    next.velocity = orca_velocity(self, robots, neighbors, obstacles, keep_right(want), params.orca);
   next.position = robots[self].position + next.velocity * params.orca.dt;
   return next;
 }

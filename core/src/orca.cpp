@@ -56,6 +56,40 @@ Vec2 project_to_disk(const Vec2& v, const Vec2& c, double r) {
   return n <= r ? v : c + rel * (r / n);
 }
 
+// A straight segment from `a` to `b` (a point when they coincide).
+struct Segment {
+  Vec2 a{0, 0}, b{0, 0};
+};
+
+// The closest points of two segments (Ericson, Real-Time Collision Detection, 5.1.9).
+void closest_points(const Segment& s1, const Segment& s2, Vec2* c1, Vec2* c2) {
+  const Vec2 d1 = s1.b - s1.a, d2 = s2.b - s2.a, r = s1.a - s2.a;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0, t = 0;
+  if (a <= kEps && e <= kEps) {
+  } else if (a <= kEps) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= kEps) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > kEps ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  *c1 = s1.a + s * d1;
+  *c2 = s2.a + t * d2;
+}
+
 // The lens point farthest along the unit vector u.
 Vec2 support(const VelocityLens& l, const Vec2& u) {
   const Vec2 a = l.center_a + l.radius_a * u;
@@ -217,13 +251,133 @@ Vec2 VelocityLens::project(const Vec2& v) const {
   return (corners[0] - v).squaredNorm() <= (corners[1] - v).squaredNorm() ? corners[0] : corners[1];
 }
 
+double Braking::after(double speed) const {
+  const double q = accel * dt;
+  if (speed <= q) return 0;
+  const double m = std::floor(speed / q);  // the steps at speed - q, speed - 2q, ... > 0
+  return dt * (m * speed - q * m * (m + 1) / 2);
+}
+
+double Braking::per_speed(double speed) const {
+  return speed > 0 ? reach(speed) / speed : dt;
+}
+
+double Braking::speed_for(double ratio, double cap) const {
+  if (per_speed(cap) <= ratio) return cap;
+  double lo = 0, hi = cap;
+  for (int k = 0; k < 60 && per_speed(lo) <= ratio; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (per_speed(mid) <= ratio ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+double contact_reach(const OrcaParams& p) {
+  const double contact = p.contact_radius > 0 ? p.contact_radius : p.radius;
+  return 2 * contact + 2 * Braking{p.dt, p.max_accel}.reach(p.max_speed);
+}
+
+namespace {
+
+// The no-contact limits of one robot (docs/method.md, "No contact"). Every robot's braking
+// path (brake by a tau per step along its velocity) is kept at least 2r from every other's; at
+// the start all are points, at rest. This step, robot i may replace its braking path by a new
+// one (move with v' for tau, then brake) that stays on its side of the slab between the two
+// current paths: with n the unit vector between their closest points and gap their distance
+// less 2r, i's new path may reach along n at most its old path's reach plus half the gap (all
+// of it against an obstacle). Both robots compute the same n and gap from the same states, so
+// the new paths are again 2r apart, during the step and after, whatever the other does within
+// its own share. The new path's reach along n is reach(|v'|) (v'/|v'|).n; with |v'| <= S it
+// is at most per_speed(S) v'.n, so "|v'| <= S and v'.n <= share / per_speed(S)" suffices: a
+// half-plane, and the speed disk shrunk to S. S is the speed reachable this step, lowered where
+// needed so that braking on (v_b) stays allowed: the constraints can always all hold.
+struct Limits {
+  std::vector<Line> lines;
+  double speed_cap = 0;
+  Vec2 braking{0, 0};  // v_b, always allowed
+};
+
+Limits no_contact_limits(std::size_t self, const std::vector<MovingDisk>& robots,
+                         const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
+                         const OrcaParams& p) {
+  const double contact = p.contact_radius > 0 ? p.contact_radius : p.radius;
+  const Braking brake{p.dt, p.max_accel};
+  auto path = [&](const MovingDisk& r) {
+    const double speed = r.velocity.norm();
+    return Segment{r.position, speed > 0 ? Vec2(r.position + r.velocity * (brake.after(speed) /
+                                                                            speed))
+                                         : r.position};
+  };
+  const MovingDisk& me = robots[self];
+  const Segment mine = path(me);
+  const double speed = me.velocity.norm();
+  Limits out;
+  out.braking = speed > 0 ? Vec2(me.velocity * (std::max(0.0, speed - p.max_accel * p.dt) / speed))
+                          : Vec2::Zero();
+  out.speed_cap = std::min(p.max_speed, speed + p.max_accel * p.dt);
+  struct Side {
+    Vec2 n;
+    double share;
+  };
+  std::vector<Side> sides;
+  // `first` is the segment of the lower id, so both robots of a pair compute the same points.
+  auto add = [&](const Segment& other, bool mine_first, double needed, double part) {
+    Vec2 c_mine, c_other;
+    if (mine_first)
+      closest_points(mine, other, &c_mine, &c_other);
+    else
+      closest_points(other, mine, &c_other, &c_mine);
+    Vec2 n = c_other - c_mine;
+    const double d = n.norm();
+    if (d > kEps) {
+      n /= d;
+    } else {  // the paths cross (stale data): keep away from the other's centre
+      n = other.a - me.position;
+      n = n.norm() > kEps ? Vec2(n.normalized()) : Vec2(1, 0);
+    }
+    const double gap = std::max(0.0, d - needed);
+    sides.push_back({n, std::max(0.0, (c_mine - me.position).dot(n)) + part * gap});
+  };
+  const double reach = brake.reach(p.max_speed);
+  for (int j : neighbors) {
+    const MovingDisk& other = robots[static_cast<std::size_t>(j)];
+    if ((other.position - me.position).norm() > 2 * contact + 2 * reach) continue;
+    add(path(other), static_cast<std::size_t>(j) > self, 2 * contact * (1 + 1e-9), 0.5);
+  }
+  for (const Disk& o : obstacles) {
+    if ((o.center - me.position).norm() > contact + o.radius + reach) continue;
+    add(Segment{o.center, o.center}, true, (contact + o.radius) * (1 + 1e-9), 1.0);
+  }
+  for (const Side& side : sides) {
+    const double toward = out.braking.dot(side.n);
+    if (toward > 0 && brake.per_speed(out.speed_cap) * toward > side.share)
+      out.speed_cap = std::max(out.braking.norm(), brake.speed_for(side.share / toward,
+                                                                   out.speed_cap));
+  }
+  const double ratio = brake.per_speed(out.speed_cap);
+  for (const Side& side : sides) {
+    // Allowed: v.n <= share / ratio, left of the line.
+    out.lines.push_back({side.n * (side.share / ratio), Vec2(-side.n.y(), side.n.x())});
+  }
+  return out;
+}
+
+bool satisfies(const Vec2& v, const std::vector<Line>& lines, std::size_t count, double tol) {
+  for (std::size_t i = 0; i < count; ++i)
+    if (det(lines[i].direction, lines[i].point - v) > tol) return false;
+  return true;
+}
+
+}  // namespace
+
 Vec2 orca_velocity(std::size_t self, const std::vector<MovingDisk>& robots,
                    const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
                    const Vec2& preferred, const OrcaParams& p) {
   const MovingDisk& me = robots[self];
-  const VelocityLens lens{Vec2::Zero(), p.max_speed, me.velocity, p.max_accel * p.dt};
-  std::vector<Line> lines;
-  lines.reserve(obstacles.size() + neighbors.size());
+  Limits limits = no_contact_limits(self, robots, neighbors, obstacles, p);
+  const VelocityLens lens{Vec2::Zero(), limits.speed_cap, me.velocity, p.max_accel * p.dt};
+  std::vector<Line>& lines = limits.lines;
+  const std::size_t safe = lines.size();
   const double contact = p.contact_radius > 0 ? p.contact_radius : p.radius;
   for (const Disk& o : obstacles) {
     const double reach = p.radius + o.radius;
@@ -233,9 +387,8 @@ Vec2 orca_velocity(std::size_t self, const std::vector<MovingDisk>& robots,
                               contact + o.radius, p.obstacle_time_horizon, p.dt, 1.0, true));
   }
   const std::size_t obstacle_lines = lines.size();
-  // Two half-planes per neighbour: "no contact within one step" (hard when the program is
-  // infeasible: if both robots keep it they cannot overlap after this step) and ORCA's own
-  // "no contact within the time horizon" (given up gracefully when the lens is too small).
+  // Then two half-planes per neighbour: ORCA's "no contact within one step" (kept when the
+  // program is infeasible, before the horizon's) and "no contact within the time horizon".
   for (int j : neighbors) {
     const MovingDisk& other = robots[static_cast<std::size_t>(j)];
     lines.push_back(orca_line(me.position, me.velocity, other.position, other.velocity, 2 * contact,
@@ -252,15 +405,15 @@ Vec2 orca_velocity(std::size_t self, const std::vector<MovingDisk>& robots,
   if (failed >= hard && failed < lines.size()) {
     program3(lines, hard, failed, lens, &result);
   } else if (failed >= obstacle_lines && failed < hard) {
-    // Even one step ahead the lens cannot keep clear of every neighbour: least violation of
-    // all robot half-planes, obstacles still hard.
     program3(lines, obstacle_lines, failed, lens, &result);
-  } else if (failed < obstacle_lines) {
-    // The obstacles alone leave nothing (the robot comes too fast): least violation of all.
-    program3(lines, 0, failed, lens, &result);
+  } else if (failed >= safe && failed < obstacle_lines) {
+    program3(lines, safe, failed, lens, &result);
+  } else if (failed < safe) {
+    result = limits.braking;  // only rounding can get here: the no-contact lines hold at v_b
   }
   // Rounding can leave the result a hair outside a disk: the limits are exact by contract.
-  return lens.project(result);
+  result = lens.project(result);
+  return satisfies(result, lines, safe, 1e-12) ? result : limits.braking;
 }
 
 namespace {
@@ -314,11 +467,13 @@ long NeighborGrid::cell_of(const Vec2& p, long* cx, long* cy) const {
   return *cx * ny_ + *cy;
 }
 
-std::vector<int> NeighborGrid::near(std::size_t self, double range, int max_count) const {
+std::vector<int> NeighborGrid::near(std::size_t self, double range, int max_count,
+                                    double keep_range) const {
   const auto& robots = *robots_;
   const Vec2& me = robots[self].position;
   long cx, cy;
   cell_of(me, &cx, &cy);
+  range = std::max(range, keep_range);
   const long reach = static_cast<long>(std::ceil(range / cell_));
   std::vector<std::pair<double, int>> found;
   for (long x = std::max(0L, cx - reach); x <= std::min(nx_ - 1, cx + reach); ++x) {
@@ -333,9 +488,16 @@ std::vector<int> NeighborGrid::near(std::size_t self, double range, int max_coun
       }
     }
   }
-  if (static_cast<int>(found.size()) > max_count) {
-    std::nth_element(found.begin(), found.begin() + max_count, found.end());
-    found.resize(static_cast<std::size_t>(max_count));
+  std::size_t count = static_cast<std::size_t>(max_count);
+  if (found.size() > count && keep_range > 0) {
+    const double keep_sq = keep_range * keep_range;
+    count = std::max(count, static_cast<std::size_t>(std::count_if(
+                                found.begin(), found.end(),
+                                [&](const std::pair<double, int>& f) { return f.first <= keep_sq; })));
+  }
+  if (found.size() > count) {
+    std::nth_element(found.begin(), found.begin() + static_cast<long>(count), found.end());
+    found.resize(count);
   }
   std::vector<int> ids;
   ids.reserve(found.size());

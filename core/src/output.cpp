@@ -48,10 +48,12 @@ void print_run_summary(const fs::path& dir, const Scenario& s, const Plan& plan,
   fmt::print("  formed {}  steps {}  makespan {:.2f} s  total distance {:.2f}\n",
              r.formed ? "yes" : "NO", r.steps, r.sim_time_s, r.total_distance);
   fmt::print(
-      "  min robot distance {:.4f} (2r = {:.4f})  min obstacle clearance {}  wall {:.1f} ms\n",
-      r.min_robot_distance, 2 * s.robots.radius,
+      "  min robot distance {:.4f} (2r = {:.4f}; {} contacts)  min obstacle clearance {} ({} "
+      "inside)  wall {:.1f} ms\n",
+      r.min_robot_distance, 2 * s.robots.radius, r.contacts,
       std::isfinite(r.min_obstacle_clearance) ? fmt::format("{:.4f}", r.min_obstacle_clearance)
                                               : "-",
+      r.penetrations,
       wall_time_s * 1e3);
   fmt::print("  wrote {}, {}{} and pictures\n", (dir / "report.json").string(),
              (dir / "trajectory.csv").string(),

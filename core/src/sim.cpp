@@ -17,10 +17,16 @@ namespace swarmform {
 
 namespace {
 
-double clearance(const Points& positions, const std::vector<Disk>& obstacles, double r) {
+// The least surface gap to an obstacle; counts the robots inside one into `inside`.
+double clearance(const Points& positions, const std::vector<Disk>& obstacles, double r,
+                 std::size_t* inside = nullptr) {
   double least = std::numeric_limits<double>::infinity();
   for (const Vec2& p : positions)
-    for (const Disk& o : obstacles) least = std::min(least, (p - o.center).norm() - r - o.radius);
+    for (const Disk& o : obstacles) {
+      const double gap = (p - o.center).norm() - r - o.radius;
+      least = std::min(least, gap);
+      if (inside && gap < 0) ++*inside;
+    }
   return least;
 }
 
@@ -58,6 +64,7 @@ void begin_run(SimResult& res, const Scenario& scenario, const Plan& plan,
   res.distance.assign(n, 0);
   res.goal = plan.goal_of_robot();
   res.min_robot_distance = min_pairwise_distance(plan.starts);
+  res.contacts = res.penetrations = 0;
   res.min_obstacle_clearance = clearance(plan.starts, scenario.obstacles, scenario.robots.radius);
   res.trajectory_options = trajectory;
   res.trajectory_every = std::max(1, trajectory.every);
@@ -80,8 +87,10 @@ void record_step(SimResult& res, const Scenario& scenario, const std::vector<Mov
   }
   res.goal = goals;
   res.min_robot_distance = std::min(res.min_robot_distance, min_pairwise_distance(positions));
-  res.min_obstacle_clearance = std::min(
-      res.min_obstacle_clearance, clearance(positions, scenario.obstacles, scenario.robots.radius));
+  res.contacts += pairs_closer_than(positions, 2 * scenario.robots.radius);
+  res.min_obstacle_clearance =
+      std::min(res.min_obstacle_clearance,
+               clearance(positions, scenario.obstacles, scenario.robots.radius, &res.penetrations));
   keep(res, step, after);
   res.steps = step;
 }
@@ -176,6 +185,8 @@ nlohmann::json report_json(const Scenario& scenario, const Plan& plan, const Sim
   j["min_obstacle_clearance"] = std::isfinite(res.min_obstacle_clearance)
                                     ? nlohmann::json(res.min_obstacle_clearance)
                                     : nlohmann::json();
+  j["contacts"] = res.contacts;
+  j["obstacle_penetrations"] = res.penetrations;
   j["max_speed"] = res.max_speed;
   j["max_accel"] = res.max_accel;
   j["stalls"] = res.stalls;

@@ -69,7 +69,7 @@ double parked_reach(const ControllerParams& params) { return 3 * params.orca.rad
 }  // namespace
 
 double step_reach(const ControllerParams& params) {
-  return std::max(params.orca.neighbor_dist, parked_reach(params));
+  return std::max({params.orca.neighbor_dist, parked_reach(params), contact_reach(params.orca)});
 }
 
 std::vector<MovingDisk> step_robots(const std::vector<int>& ids, const Points& goals, int step,

@@ -43,8 +43,17 @@ Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const std::vecto
 // robots head-on, a robot aimed at an obstacle's centre) otherwise end in a stand-off.
 Vec2 nudge(const Vec2& preferred, std::size_t robot, int step, double max_speed);
 
+// Keep right (docs/method.md, "No contact"): a robot whose collision-free velocity makes less
+// than half the progress along its preferred velocity that its limits alone would allow is
+// obstructed by its neighbours, and then steers for its preferred velocity turned 45 degrees
+// to the right. All robots turning the same way makes crowds that meet head-on circle past
+// each other instead of pressing into a jam, which no-contact half-planes would freeze.
+bool obstructed(const Vec2& velocity, const Vec2& preferred, const Vec2& chosen,
+                const OrcaParams& params);
+Vec2 keep_right(const Vec2& v);
+
 // One robot's step at `step`: its collision-free velocity (23) against its neighbours of any
-// group and the obstacles, and its new position (24).
+// group and the obstacles (kept right when obstructed), and its new position (24).
 MovingDisk robot_step(std::size_t self, int step, const std::vector<MovingDisk>& robots,
                       const NeighborGrid& grid, const std::vector<Disk>& obstacles,
                       const Vec2& preferred, const ControllerParams& params);

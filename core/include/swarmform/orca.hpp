@@ -27,11 +27,30 @@ struct MovingDisk {
   Vec2 velocity{0, 0};
 };
 
+// Braking at the acceleration limit: from speed s the next steps go at s - a tau,
+// s - 2 a tau, ... along the same direction, until at rest.
+struct Braking {
+  double dt = 0.05, accel = 4;
+  double after(double speed) const;  // the distance covered braking from `speed`
+  // Moving at `speed` for one step, then braking.
+  double reach(double speed) const { return speed * dt + after(speed); }
+  double per_speed(double speed) const;  // reach(s) / s, non-decreasing (dt at 0)
+  // The largest speed <= cap with per_speed <= ratio (0 if none).
+  double speed_for(double ratio, double cap) const;
+};
+
+// Every robot within this distance gets a no-contact line (2 r plus two full braking reaches):
+// farther ones cannot touch it this step whatever both do.
+double contact_reach(const OrcaParams& params);
+
 // The new velocity of robot `self` (an index into `robots`): the velocity of the allowed set
 // closest to `preferred` outside every ORCA half-plane of its neighbours and the obstacles.
-// `neighbors` are indices into `robots` (not `self`), sorted by robot id. If the half-planes
-// leave nothing, the velocity that least violates the robots' half-planes while keeping the
-// obstacles' is taken (RVO2's third program), still inside both disks.
+// `neighbors` are indices into `robots` (not `self`), sorted by robot id; they must include
+// every robot within contact_reach(). Whatever the settings, the velocity keeps the robot's
+// braking path clear of its neighbours' and the obstacles (no contact, ever, if every robot
+// steps with it on the same states); if ORCA's half-planes then leave nothing, the velocity that
+// least violates the robots' half-planes while keeping the obstacles' is taken (RVO2's third
+// program), still inside both disks.
 Vec2 orca_velocity(std::size_t self, const std::vector<MovingDisk>& robots,
                    const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
                    const Vec2& preferred, const OrcaParams& params);
@@ -57,8 +76,10 @@ class NeighborGrid {
   // is the same as over all robots when every robot within range is among `ids`.
   NeighborGrid(const std::vector<MovingDisk>& robots, const std::vector<int>& ids, double cell);
   // The up to `max_count` nearest robots within `range` of robot `self` (by distance, then
-  // index), sorted by index. `self` need not be in the grid.
-  std::vector<int> near(std::size_t self, double range, int max_count) const;
+  // index), and beyond that count every robot within `keep_range`, sorted by index. `self` need
+  // not be in the grid.
+  std::vector<int> near(std::size_t self, double range, int max_count,
+                        double keep_range = 0) const;
 
  private:
   const std::vector<MovingDisk>* robots_;

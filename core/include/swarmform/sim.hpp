@@ -44,6 +44,8 @@ struct SimResult {
   double total_distance = 0;
   double min_robot_distance = 0;        // least centre-to-centre distance at any step
   double min_obstacle_clearance = 0;    // least surface gap to an obstacle at any step
+  std::size_t contacts = 0;             // robot pairs closer than 2 r, summed over steps
+  std::size_t penetrations = 0;         // robots inside an obstacle, summed over steps
   double max_speed = 0, max_accel = 0;  // largest |v| and |v(k) - v(k-1)| / tau seen
   int stalls = 0;                       // times the symmetry-breaking rule was applied
   std::vector<int> group_of;            // per robot

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "swarmform/orca.hpp"
 #include "swarmform/rng.hpp"
@@ -144,5 +145,55 @@ TEST(NeighborGrid, FindsTheNearestInIdOrder) {
     for (const auto& a : all) expect.push_back(a.second);
     std::sort(expect.begin(), expect.end());
     EXPECT_EQ(got, expect);
+  }
+}
+
+TEST(NeighborGrid, MatchesBruteForceOnClustersSubsetsAndTies) {
+  // A dense cluster, a sparse ring and a lattice (equal distances) together; grids over all
+  // robots and over a subset (a robot agent's view, queried for robots outside it), with and
+  // without a keep range beyond the count.
+  Rng rng(35);
+  std::vector<MovingDisk> robots;
+  for (int i = 0; i < 200; ++i)
+    robots.push_back({Vec2(rng.uniform(0, 12), rng.uniform(0, 12)), Vec2::Zero()});
+  for (int i = 0; i < 100; ++i) {
+    const double a = 2 * M_PI * i / 100;
+    robots.push_back({Vec2(200 * std::cos(a), 200 * std::sin(a)), Vec2::Zero()});
+  }
+  for (int i = 0; i < 100; ++i)
+    robots.push_back({Vec2(60 + 2.0 * (i % 10), 2.0 * (i / 10)), Vec2::Zero()});
+  std::vector<int> subset;
+  for (int i = 0; i < static_cast<int>(robots.size()); i += 3) subset.push_back(i);
+  auto brute = [&](const std::vector<int>& pool, std::size_t self, double range, int count,
+                   double keep) {
+    std::vector<std::pair<double, int>> all;
+    for (int j : pool) {
+      if (static_cast<std::size_t>(j) == self) continue;
+      const double d = (robots[static_cast<std::size_t>(j)].position - robots[self].position)
+                           .squaredNorm();
+      if (d <= std::max(range, keep) * std::max(range, keep)) all.emplace_back(d, j);
+    }
+    std::sort(all.begin(), all.end());
+    std::vector<int> expect;
+    for (std::size_t k = 0; k < all.size(); ++k)
+      if (static_cast<int>(k) < count || all[k].first <= keep * keep)
+        expect.push_back(all[k].second);
+    std::sort(expect.begin(), expect.end());
+    return expect;
+  };
+  std::vector<int> everyone(robots.size());
+  for (std::size_t i = 0; i < robots.size(); ++i) everyone[i] = static_cast<int>(i);
+  for (double cell : {0.7, 3.0, 15.0}) {
+    const NeighborGrid all_grid(robots, cell), part_grid(robots, subset, cell);
+    for (std::size_t self = 0; self < robots.size(); self += 7) {
+      for (const auto& [range, count, keep] :
+           std::vector<std::tuple<double, int, double>>{{8, 6, 0}, {15, 10, 4}, {9, 0, 9},
+                                                        {30, 3, 2.5}}) {
+        EXPECT_EQ(all_grid.near(self, range, count, keep), brute(everyone, self, range, count, keep))
+            << "cell " << cell << " robot " << self;
+        EXPECT_EQ(part_grid.near(self, range, count, keep), brute(subset, self, range, count, keep))
+            << "subset, cell " << cell << " robot " << self;
+      }
+    }
   }
 }

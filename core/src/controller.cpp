@@ -122,13 +122,15 @@ Vec2 keep_right(const Vec2& v) {
 MovingDisk robot_step(std::size_t self, int step, const std::vector<MovingDisk>& robots,
                       const NeighborGrid& grid, const std::vector<Disk>& obstacles,
                       const Vec2& preferred, const ControllerParams& params) {
-  const auto neighbors = grid.near(self, params.orca.neighbor_dist, params.orca.max_neighbors,
-                                   contact_reach(params.orca));
+  thread_local std::vector<int> neighbors;
+  grid.near(self, params.orca.neighbor_dist, params.orca.max_neighbors,
+            contact_reach(params.orca), &neighbors);
   MovingDisk next;
   const Vec2 want = nudge(preferred, self, step, params.orca.max_speed);
-  next.velocity = orca_velocity(self, robots, neighbors, obstacles, want, params.orca);
+  const OrcaProgram program(self, robots, neighbors, obstacles, params.orca);
+  next.velocity = program.solve(want);
   if (obstructed(robots[self].velocity, want, next.velocity, params.orca))
-    next.velocity = orca_velocity(self, robots, neighbors, obstacles, keep_right(want), params.orca);
+    next.velocity = program.solve(keep_right(want));
   next.position = robots[self].position + next.velocity * params.orca.dt;
   return next;
 }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace swarmform {
@@ -16,11 +17,7 @@ constexpr double kEps = 1e-12;
 
 double det(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-// Allowed velocities lie to the left of the directed line (det(direction, v - point) >= 0).
-struct Line {
-  Vec2 point{0, 0};
-  Vec2 direction{1, 0};
-};
+using Line = OrcaLine;
 
 // Parameter interval of the line inside a disk; false if the line misses it.
 bool clip_to_disk(const Line& line, const Vec2& center, double radius, double* lo, double* hi) {
@@ -157,7 +154,8 @@ void program3(const std::vector<Line>& lines, std::size_t hard, std::size_t begi
   double distance = 0;
   for (std::size_t i = begin; i < lines.size(); ++i) {
     if (det(lines[i].direction, lines[i].point - *result) <= distance) continue;
-    std::vector<Line> projected(lines.begin(), lines.begin() + static_cast<long>(hard));
+    thread_local std::vector<Line> projected;
+    projected.assign(lines.begin(), lines.begin() + static_cast<long>(hard));
     for (std::size_t j = hard; j < i; ++j) {
       Line line;
       const double d = det(lines[i].direction, lines[j].direction);
@@ -292,14 +290,14 @@ namespace {
 // half-plane, and the speed disk shrunk to S. S is the speed reachable this step, lowered where
 // needed so that braking on (v_b) stays allowed: the constraints can always all hold.
 struct Limits {
-  std::vector<Line> lines;
   double speed_cap = 0;
   Vec2 braking{0, 0};  // v_b, always allowed
 };
 
+// Appends the no-contact half-planes to `lines`.
 Limits no_contact_limits(std::size_t self, const std::vector<MovingDisk>& robots,
                          const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
-                         const OrcaParams& p) {
+                         const OrcaParams& p, std::vector<Line>* lines) {
   const double contact = p.contact_radius > 0 ? p.contact_radius : p.radius;
   const Braking brake{p.dt, p.max_accel};
   auto path = [&](const MovingDisk& r) {
@@ -319,7 +317,8 @@ Limits no_contact_limits(std::size_t self, const std::vector<MovingDisk>& robots
     Vec2 n;
     double share;
   };
-  std::vector<Side> sides;
+  thread_local std::vector<Side> sides;
+  sides.clear();
   // `first` is the segment of the lower id, so both robots of a pair compute the same points.
   auto add = [&](const Segment& other, bool mine_first, double needed, double part) {
     Vec2 c_mine, c_other;
@@ -357,7 +356,7 @@ Limits no_contact_limits(std::size_t self, const std::vector<MovingDisk>& robots
   const double ratio = brake.per_speed(out.speed_cap);
   for (const Side& side : sides) {
     // Allowed: v.n <= share / ratio, left of the line.
-    out.lines.push_back({side.n * (side.share / ratio), Vec2(-side.n.y(), side.n.x())});
+    lines->push_back({side.n * (side.share / ratio), Vec2(-side.n.y(), side.n.x())});
   }
   return out;
 }
@@ -370,50 +369,60 @@ bool satisfies(const Vec2& v, const std::vector<Line>& lines, std::size_t count,
 
 }  // namespace
 
-Vec2 orca_velocity(std::size_t self, const std::vector<MovingDisk>& robots,
-                   const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
-                   const Vec2& preferred, const OrcaParams& p) {
+OrcaProgram::OrcaProgram(std::size_t self, const std::vector<MovingDisk>& robots,
+                         const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
+                         const OrcaParams& p) {
   const MovingDisk& me = robots[self];
-  Limits limits = no_contact_limits(self, robots, neighbors, obstacles, p);
-  const VelocityLens lens{Vec2::Zero(), limits.speed_cap, me.velocity, p.max_accel * p.dt};
-  std::vector<Line>& lines = limits.lines;
-  const std::size_t safe = lines.size();
+  lines_.reserve(obstacles.size() * 2 + neighbors.size() * 3);
+  const Limits limits = no_contact_limits(self, robots, neighbors, obstacles, p, &lines_);
+  braking_ = limits.braking;
+  lens_ = VelocityLens{Vec2::Zero(), limits.speed_cap, me.velocity, p.max_accel * p.dt};
+  safe_ = lines_.size();
   const double contact = p.contact_radius > 0 ? p.contact_radius : p.radius;
   for (const Disk& o : obstacles) {
     const double reach = p.radius + o.radius;
     // Only obstacles that could be reached within the horizon matter.
     if ((o.center - me.position).norm() - reach > p.max_speed * p.obstacle_time_horizon) continue;
-    lines.push_back(orca_line(me.position, me.velocity, o.center, Vec2::Zero(), reach,
-                              contact + o.radius, p.obstacle_time_horizon, p.dt, 1.0, true));
+    lines_.push_back(orca_line(me.position, me.velocity, o.center, Vec2::Zero(), reach,
+                               contact + o.radius, p.obstacle_time_horizon, p.dt, 1.0, true));
   }
-  const std::size_t obstacle_lines = lines.size();
+  obstacle_lines_ = lines_.size();
   // Then two half-planes per neighbour: ORCA's "no contact within one step" (kept when the
   // program is infeasible, before the horizon's) and "no contact within the time horizon".
   for (int j : neighbors) {
     const MovingDisk& other = robots[static_cast<std::size_t>(j)];
-    lines.push_back(orca_line(me.position, me.velocity, other.position, other.velocity, 2 * contact,
-                              2 * contact, p.dt, p.dt, 0.5, false));
+    lines_.push_back(orca_line(me.position, me.velocity, other.position, other.velocity,
+                               2 * contact, 2 * contact, p.dt, p.dt, 0.5, false));
   }
-  const std::size_t hard = lines.size();
+  hard_ = lines_.size();
   for (int j : neighbors) {
     const MovingDisk& other = robots[static_cast<std::size_t>(j)];
-    lines.push_back(orca_line(me.position, me.velocity, other.position, other.velocity,
-                              2 * p.radius, 2 * contact, p.time_horizon, p.dt, 0.5, false));
+    lines_.push_back(orca_line(me.position, me.velocity, other.position, other.velocity,
+                               2 * p.radius, 2 * contact, p.time_horizon, p.dt, 0.5, false));
   }
+}
+
+Vec2 OrcaProgram::solve(const Vec2& preferred) const {
   Vec2 result;
-  const std::size_t failed = program2(lines, lens, preferred, false, &result);
-  if (failed >= hard && failed < lines.size()) {
-    program3(lines, hard, failed, lens, &result);
-  } else if (failed >= obstacle_lines && failed < hard) {
-    program3(lines, obstacle_lines, failed, lens, &result);
-  } else if (failed >= safe && failed < obstacle_lines) {
-    program3(lines, safe, failed, lens, &result);
-  } else if (failed < safe) {
-    result = limits.braking;  // only rounding can get here: the no-contact lines hold at v_b
+  const std::size_t failed = program2(lines_, lens_, preferred, false, &result);
+  if (failed >= hard_ && failed < lines_.size()) {
+    program3(lines_, hard_, failed, lens_, &result);
+  } else if (failed >= obstacle_lines_ && failed < hard_) {
+    program3(lines_, obstacle_lines_, failed, lens_, &result);
+  } else if (failed >= safe_ && failed < obstacle_lines_) {
+    program3(lines_, safe_, failed, lens_, &result);
+  } else if (failed < safe_) {
+    result = braking_;  // only rounding can get here: the no-contact lines hold at v_b
   }
   // Rounding can leave the result a hair outside a disk: the limits are exact by contract.
-  result = lens.project(result);
-  return satisfies(result, lines, safe, 1e-12) ? result : limits.braking;
+  result = lens_.project(result);
+  return satisfies(result, lines_, safe_, 1e-12) ? result : braking_;
+}
+
+Vec2 orca_velocity(std::size_t self, const std::vector<MovingDisk>& robots,
+                   const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
+                   const Vec2& preferred, const OrcaParams& p) {
+  return OrcaProgram(self, robots, neighbors, obstacles, p).solve(preferred);
 }
 
 namespace {
@@ -440,25 +449,54 @@ NeighborGrid::NeighborGrid(const std::vector<MovingDisk>& robots, const std::vec
     hi = hi.cwiseMax(at(k));
   }
   origin_ = lo;
-  // Cap the grid at a few cells per robot so a sparse, wide swarm does not allocate a lot
-  // (counted in double first: a tiny cell over a wide swarm must not overflow a long).
-  const double cap = 4.0 * static_cast<double>(ids.size()) + 16;
+  // Cell indices fit a long whatever the cell and the spread.
   auto cells = [&](int axis) { return std::floor((hi(axis) - lo(axis)) / cell_) + 1; };
-  while (cells(0) * cells(1) > cap) cell_ *= 2;
+  while (cells(0) > 1e9 || cells(1) > 1e9) cell_ *= 2;
   nx_ = std::max(1L, static_cast<long>(cells(0)));
   ny_ = std::max(1L, static_cast<long>(cells(1)));
-  start_.assign(static_cast<std::size_t>(nx_ * ny_ + 1), 0);
-  std::vector<long> cell_index(ids.size());
+  // Only occupied cells are stored, in an open-addressing table of at least twice as many
+  // slots as robots: a sparse, wide swarm costs no more than a dense one.
+  std::size_t size = 16;
+  while (size < 2 * ids.size()) size *= 2;
+  mask_ = size - 1;
+  slots_.assign(size, Slot{});
+  std::vector<std::size_t> slot_of(ids.size());
   for (std::size_t k = 0; k < ids.size(); ++k) {
     long cx, cy;
-    cell_index[k] = cell_of(at(k), &cx, &cy);
-    ++start_[static_cast<std::size_t>(cell_index[k]) + 1];
+    const long key = cell_of(at(k), &cx, &cy);
+    std::size_t h = hash(key);
+    while (slots_[h].key != key && slots_[h].key != -1) h = (h + 1) & mask_;
+    slots_[h].key = key;
+    ++slots_[h].end;
+    slot_of[k] = h;
   }
-  for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+  int next = 0;
+  for (Slot& slot : slots_) {
+    slot.start = next;
+    next += slot.end;
+    slot.end = slot.start;
+  }
   items_.resize(ids.size());
-  std::vector<int> fill(start_.begin(), start_.end() - 1);
-  for (std::size_t k = 0; k < ids.size(); ++k)
-    items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_index[k])]++)] = ids[k];
+  positions_.resize(ids.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const auto at_slot = static_cast<std::size_t>(slots_[slot_of[k]].end++);
+    items_[at_slot] = ids[k];
+    positions_[at_slot] = at(k);
+  }
+}
+
+std::size_t NeighborGrid::hash(long key) const {
+  return static_cast<std::size_t>((static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ULL) >> 32) &
+         mask_;
+}
+
+const NeighborGrid::Slot* NeighborGrid::find(long x, long y) const {
+  if (slots_.empty() || x < 0 || x >= nx_ || y < 0 || y >= ny_) return nullptr;
+  const long key = x * ny_ + y;
+  for (std::size_t h = hash(key);; h = (h + 1) & mask_) {
+    if (slots_[h].key == key) return &slots_[h];
+    if (slots_[h].key == -1) return nullptr;
+  }
 }
 
 long NeighborGrid::cell_of(const Vec2& p, long* cx, long* cy) const {
@@ -469,41 +507,78 @@ long NeighborGrid::cell_of(const Vec2& p, long* cx, long* cy) const {
 
 std::vector<int> NeighborGrid::near(std::size_t self, double range, int max_count,
                                     double keep_range) const {
+  std::vector<int> ids;
+  near(self, range, max_count, keep_range, &ids);
+  return ids;
+}
+
+void NeighborGrid::near(std::size_t self, double range, int max_count, double keep_range,
+                        std::vector<int>* out) const {
   const auto& robots = *robots_;
   const Vec2& me = robots[self].position;
   long cx, cy;
   cell_of(me, &cx, &cy);
   range = std::max(range, keep_range);
+  const double range_sq = range * range, keep_sq = keep_range * keep_range;
+  const auto wanted = static_cast<std::size_t>(std::max(0, max_count));
   const long reach = static_cast<long>(std::ceil(range / cell_));
-  std::vector<std::pair<double, int>> found;
-  for (long x = std::max(0L, cx - reach); x <= std::min(nx_ - 1, cx + reach); ++x) {
-    for (long y = std::max(0L, cy - reach); y <= std::min(ny_ - 1, cy + reach); ++y) {
-      const long c = x * ny_ + y;
-      for (int k = start_[static_cast<std::size_t>(c)]; k < start_[static_cast<std::size_t>(c) + 1];
-           ++k) {
-        const int j = items_[static_cast<std::size_t>(k)];
-        if (static_cast<std::size_t>(j) == self) continue;
-        const double d = (robots[static_cast<std::size_t>(j)].position - me).squaredNorm();
-        if (d <= range * range) found.emplace_back(d, j);
+  // Rings of cells around the robot's own, nearest first. Every point of ring k + 1 is at
+  // least k cells away, so the search ends once the nearest `max_count` (and everything
+  // within keep_range) are known to be closer than that.
+  thread_local std::vector<std::pair<double, int>> found_buffer;
+  std::vector<std::pair<double, int>>& found = found_buffer;
+  found.clear();
+  double bound_sq = range_sq;  // nothing farther can be in the answer
+  auto visit = [&](long x, long y) {
+    // Skip a cell whose every point is beyond the bound (border cells hold the robots beyond
+    // the grid's box too, so they reach out without limit).
+    const double x0 = origin_.x() + static_cast<double>(x) * cell_;
+    const double y0 = origin_.y() + static_cast<double>(y) * cell_;
+    const double dx =
+        x == 0 || x == nx_ - 1 ? 0.0 : std::max({0.0, x0 - me.x(), me.x() - x0 - cell_});
+    const double dy =
+        y == 0 || y == ny_ - 1 ? 0.0 : std::max({0.0, y0 - me.y(), me.y() - y0 - cell_});
+    if (dx * dx + dy * dy > bound_sq) return;
+    const Slot* slot = find(x, y);
+    if (!slot) return;
+    for (int k = slot->start; k < slot->end; ++k) {
+      const double d = (positions_[static_cast<std::size_t>(k)] - me).squaredNorm();
+      const int j = items_[static_cast<std::size_t>(k)];
+      if (d <= bound_sq && static_cast<std::size_t>(j) != self) found.emplace_back(d, j);
+    }
+  };
+  for (long ring = 0; ring <= reach; ++ring) {
+    for (long x = cx - ring; x <= cx + ring; ++x) {
+      if (x == cx - ring || x == cx + ring) {
+        for (long y = cy - ring; y <= cy + ring; ++y) visit(x, y);
+      } else {
+        visit(x, cy - ring);
+        visit(x, cy + ring);
       }
     }
+    // Every robot not seen yet is at least `ring` cells away.
+    const double done = static_cast<double>(ring) * cell_, done_sq = done * done;
+    if (done_sq >= range_sq) break;
+    if (found.size() >= wanted && wanted > 0) {
+      std::nth_element(found.begin(), found.begin() + static_cast<long>(wanted - 1), found.end());
+      const double kth = found[wanted - 1].first;
+      if (done_sq > keep_sq && kth < done_sq) break;
+      bound_sq = std::max(keep_sq, std::min(bound_sq, kth));
+    }
   }
-  std::size_t count = static_cast<std::size_t>(max_count);
-  if (found.size() > count && keep_range > 0) {
-    const double keep_sq = keep_range * keep_range;
+  std::erase_if(found, [&](const std::pair<double, int>& f) { return f.first > bound_sq; });
+  std::size_t count = wanted;
+  if (found.size() > count && keep_range > 0)
     count = std::max(count, static_cast<std::size_t>(std::count_if(
                                 found.begin(), found.end(),
                                 [&](const std::pair<double, int>& f) { return f.first <= keep_sq; })));
-  }
   if (found.size() > count) {
     std::nth_element(found.begin(), found.begin() + static_cast<long>(count), found.end());
     found.resize(count);
   }
-  std::vector<int> ids;
-  ids.reserve(found.size());
-  for (const auto& f : found) ids.push_back(f.second);
-  std::sort(ids.begin(), ids.end());
-  return ids;
+  out->clear();
+  for (const auto& f : found) out->push_back(f.second);
+  std::sort(out->begin(), out->end());
 }
 
 }  // namespace swarmform

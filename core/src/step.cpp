@@ -89,7 +89,7 @@ std::vector<MovingDisk> step_robots(const std::vector<int>& ids, const Points& g
       const bool parked = at_goal(id);
       bool near_unfinished = false;
       if (parked)
-        for (int n : grid.near(id, parked_reach(p), static_cast<int>(in.known.size())))
+        for (int n : grid.near(id, parked_reach(p), 0, parked_reach(p)))  // all within
           near_unfinished = near_unfinished || !at_goal(static_cast<std::size_t>(n));
       pref = break_symmetry(id, pref, parked, near_unfinished, in.mode.stalls,
                             scenario.robots.max_speed);

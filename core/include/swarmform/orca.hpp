@@ -43,6 +43,38 @@ struct Braking {
 // farther ones cannot touch it this step whatever both do.
 double contact_reach(const OrcaParams& params);
 
+// Lens of the allowed velocities: speed disk and acceleration disk. Exposed for tests.
+struct VelocityLens {
+  Vec2 center_a{0, 0};
+  double radius_a = 0;
+  Vec2 center_b{0, 0};
+  double radius_b = 0;
+  bool contains(const Vec2& v, double tol = 1e-12) const;
+  Vec2 project(const Vec2& v) const;  // nearest allowed velocity
+};
+
+// A half-plane of velocities: those left of the directed line (det(direction, v - point) >= 0).
+struct OrcaLine {
+  Vec2 point{0, 0};
+  Vec2 direction{1, 0};
+};
+
+// One robot's velocity program for this step (the half-planes of orca_velocity), built once
+// and solved for one preferred velocity or more.
+class OrcaProgram {
+ public:
+  OrcaProgram(std::size_t self, const std::vector<MovingDisk>& robots,
+              const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
+              const OrcaParams& params);
+  Vec2 solve(const Vec2& preferred) const;
+
+ private:
+  std::vector<OrcaLine> lines_;  // no-contact, obstacles, one step, horizon
+  std::size_t safe_ = 0, obstacle_lines_ = 0, hard_ = 0;  // where each kind ends
+  VelocityLens lens_;
+  Vec2 braking_{0, 0};
+};
+
 // The new velocity of robot `self` (an index into `robots`): the velocity of the allowed set
 // closest to `preferred` outside every ORCA half-plane of its neighbours and the obstacles.
 // `neighbors` are indices into `robots` (not `self`), sorted by robot id; they must include
@@ -55,15 +87,6 @@ Vec2 orca_velocity(std::size_t self, const std::vector<MovingDisk>& robots,
                    const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
                    const Vec2& preferred, const OrcaParams& params);
 
-// Lens of the allowed velocities: speed disk and acceleration disk. Exposed for tests.
-struct VelocityLens {
-  Vec2 center_a{0, 0};
-  double radius_a = 0;
-  Vec2 center_b{0, 0};
-  double radius_b = 0;
-  bool contains(const Vec2& v, double tol = 1e-12) const;
-  Vec2 project(const Vec2& v) const;  // nearest allowed velocity
-};
 
 // A uniform grid over robot positions for the neighbour search. A query keeps the nearest
 // robots (ties by index) and returns them sorted by index, so results never depend on
@@ -80,14 +103,25 @@ class NeighborGrid {
   // not be in the grid.
   std::vector<int> near(std::size_t self, double range, int max_count,
                         double keep_range = 0) const;
+  void near(std::size_t self, double range, int max_count, double keep_range,
+            std::vector<int>* out) const;  // the same into `out`, which keeps its memory
 
  private:
   const std::vector<MovingDisk>* robots_;
   double cell_;
   Vec2 origin_{0, 0};
   long nx_ = 1, ny_ = 1;
-  std::vector<int> start_, items_;  // counting-sort buckets: items_[start_[c] .. start_[c+1])
+  struct Slot {
+    long key = -1;  // x * ny_ + y of an occupied cell, -1 for a free slot
+    int start = 0, end = 0;  // its robots: items_[start .. end)
+  };
+  std::vector<Slot> slots_;
+  std::size_t mask_ = 0;
+  std::vector<int> items_;    // robot ids by cell
+  Points positions_;          // their positions, in the same order (read without a jump)
   long cell_of(const Vec2& p, long* cx, long* cy) const;
+  std::size_t hash(long key) const;
+  const Slot* find(long x, long y) const;
 };
 
 }  // namespace swarmform

@@ -3,8 +3,9 @@
 // antipodal point, dt 0.25, 10 neighbours within 15, horizons 10, V_p 2, acceleration 1000.
 // Per step: the neighbour grid, every preferred velocity, ORCA with the no-contact half-planes,
 // integration (step_robots, what sim and the robot agents run, with sim's stall breaking);
-// the run goes until every robot is at its goal, and the figure is the mean over all steps. One thread, then all cores.
-// Run: build/bin/bench_orca [N ring_radius]...  (default: 250 200, 1000 800)
+// the run goes until every robot is at its goal, and the figure is the mean over all steps.
+// One thread, then all cores.
+// Run: build/bin/bench_orca [N ring_radius]...  (default: 250 200, then 1000 800)
 #include <fmt/format.h>
 
 #include <chrono>
@@ -64,7 +65,8 @@ Outcome circle(int n, double ring, int threads) {
 
 int main(int argc, char** argv) {
   std::vector<std::pair<int, double>> cases;
-  for (int a = 1; a + 1 < argc; a += 2) cases.emplace_back(std::stoi(argv[a]), std::stod(argv[a + 1]));
+  for (int a = 1; a + 1 < argc; a += 2)
+    cases.emplace_back(std::stoi(argv[a]), std::stod(argv[a + 1]));
   if (cases.empty()) cases = {{250, 200}, {1000, 800}};
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   fmt::print("{:>6} {:>6} {:>8} {:>7} {:>16} {:>16}\n", "robots", "ring", "steps", "formed",

@@ -169,8 +169,8 @@ TEST(NeighborGrid, MatchesBruteForceOnClustersSubsetsAndTies) {
     std::vector<std::pair<double, int>> all;
     for (int j : pool) {
       if (static_cast<std::size_t>(j) == self) continue;
-      const double d = (robots[static_cast<std::size_t>(j)].position - robots[self].position)
-                           .squaredNorm();
+      const double d =
+          (robots[static_cast<std::size_t>(j)].position - robots[self].position).squaredNorm();
       if (d <= std::max(range, keep) * std::max(range, keep)) all.emplace_back(d, j);
     }
     std::sort(all.begin(), all.end());
@@ -186,10 +186,10 @@ TEST(NeighborGrid, MatchesBruteForceOnClustersSubsetsAndTies) {
   for (double cell : {0.7, 3.0, 15.0}) {
     const NeighborGrid all_grid(robots, cell), part_grid(robots, subset, cell);
     for (std::size_t self = 0; self < robots.size(); self += 7) {
-      for (const auto& [range, count, keep] :
-           std::vector<std::tuple<double, int, double>>{{8, 6, 0}, {15, 10, 4}, {9, 0, 9},
-                                                        {30, 3, 2.5}}) {
-        EXPECT_EQ(all_grid.near(self, range, count, keep), brute(everyone, self, range, count, keep))
+      for (const auto& [range, count, keep] : std::vector<std::tuple<double, int, double>>{
+               {8, 6, 0}, {15, 10, 4}, {9, 0, 9}, {30, 3, 2.5}}) {
+        EXPECT_EQ(all_grid.near(self, range, count, keep),
+                  brute(everyone, self, range, count, keep))
             << "cell " << cell << " robot " << self;
         EXPECT_EQ(part_grid.near(self, range, count, keep), brute(subset, self, range, count, keep))
             << "subset, cell " << cell << " robot " << self;

@@ -123,8 +123,8 @@ MovingDisk robot_step(std::size_t self, int step, const std::vector<MovingDisk>&
                       const NeighborGrid& grid, const std::vector<Disk>& obstacles,
                       const Vec2& preferred, const ControllerParams& params) {
   thread_local std::vector<int> neighbors;
-  grid.near(self, params.orca.neighbor_dist, params.orca.max_neighbors,
-            contact_reach(params.orca), &neighbors);
+  grid.near(self, params.orca.neighbor_dist, params.orca.max_neighbors, contact_reach(params.orca),
+            &neighbors);
   MovingDisk next;
   const Vec2 want = nudge(preferred, self, step, params.orca.max_speed);
   const OrcaProgram program(self, robots, neighbors, obstacles, params.orca);
@@ -152,19 +152,13 @@ bool StallMonitor::update(int step, double remaining, int stall_steps, double ma
   return false;
 }
 
-Vec2 break_symmetry(std::size_t robot, const Vec2& preferred, bool at_goal, bool near_unfinished,
-                    int stalls, double max_speed) {
+Vec2 break_symmetry(std::size_t robot, const Vec2& preferred, bool at_goal, int stalls) {
+  if (at_goal) return preferred;
   Rng rng((static_cast<std::uint64_t>(stalls) << 32) ^ robot);
   const double angle = rng.uniform(-1, 1) * std::numbers::pi / 3;
   const double scale = rng.uniform(-0.5, 1.0);
-  if (!at_goal) {
-    const double c = std::cos(angle), s = std::sin(angle);
-    return scale *
-           Vec2(c * preferred.x() - s * preferred.y(), s * preferred.x() + c * preferred.y());
-  }
-  if (!near_unfinished) return preferred;
-  const double side = rng.uniform(0, 2 * std::numbers::pi);
-  return preferred + 0.25 * max_speed * Vec2(std::cos(side), std::sin(side));
+  const double c = std::cos(angle), s = std::sin(angle);
+  return scale * Vec2(c * preferred.x() - s * preferred.y(), s * preferred.x() + c * preferred.y());
 }
 
 }  // namespace swarmform

@@ -32,7 +32,8 @@ double min_pairwise_distance(const Points& points) {
 
 std::size_t pairs_closer_than(const Points& points, double distance) {
   std::vector<Vec2> sorted(points);
-  std::sort(sorted.begin(), sorted.end(), [](const Vec2& a, const Vec2& b) { return a.x() < b.x(); });
+  std::sort(sorted.begin(), sorted.end(),
+            [](const Vec2& a, const Vec2& b) { return a.x() < b.x(); });
   std::size_t count = 0;
   for (std::size_t i = 0; i < sorted.size(); ++i)
     for (std::size_t j = i + 1; j < sorted.size() && sorted[j].x() - sorted[i].x() < distance; ++j)

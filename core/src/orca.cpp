@@ -179,20 +179,21 @@ void program3(const std::vector<Line>& lines, std::size_t hard, std::size_t begi
 
 // The ORCA half-plane for avoiding `other` (velocity `other_v`) within `horizon`, taking the
 // share `responsibility` of the avoidance (1/2 between robots, 1 against obstacles).
-// `combined_radius` includes the safety margin, `contact_radius` does not. Against obstacles,
-// inside the margin (but not touching) the radius shrinks to the current distance, so the line
-// forbids coming closer instead of demanding a jump back out in one step, which the
-// acceleration limit could not give (a random start may lie inside the margin). Between robots
-// the margin keeps its full push, which keeps crowds apart.
+// `combined_radius` includes the safety margin, `contact_radius` does not. Inside the margin
+// (but not touching) the radius shrinks to the current distance, so the line forbids coming
+// closer instead of demanding a jump back out in one step, which the acceleration limit could
+// not give (a random start may lie inside the margin). Between robots the same: goals are
+// planned exactly one avoidance diameter apart, and a full push made settled robots in dense
+// shapes shove each other off their goals.
 Line orca_line(const Vec2& pos, const Vec2& vel, const Vec2& other_pos, const Vec2& other_v,
                double combined_radius, double contact_radius, double horizon, double dt,
-               double responsibility, bool shrink_inside_margin) {
+               double responsibility) {
   const Vec2 rel_pos = other_pos - pos;
   const Vec2 rel_vel = vel - other_v;
   const double dist_sq = rel_pos.squaredNorm();
   if (dist_sq <= contact_radius * contact_radius)
     combined_radius = contact_radius;
-  else if (shrink_inside_margin)
+  else
     combined_radius = std::min(combined_radius, std::sqrt(dist_sq) * (1 - 1e-9));
   const double r_sq = combined_radius * combined_radius;
   Line line;
@@ -256,9 +257,7 @@ double Braking::after(double speed) const {
   return dt * (m * speed - q * m * (m + 1) / 2);
 }
 
-double Braking::per_speed(double speed) const {
-  return speed > 0 ? reach(speed) / speed : dt;
-}
+double Braking::per_speed(double speed) const { return speed > 0 ? reach(speed) / speed : dt; }
 
 double Braking::speed_for(double ratio, double cap) const {
   if (per_speed(cap) <= ratio) return cap;
@@ -302,9 +301,9 @@ Limits no_contact_limits(std::size_t self, const std::vector<MovingDisk>& robots
   const Braking brake{p.dt, p.max_accel};
   auto path = [&](const MovingDisk& r) {
     const double speed = r.velocity.norm();
-    return Segment{r.position, speed > 0 ? Vec2(r.position + r.velocity * (brake.after(speed) /
-                                                                            speed))
-                                         : r.position};
+    return Segment{r.position, speed > 0
+                                   ? Vec2(r.position + r.velocity * (brake.after(speed) / speed))
+                                   : r.position};
   };
   const MovingDisk& me = robots[self];
   const Segment mine = path(me);
@@ -350,8 +349,8 @@ Limits no_contact_limits(std::size_t self, const std::vector<MovingDisk>& robots
   for (const Side& side : sides) {
     const double toward = out.braking.dot(side.n);
     if (toward > 0 && brake.per_speed(out.speed_cap) * toward > side.share)
-      out.speed_cap = std::max(out.braking.norm(), brake.speed_for(side.share / toward,
-                                                                   out.speed_cap));
+      out.speed_cap =
+          std::max(out.braking.norm(), brake.speed_for(side.share / toward, out.speed_cap));
   }
   const double ratio = brake.per_speed(out.speed_cap);
   for (const Side& side : sides) {
@@ -384,7 +383,7 @@ OrcaProgram::OrcaProgram(std::size_t self, const std::vector<MovingDisk>& robots
     // Only obstacles that could be reached within the horizon matter.
     if ((o.center - me.position).norm() - reach > p.max_speed * p.obstacle_time_horizon) continue;
     lines_.push_back(orca_line(me.position, me.velocity, o.center, Vec2::Zero(), reach,
-                               contact + o.radius, p.obstacle_time_horizon, p.dt, 1.0, true));
+                               contact + o.radius, p.obstacle_time_horizon, p.dt, 1.0));
   }
   obstacle_lines_ = lines_.size();
   // Then two half-planes per neighbour: ORCA's "no contact within one step" (kept when the
@@ -392,13 +391,13 @@ OrcaProgram::OrcaProgram(std::size_t self, const std::vector<MovingDisk>& robots
   for (int j : neighbors) {
     const MovingDisk& other = robots[static_cast<std::size_t>(j)];
     lines_.push_back(orca_line(me.position, me.velocity, other.position, other.velocity,
-                               2 * contact, 2 * contact, p.dt, p.dt, 0.5, false));
+                               2 * contact, 2 * contact, p.dt, p.dt, 0.5));
   }
   hard_ = lines_.size();
   for (int j : neighbors) {
     const MovingDisk& other = robots[static_cast<std::size_t>(j)];
     lines_.push_back(orca_line(me.position, me.velocity, other.position, other.velocity,
-                               2 * p.radius, 2 * contact, p.time_horizon, p.dt, 0.5, false));
+                               2 * p.radius, 2 * contact, p.time_horizon, p.dt, 0.5));
   }
 }
 
@@ -570,8 +569,9 @@ void NeighborGrid::near(std::size_t self, double range, int max_count, double ke
   std::size_t count = wanted;
   if (found.size() > count && keep_range > 0)
     count = std::max(count, static_cast<std::size_t>(std::count_if(
-                                found.begin(), found.end(),
-                                [&](const std::pair<double, int>& f) { return f.first <= keep_sq; })));
+                                found.begin(), found.end(), [&](const std::pair<double, int>& f) {
+                                  return f.first <= keep_sq;
+                                })));
   if (found.size() > count) {
     std::nth_element(found.begin(), found.begin() + static_cast<long>(count), found.end());
     found.resize(count);

@@ -53,8 +53,7 @@ void print_run_summary(const fs::path& dir, const Scenario& s, const Plan& plan,
       r.min_robot_distance, 2 * s.robots.radius, r.contacts,
       std::isfinite(r.min_obstacle_clearance) ? fmt::format("{:.4f}", r.min_obstacle_clearance)
                                               : "-",
-      r.penetrations,
-      wall_time_s * 1e3);
+      r.penetrations, wall_time_s * 1e3);
   fmt::print("  wrote {}, {}{} and pictures\n", (dir / "report.json").string(),
              (dir / "trajectory.csv").string(),
              r.trajectory_every > 1 ? fmt::format(" (every {} steps, {} frames)",

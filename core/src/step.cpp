@@ -63,13 +63,8 @@ Points GroupController::step(const std::vector<MovingDisk>& before) {
   return goals;
 }
 
-namespace {
-// A parked robot steps aside for an unfinished one within three avoidance diameters.
-double parked_reach(const ControllerParams& params) { return 3 * params.orca.radius * 2; }
-}  // namespace
-
 double step_reach(const ControllerParams& params) {
-  return std::max({params.orca.neighbor_dist, parked_reach(params), contact_reach(params.orca)});
+  return std::max(params.orca.neighbor_dist, contact_reach(params.orca));
 }
 
 std::vector<MovingDisk> step_robots(const std::vector<int>& ids, const Points& goals, int step,
@@ -85,15 +80,7 @@ std::vector<MovingDisk> step_robots(const std::vector<int>& ids, const Points& g
   auto one = [&](std::size_t j) {
     const auto id = static_cast<std::size_t>(ids[j]);
     Vec2 pref = preferred_velocity(in.before[id].position, goals[j], scenario.obstacles, p);
-    if (in.mode.breaking) {
-      const bool parked = at_goal(id);
-      bool near_unfinished = false;
-      if (parked)
-        for (int n : grid.near(id, parked_reach(p), 0, parked_reach(p)))  // all within
-          near_unfinished = near_unfinished || !at_goal(static_cast<std::size_t>(n));
-      pref = break_symmetry(id, pref, parked, near_unfinished, in.mode.stalls,
-                            scenario.robots.max_speed);
-    }
+    if (in.mode.breaking) pref = break_symmetry(id, pref, at_goal(id), in.mode.stalls);
     after[j] = robot_step(id, step, in.before, grid, scenario.obstacles, pref, p);
   };
   if (pool)

@@ -76,11 +76,9 @@ struct StallMonitor {
 
 // Symmetry breaking of one robot's preferred velocity during a stall, with factors drawn from
 // (robot id, stall count): a robot not at its goal turns its preferred velocity by its own
-// angle in [-60, 60] degrees and scales it by [-0.5, 1] (a third back off); a robot parked at
-// its goal next to an unfinished one (`near_unfinished`) steps aside at up to V_p / 4 in a
-// direction of its own. Symmetric stand-offs (a ring closing on its centre, a robot stuck
-// behind a parked one) then no longer mirror or block each other.
-Vec2 break_symmetry(std::size_t robot, const Vec2& preferred, bool at_goal, bool near_unfinished,
-                    int stalls, double max_speed);
+// angle in [-60, 60] degrees and scales it by [-0.5, 1] (a third back off), so symmetric
+// stand-offs (a ring closing on its centre) no longer mirror each other. A robot parked at its
+// goal keeps its preferred velocity: pushing parked robots aside scattered dense shapes.
+Vec2 break_symmetry(std::size_t robot, const Vec2& preferred, bool at_goal, int stalls);
 
 }  // namespace swarmform

@@ -87,7 +87,6 @@ Vec2 orca_velocity(std::size_t self, const std::vector<MovingDisk>& robots,
                    const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
                    const Vec2& preferred, const OrcaParams& params);
 
-
 // A uniform grid over robot positions for the neighbour search. A query keeps the nearest
 // robots (ties by index) and returns them sorted by index, so results never depend on
 // insertion order.
@@ -101,8 +100,7 @@ class NeighborGrid {
   // The up to `max_count` nearest robots within `range` of robot `self` (by distance, then
   // index), and beyond that count every robot within `keep_range`, sorted by index. `self` need
   // not be in the grid.
-  std::vector<int> near(std::size_t self, double range, int max_count,
-                        double keep_range = 0) const;
+  std::vector<int> near(std::size_t self, double range, int max_count, double keep_range = 0) const;
   void near(std::size_t self, double range, int max_count, double keep_range,
             std::vector<int>* out) const;  // the same into `out`, which keeps its memory
 
@@ -112,13 +110,13 @@ class NeighborGrid {
   Vec2 origin_{0, 0};
   long nx_ = 1, ny_ = 1;
   struct Slot {
-    long key = -1;  // x * ny_ + y of an occupied cell, -1 for a free slot
+    long key = -1;           // x * ny_ + y of an occupied cell, -1 for a free slot
     int start = 0, end = 0;  // its robots: items_[start .. end)
   };
   std::vector<Slot> slots_;
   std::size_t mask_ = 0;
-  std::vector<int> items_;    // robot ids by cell
-  Points positions_;          // their positions, in the same order (read without a jump)
+  std::vector<int> items_;  // robot ids by cell
+  Points positions_;        // their positions, in the same order (read without a jump)
   long cell_of(const Vec2& p, long* cx, long* cy) const;
   std::size_t hash(long key) const;
   const Slot* find(long x, long y) const;

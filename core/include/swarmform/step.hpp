@@ -62,8 +62,7 @@ class GroupController {
 };
 
 // How far a robot's step looks: every robot within this distance of a robot must be known to
-// step it exactly (ORCA's neighbours, every robot within contact_reach(), and the unfinished
-// robots a parked one steps aside for).
+// step it exactly (ORCA's neighbours and every robot within contact_reach()).
 double step_reach(const ControllerParams& params);
 
 // The robot part of step k for the robots `ids`, goals[j] being ids[j]'s goal: its preferred

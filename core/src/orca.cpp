@@ -354,7 +354,8 @@ Limits no_contact_limits(std::size_t self, const std::vector<MovingDisk>& robots
   }
   const double ratio = brake.per_speed(out.speed_cap);
   for (const Side& side : sides) {
-    // Allowed: v.n <= share / ratio, left of the line.
+    // Allowed: v.n <= share / ratio, left of the line; implied by |v| <= S when that is less.
+    if (side.share / ratio >= out.speed_cap) continue;
     lines->push_back({side.n * (side.share / ratio), Vec2(-side.n.y(), side.n.x())});
   }
   return out;

@@ -261,16 +261,23 @@ double Braking::per_speed(double speed) const { return speed > 0 ? reach(speed) 
 
 double Braking::speed_for(double ratio, double cap) const {
   if (per_speed(cap) <= ratio) return cap;
-  double lo = 0, hi = cap;
-  for (int k = 0; k < 60 && per_speed(lo) <= ratio; ++k) {
+  if (per_speed(0) > ratio) return 0;
+  double lo = 0, hi = cap;  // per_speed(lo) <= ratio < per_speed(hi)
+  for (int k = 0; k < 60; ++k) {
     const double mid = 0.5 * (lo + hi);
     (per_speed(mid) <= ratio ? lo : hi) = mid;
   }
   return lo;
 }
 
+namespace {
+double contact_radius(const OrcaParams& p) {
+  return p.contact_radius > 0 ? p.contact_radius : p.radius;
+}
+}  // namespace
+
 double contact_reach(const OrcaParams& p) {
-  const double contact = p.contact_radius > 0 ? p.contact_radius : p.radius;
+  const double contact = contact_radius(p);
   return 2 * contact + 2 * Braking{p.dt, p.max_accel}.reach(p.max_speed);
 }
 
@@ -297,7 +304,7 @@ struct Limits {
 Limits no_contact_limits(std::size_t self, const std::vector<MovingDisk>& robots,
                          const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
                          const OrcaParams& p, std::vector<Line>* lines) {
-  const double contact = p.contact_radius > 0 ? p.contact_radius : p.radius;
+  const double contact = contact_radius(p);
   const Braking brake{p.dt, p.max_accel};
   auto path = [&](const MovingDisk& r) {
     const double speed = r.velocity.norm();
@@ -378,7 +385,7 @@ OrcaProgram::OrcaProgram(std::size_t self, const std::vector<MovingDisk>& robots
   braking_ = limits.braking;
   lens_ = VelocityLens{Vec2::Zero(), limits.speed_cap, me.velocity, p.max_accel * p.dt};
   safe_ = lines_.size();
-  const double contact = p.contact_radius > 0 ? p.contact_radius : p.radius;
+  const double contact = contact_radius(p);
   for (const Disk& o : obstacles) {
     const double reach = p.radius + o.radius;
     // Only obstacles that could be reached within the horizon matter.
@@ -464,10 +471,9 @@ NeighborGrid::NeighborGrid(const std::vector<MovingDisk>& robots, const std::vec
   for (std::size_t k = 0; k < ids.size(); ++k) {
     long cx, cy;
     const long key = cell_of(at(k), &cx, &cy);
-    std::size_t h = hash(key);
-    while (slots_[h].key != key && slots_[h].key != -1) h = (h + 1) & mask_;
+    const std::size_t h = probe(key);
     slots_[h].key = key;
-    ++slots_[h].end;
+    ++slots_[h].end;  // counts the cell's robots until the starts are laid out below
     slot_of[k] = h;
   }
   int next = 0;
@@ -485,18 +491,18 @@ NeighborGrid::NeighborGrid(const std::vector<MovingDisk>& robots, const std::vec
   }
 }
 
-std::size_t NeighborGrid::hash(long key) const {
-  return static_cast<std::size_t>((static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ULL) >> 32) &
-         mask_;
+std::size_t NeighborGrid::probe(long key) const {
+  auto h =
+      static_cast<std::size_t>((static_cast<std::uint64_t>(key) * 0x9E3779B97F4A7C15ULL) >> 32) &
+      mask_;
+  while (slots_[h].key != key && slots_[h].key != -1) h = (h + 1) & mask_;
+  return h;
 }
 
 const NeighborGrid::Slot* NeighborGrid::find(long x, long y) const {
   if (slots_.empty() || x < 0 || x >= nx_ || y < 0 || y >= ny_) return nullptr;
-  const long key = x * ny_ + y;
-  for (std::size_t h = hash(key);; h = (h + 1) & mask_) {
-    if (slots_[h].key == key) return &slots_[h];
-    if (slots_[h].key == -1) return nullptr;
-  }
+  const Slot& slot = slots_[probe(x * ny_ + y)];
+  return slot.key == -1 ? nullptr : &slot;
 }
 
 long NeighborGrid::cell_of(const Vec2& p, long* cx, long* cy) const {

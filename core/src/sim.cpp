@@ -86,8 +86,9 @@ void record_step(SimResult& res, const Scenario& scenario, const std::vector<Mov
     positions[i] = after[i].position;
   }
   res.goal = goals;
-  res.min_robot_distance = std::min(res.min_robot_distance, min_pairwise_distance(positions));
-  res.contacts += pairs_closer_than(positions, 2 * scenario.robots.radius);
+  const PairSpacing spacing = pair_spacing(positions, 2 * scenario.robots.radius);
+  res.min_robot_distance = std::min(res.min_robot_distance, spacing.least);
+  res.contacts += spacing.closer;
   res.min_obstacle_clearance =
       std::min(res.min_obstacle_clearance,
                clearance(positions, scenario.obstacles, scenario.robots.radius, &res.penetrations));

@@ -26,7 +26,12 @@ Box bounding_box(const Points& points);
 // Least distance between two distinct points of the set (infinity for fewer than two).
 double min_pairwise_distance(const Points& points);
 
-// How many pairs of the set lie closer than `distance` (robots in contact: 2 r).
-std::size_t pairs_closer_than(const Points& points, double distance);
+// The least distance, and how many pairs lie closer than `contact` (robots touching: 2 r), in
+// one sweep.
+struct PairSpacing {
+  double least;
+  std::size_t closer;
+};
+PairSpacing pair_spacing(const Points& points, double contact);
 
 }  // namespace swarmform

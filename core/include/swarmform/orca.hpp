@@ -118,7 +118,7 @@ class NeighborGrid {
   std::vector<int> items_;  // robot ids by cell
   Points positions_;        // their positions, in the same order (read without a jump)
   long cell_of(const Vec2& p, long* cx, long* cy) const;
-  std::size_t hash(long key) const;
+  std::size_t probe(long key) const;  // the slot holding `key`, or the free one it would take
   const Slot* find(long x, long y) const;
 };
 

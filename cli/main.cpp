@@ -196,6 +196,10 @@ int run_sim(const CommonOptions& o) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_run(dir, s, plan, r, seed, wall,
             {{"steps_per_s", r.wall_time_s > 0 ? r.steps / r.wall_time_s : 0.0}});
+  if (auto why = contact_failure(s, r); !why.empty()) {
+    fmt::print(stderr, "sim: {}\n", why);
+    return kExitNotFormed;
+  }
   return r.formed ? kExitDone : kExitNotFormed;
 }
 

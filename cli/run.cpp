@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <thread>
 
+#include "swarmform/agents/data_age.hpp"
 #include "swarmform/error.hpp"
 #include "swarmform/launch/launcher.hpp"
 #include "swarmform/launch/layout.hpp"
@@ -56,6 +58,33 @@ node::ProcessArgs common_args(const std::string& scenario, std::uint64_t seed,
   return a;
 }
 
+// Realtime: how old the data each role acted on was, and how far the robot agents fell behind
+// the wall clock, into report.json ("data_age", "behind") and two summary lines.
+void report_data_age(nlohmann::json& report, const std::map<std::string, agents::DataAge>& ages) {
+  if (ages.empty()) return;
+  auto summary = [](const agents::Tally& t) {
+    return nlohmann::json{{"median", t.quantile(0.5)}, {"p95", t.quantile(0.95)}, {"max", t.max()}};
+  };
+  std::string line;
+  int behind = 0;
+  for (const auto& [role, age] : ages) {
+    report["data_age"][role] = {{"steps", summary(age.steps)}, {"ms", summary(age.ms)}};
+    line += fmt::format("{}{}s {}/{}/{} steps ({} ms p95)", line.empty() ? "" : ", ", role,
+                        age.steps.quantile(0.5), age.steps.quantile(0.95), age.steps.max(),
+                        age.ms.quantile(0.95));
+    if (age.behind.total() == 0) continue;
+    report["behind"][role] = summary(age.behind);
+    behind = std::max(behind, static_cast<int>(age.behind.quantile(0.95)));
+  }
+  report["behind_budget_steps"] = agents::kBehindBudgetSteps;
+  fmt::print("  data age (p50/p95/max): {}\n", line);
+  if (behind > agents::kBehindBudgetSteps)
+    fmt::print(
+        "  behind the wall clock: {} steps at the 95th percentile (budget {}): this machine could "
+        "not step the swarm in real time, so the emulation ran slower than it\n",
+        behind, agents::kBehindBudgetSteps);
+}
+
 // The wire counts every process wrote to logs/*.stats.json, per role and per step, into
 // report.json ("wire") and one summary line. Payload bytes as agents::payload_bytes counts them.
 void report_wire(const fs::path& dir, int robots) {
@@ -65,9 +94,20 @@ void report_wire(const fs::path& dir, int robots) {
   const double steps = std::max(1, report.value("steps", 0));
   nlohmann::json wire = nlohmann::json::object();
   double read_bytes = 0, written_bytes = 0;
+  std::map<std::string, agents::DataAge> ages;  // realtime runs, by role
   for (const auto& entry : fs::directory_iterator(dir / "logs")) {
     if (entry.path().string().find(".stats.json") == std::string::npos) continue;
     const nlohmann::json c = nlohmann::json::parse(std::ifstream(entry.path()));
+    if (c.contains("age_steps")) {
+      agents::DataAge& age = ages[c["role"].get<std::string>()];
+      auto add = [&](const char* key, agents::Tally& t) {
+        for (const auto& pair : c[key])
+          t.add(pair[0].get<std::int64_t>(), pair[1].get<std::uint64_t>());
+      };
+      add("age_steps", age.steps);
+      add("age_ms", age.ms);
+      add("behind", age.behind);
+    }
     nlohmann::json& role = wire["roles"][c["role"].get<std::string>()];
     if (role.is_null()) role = nlohmann::json::object();
     role["processes"] = role.value("processes", 0) + 1;
@@ -82,6 +122,7 @@ void report_wire(const fs::path& dir, int robots) {
   wire["bytes_read_per_robot_per_step"] = read_bytes / steps / robots;
   wire["bytes_written_per_robot_per_step"] = written_bytes / steps / robots;
   report["wire"] = wire;
+  report_data_age(report, ages);
   std::ofstream(report_file) << report.dump(1) << "\n";
   fmt::print("  wire: {:.0f} payload bytes delivered per robot per step ({:.0f} written)\n",
              wire["bytes_read_per_robot_per_step"].get<double>(),

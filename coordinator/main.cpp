@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
     const node::NodeResult r = node::run_node(coordinator, *bus, n);
     if (!args.stats.empty())
       transport::write_wire_counts(args.stats, agents::Role::kCoordinator, 0,
-                                   coordinator.result().steps, bus->counts());
+                                   coordinator.result().steps, bus->counts(),
+                                   coordinator.data_age());
     if (!r.ok) {
       fmt::print(stderr, "coordinator: run failed: {}\n", r.failure);
       std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the stop reaches everyone
@@ -56,6 +57,10 @@ int main(int argc, char** argv) {
                {"clock", to_string(p.clock)},
                {"startup_s", startup},
                {"steps_per_s", rate}});
+    if (auto why = contact_failure(p.scenario, coordinator.result()); !why.empty()) {
+      fmt::print(stderr, "coordinator: run failed: {}\n", why);
+      return kExitNotFormed;
+    }
     return coordinator.result().formed ? kExitDone : kExitNotFormed;
   }));
 }

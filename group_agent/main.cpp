@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
         node::run_node(agent, *bus, node::node_options(args, p, agents::Role::kGroupAgent, id));
     if (!args.stats.empty())
       transport::write_wire_counts(args.stats, agents::Role::kGroupAgent, id, agent.last_step(),
-                                   bus->counts());
+                                   bus->counts(), agent.data_age());
     if (!r.ok) fmt::print(stderr, "group_agent {}: {}\n", id, r.failure);
     return r.ok ? kExitDone : r.bad_input ? kExitBadInput : kExitNotFormed;
   }));

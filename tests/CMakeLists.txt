@@ -11,6 +11,7 @@ set(SWARMFORM_TEST_LIBS_test_layout swarmform_launch)
 set(SWARMFORM_TEST_LIBS_test_node swarmform_node)
 set(SWARMFORM_TEST_LIBS_test_cli nlohmann_json::nlohmann_json)
 set(SWARMFORM_TEST_LIBS_test_distributed nlohmann_json::nlohmann_json)
+set(SWARMFORM_TEST_LIBS_test_realtime nlohmann_json::nlohmann_json)
 file(GLOB SWARMFORM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${SWARMFORM_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -25,7 +26,8 @@ foreach(src ${SWARMFORM_TESTS})
     SWARMFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SWARMFORM_CLI="$<TARGET_FILE:swarmform>")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  if(name STREQUAL "test_distributed")  # dozens of processes each: one at a time
+  if(name STREQUAL "test_distributed" OR name STREQUAL "test_realtime")  # dozens of processes
+                                                                            # each: one at a time
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -34,6 +36,7 @@ endforeach()
 # The CLI and distributed tests run the programs: build them first.
 add_dependencies(test_cli swarmform)
 add_dependencies(test_distributed swarmform)
+add_dependencies(test_realtime swarmform)
 
 # The HTML player in headless Chromium (installed by scripts/setup).
 add_test(NAME Browser.PlayerDrawsAndSlides

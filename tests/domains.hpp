@@ -20,4 +20,7 @@ inline constexpr int kNoLeak = 120;      // tests/no_leak_test.sh
 inline constexpr int kNamespaces = 121;  // deploy/test_namespaces.sh
 inline constexpr int kManyCells = 122;
 inline constexpr int kNamespacesAtScale = 123;  // deploy/test_namespaces.sh, 2,000 robots
+inline constexpr int kRealtimeStopped = 124;
+inline constexpr int kRealtime500 = 125;
+inline constexpr int kRealtimeOverload = 126;
 }  // namespace swarmform::test_domain

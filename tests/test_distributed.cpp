@@ -15,53 +15,14 @@
 #include <thread>
 
 #include "domains.hpp"
+#include "process_helpers.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
+using namespace swarmform::test;
 namespace td = swarmform::test_domain;
 
 namespace {
-
-struct Result {
-  int code;
-  std::string output;  // stdout and stderr
-};
-
-Result shell(const std::string& cmd) {
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-std::string cli() { return SWARMFORM_CLI; }
-std::string bin(const std::string& program) {
-  return fs::path(SWARMFORM_CLI).parent_path() / program;
-}
-std::string scenario(const std::string& name) {
-  return std::string(SWARMFORM_SOURCE_DIR) + "/scenarios/" + name;
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("swarmform_dist_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-int processes_on_domain(int domain) {
-  // The bracket keeps pgrep from matching the shell that runs it.
-  return std::stoi(
-      shell("pgrep -fc -- '--domai[n] " + std::to_string(domain) + " ' || true").output);
-}
 
 // The reference: `swarmform sim` of the same scenario and seed.
 std::string sim_trajectory(const std::string& scen, const std::string& extra = "") {
@@ -123,60 +84,6 @@ TEST(Distributed, ManyCellsRunIsBitIdenticalToSim) {
       << "the distributed trajectory differs from swarmform sim's";
   EXPECT_EQ(processes_on_domain(td::kManyCells), 0) << "processes left behind";
 }
-
-// The realtime clock: robots move every dt of wall time on the latest data they have. The
-// formation must still complete, and no two robots may ever overlap.
-TEST(Distributed, RealtimeClockFormsZzuWithoutOverlaps) {
-  const fs::path dir = temp_dir("realtime");
-  const Result r = shell(cli() + " run " + scenario("zzu.yaml") +
-                         " --clock realtime --dds mixed --robots-per-agent 4 --groups-per-agent 2" +
-                         " --domain " + std::to_string(td::kRealtime) + " --out " + dir.string());
-  ASSERT_EQ(r.code, 0) << r.output;
-  const std::string report = read(dir / "report.json");
-  EXPECT_NE(report.find("\"formed\": true"), std::string::npos) << report;
-  EXPECT_NE(report.find("\"clock\": \"realtime\""), std::string::npos);
-  const auto at = report.find("\"min_robot_distance\": ");
-  ASSERT_NE(at, std::string::npos);
-  const double min_distance = std::stod(report.substr(at + 22));
-  EXPECT_GE(min_distance, 2.0) << "two robots of radius 1 overlapped";  // ZZU: radius 1
-  EXPECT_EQ(processes_on_domain(td::kRealtime), 0);
-}
-
-// Starts a long run (UNCC-600, which does not complete within the test) in the background;
-// its output goes to a file the test watches.
-struct Background {
-  pid_t pid = 0;
-  fs::path log;
-  Background(const std::string& args, const fs::path& dir) : log(dir / "run.log") {
-    fs::create_directories(dir);
-    pid = fork();
-    if (pid == 0) {
-      const std::string cmd = cli() + " " + args + " > " + log.string() + " 2>&1";
-      execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), nullptr);
-      _exit(127);
-    }
-  }
-  bool says(const std::string& text) const { return read(log).find(text) != std::string::npos; }
-  // Waits for the run to end; its exit code, or -1 after `limit`.
-  int wait_exit(std::chrono::seconds limit) {
-    const auto end = std::chrono::steady_clock::now() + limit;
-    while (std::chrono::steady_clock::now() < end) {
-      int status = 0;
-      if (waitpid(pid, &status, WNOHANG) == pid) {
-        pid = 0;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(20ms);
-    }
-    return -1;
-  }
-  ~Background() {
-    if (pid > 0) {
-      kill(pid, SIGKILL);
-      waitpid(pid, nullptr, 0);
-    }
-  }
-};
 
 // Kills (SIGKILL) or stops (SIGSTOP) one process of a running formation and checks that it is
 // noticed within 3 s, named with its role and id, and that everything ends with exit code 1.

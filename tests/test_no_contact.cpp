@@ -9,6 +9,8 @@
 
 #include "swarmform/controller.hpp"
 #include "swarmform/rng.hpp"
+#include "swarmform/scenario.hpp"
+#include "swarmform/step.hpp"
 
 using namespace swarmform;
 
@@ -115,6 +117,82 @@ TEST(NoContact, RandomValidSettingsNeverTouch) {
   }
   EXPECT_EQ(scenes, 200);
   EXPECT_GT(moved, 180);
+}
+
+// A realtime run: four "processes" of four robots each step when they like (one may run up to
+// five steps ahead of the slowest) on what they have heard of the others: each other robot's
+// state after a random one of its last four steps, at times one from the future of the
+// stepping robot. The robots of one process step together on the same states. Checked on
+// the step-indexed trajectory, over the whole of every step.
+TEST(NoContact, RobotsSteppingOnStaleOrEarlyStatesNeverTouch) {
+  Rng rng(1515);
+  int moved = 0, braked = 0;
+  const int scenes = 120, steps = 150;
+  for (int scene = 0; scene < scenes; ++scene) {
+    Scene s = random_scene(rng);
+    const auto& p = s.params;
+    const double r = p.robot_radius;
+    const std::size_t n = s.robots.size();
+    Scenario scenario;
+    scenario.obstacles = s.obstacles;
+    std::vector<std::vector<MovingDisk>> hist(n, std::vector<MovingDisk>{});
+    for (std::size_t i = 0; i < n; ++i) hist[i].push_back(s.robots[i]);
+    std::vector<int> done(4, 0);  // steps each process has taken
+    std::vector<int> known(n);
+    for (std::size_t i = 0; i < n; ++i) known[i] = static_cast<int>(i);
+    while (*std::min_element(done.begin(), done.end()) < steps) {
+      const int slowest = *std::min_element(done.begin(), done.end());
+      const auto a = static_cast<std::size_t>(rng.below(4));
+      if (done[a] >= steps || done[a] >= slowest + 5) continue;
+      const int k = done[a] + 1;
+      std::vector<MovingDisk> before(n);
+      std::vector<int> at(n);
+      Points before_goals(n), goals;
+      std::vector<int> ids;
+      for (std::size_t i = 0; i < n; ++i) {
+        const int latest = static_cast<int>(hist[i].size()) - 1;
+        at[i] = i / 4 == a ? k - 1 : std::max(0, latest - static_cast<int>(rng.below(4)));
+        before[i] = hist[i][static_cast<std::size_t>(at[i])];
+        before_goals[i] = s.goals[i];
+        if (i / 4 == a) {
+          ids.push_back(static_cast<int>(i));
+          goals.push_back(rng.uniform01() < 0.2 ? Vec2(before[i].position +
+                                                       Vec2(rng.uniform(-5, 5), rng.uniform(-5, 5)))
+                                                : s.goals[i]);
+        }
+      }
+      const RobotStepInput in{before, before_goals, known, StepMode{}, &at};
+      const auto after = step_robots(ids, goals, k, in, scenario, p);
+      for (std::size_t j = 0; j < ids.size(); ++j) {
+        const auto i = static_cast<std::size_t>(ids[j]);
+        ASSERT_LE(after[j].velocity.norm(), p.orca.max_speed * (1 + 1e-12));
+        ASSERT_LE((after[j].velocity - before[i].velocity).norm(),
+                  p.orca.max_accel * p.orca.dt * (1 + 1e-12));
+        braked += after[j].velocity.norm() < before[i].velocity.norm() - 1e-12;
+        hist[i].push_back(after[j]);
+      }
+      done[a] = k;
+    }
+    double travelled = 0;
+    for (std::size_t k = 1; k <= static_cast<std::size_t>(steps); ++k)
+      for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 move = hist[i][k].position - hist[i][k - 1].position;
+        travelled += move.norm();
+        for (std::size_t j = i + 1; j < n; ++j) {
+          const double d = closest_approach(hist[i][k - 1].position, move, hist[j][k - 1].position,
+                                            hist[j][k].position - hist[j][k - 1].position);
+          ASSERT_GE(d, 2 * r) << "scene " << scene << " step " << k << ": robots " << i << " and "
+                              << j << " came within " << d << " (2r = " << 2 * r << ")";
+        }
+        for (const Disk& o : s.obstacles)
+          ASSERT_GE(closest_approach(hist[i][k - 1].position, move, o.center, Vec2::Zero()),
+                    r + o.radius)
+              << "scene " << scene << " step " << k << ": robot " << i << " entered the obstacle";
+      }
+    moved += travelled > 16 * r;
+  }
+  EXPECT_GT(moved, scenes * 8 / 10);
+  EXPECT_GT(braked, 0);
 }
 
 TEST(NoContact, TheBrakingReachCoversWhatTwoRobotsCanCloseInAStep) {

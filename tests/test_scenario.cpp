@@ -95,6 +95,8 @@ TEST(Scenario, MalformedInputsNameFieldAndProblem) {
                        "patterns: []\n"),
                "patterns", "non-empty list");
   expect_error(g + "controller: {dt: 0}\n", "controller.dt", "greater than 0");
+  expect_error(g + "controller: {allow_contacts: sometimes}\n", "controller.allow_contacts",
+               "true or false");
   expect_error(g + "solver: {obstacle_sides: 3}\n", "solver.obstacle_sides", "between 4 and 64");
   expect_error(g + "solver: {max_nodes: 0}\n", "solver.max_nodes", "between 1");
 }

@@ -132,6 +132,41 @@ TEST(Sim, StepLimitIsReportedNotFormed) {
   EXPECT_EQ(res.steps, 10);
 }
 
+// A run in which robots touched is a failure that says where, unless the scenario allows it.
+// The controller never lets robots touch, so the bookkeeping is fed touching states by hand.
+TEST(Sim, AContactIsAFailureNamingTheStepAndTheDistance) {
+  Scenario s = scenario("tests/crossing4.yaml");  // radius 0.5
+  const Plan plan = make_plan(s, 1, Method::kGrouped);
+  SimResult res;
+  begin_run(res, s, plan, TrajectoryOptions{});
+  std::vector<MovingDisk> before(4), after(4);
+  for (std::size_t i = 0; i < 4; ++i) before[i].position = after[i].position = plan.starts[i];
+  const Points goals = plan.goal_of_robot();
+  record_step(res, s, before, after, goals, 1);
+  EXPECT_EQ(contact_failure(s, res), "");
+  after[1].position = after[0].position + Vec2(0.3, 0.4);  // 0.5 apart, 2r = 1
+  record_step(res, s, before, after, goals, 2);
+  after[1].position = after[0].position + Vec2(-1.2, 0);  // apart again
+  record_step(res, s, after, after, goals, 3);
+  EXPECT_EQ(res.contacts, 1u);
+  EXPECT_EQ(contact_failure(s, res),
+            "2 robots came within 0.5 of each other at step 2 (2r = 1; 1 contacts in all)");
+  after[2].position = after[0].position + Vec2(0, 0.9);
+  after[3].position = after[0].position + Vec2(0.9, 0);
+  record_step(res, s, after, after, goals, 4);
+  EXPECT_EQ(res.first_contact_step, 2);
+  s.controller.allow_contacts = true;
+  EXPECT_EQ(contact_failure(s, res), "");
+  // Three pairs at once.
+  SimResult three;
+  begin_run(three, s, plan, TrajectoryOptions{});
+  record_step(three, s, before, after, goals, 1);
+  s.controller.allow_contacts = false;
+  EXPECT_EQ(contact_failure(s, three),
+            "2 pairs of robots came closer than 2r = 1 at step 1 (the closest within 0.9; 2 "
+            "contacts in all)");
+}
+
 TEST(Sim, DeterministicAcrossRunsAndThreadCounts) {
   const Scenario s = scenario("zzu.yaml");
   const SimResult a = run(s, 7, Method::kGrouped, 1), b = run(s, 7, Method::kGrouped, 2),

@@ -22,7 +22,8 @@ std::vector<a::Message> samples() {
   c.failure = "robot agent 2 lost";
   return {a::Config{"zzu", "name: zzu\n", 42ull << 33, Method::kWhole, Clock::kRealtime, ""},
           a::Hello{3, {5, 6}, {{1.5, -2}, {3, 4.25}}},
-          a::GroupingMsg{{0, 1, 1}, {{0, 0}, {1, 1}, {2, 2}}, {{3, 3}, {4, 4}, {5, 5}}},
+          a::GroupingMsg{
+              {0, 1, 1}, {{0, 0}, {1, 1}, {2, 2}}, {{3, 3}, {4, 4}, {5, 5}}, 1765800000123456789},
           a::PlanMsg{1, {1, 2}, {{7, 8}, {9, 10}}}, c, a::Command{9, 2, {4, 0, 2}, 1},
           // The three copies of a robot agent's states: the coordinator's, group 2's, cell 3's.
           a::States{11,
@@ -31,7 +32,8 @@ std::vector<a::Message> samples() {
                     {MovingDisk{{1, 2}, {3, 4}}, MovingDisk{{-1, -2}, {1e-300, 0.1}}},
                     {{7, 8}, {9, 10}},
                     -1,
-                    -1},
+                    -1,
+                    1765800000987654321},
           a::States{12, 3, {5}, {MovingDisk{{1, 2}, {3, 4}}}, {{7, 8}}, 2, -1},
           a::States{13, 3, {6}, {MovingDisk{{-1, -2}, {1e-300, 0.1}}}, {{9, 10}}, -1, 3},
           a::Verdict{
@@ -51,7 +53,8 @@ bool same(const a::Message& x, const a::Message& y) {
         else if constexpr (std::is_same_v<T, a::Hello>)
           return l.agent == r.agent && l.robots == r.robots && l.starts == r.starts;
         else if constexpr (std::is_same_v<T, a::GroupingMsg>)
-          return l.group_of == r.group_of && l.starts == r.starts && l.goals == r.goals;
+          return l.group_of == r.group_of && l.starts == r.starts && l.goals == r.goals &&
+                 l.start_ns == r.start_ns;
         else if constexpr (std::is_same_v<T, a::PlanMsg>)
           return l.group == r.group && l.robots == r.robots && l.goals == r.goals;
         else if constexpr (std::is_same_v<T, a::Control>)
@@ -69,7 +72,7 @@ bool same(const a::Message& x, const a::Message& y) {
         else if constexpr (std::is_same_v<T, a::States>) {
           if (l.step != r.step || l.agent != r.agent || l.robots != r.robots ||
               l.states.size() != r.states.size() || l.goals != r.goals || l.group != r.group ||
-              l.cell != r.cell)
+              l.cell != r.cell || l.time_ns != r.time_ns)
             return false;
           for (std::size_t i = 0; i < l.states.size(); ++i)
             if (l.states[i].position != r.states[i].position ||

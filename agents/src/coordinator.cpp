@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "step_recorder.hpp"
@@ -40,22 +42,23 @@ std::vector<Message> Coordinator::handle(const Message& m) {
   if (step_ == 0 || done_ || s->step == 0) return {};
   check_states(*s, n_);
   const int sender = s->agent * static_cast<int>(plan_.groups.size()) + s->group;
-  if (clock_ == Clock::kRealtime) {
-    if (s->step <= live_.latest_step[sender]) return {};
-    live_.latest_step[sender] = s->step;
-    for (std::size_t i = 0; i < s->robots.size(); ++i) {
-      live_.states[static_cast<std::size_t>(s->robots[i])] = s->states[i];
-      live_.goals[static_cast<std::size_t>(s->robots[i])] = s->goals[i];
-    }
-    return {};
-  }
   if (s->step < step_ || !lock_.seen.first(s->step, sender)) return {};
   lock_.states.add(s->step, s->robots, s->states, s->goals);
+  if (clock_ == Clock::kRealtime && s->time_ns > 0) {
+    auto [it, fresh] = lock_.taken_ns.try_emplace(s->step, s->time_ns);
+    if (!fresh) it->second = std::min(it->second, s->time_ns);
+  }
   if (s->step == step_) lock_.heard[s->agent] += s->robots.size();
   std::vector<Message> out;
   while (!done_ && lock_.states.count(step_) >= n_) {
     lock_.states.take(step_, lock_.after, lock_.goals);
     lock_.seen.forget_before(step_ + 1);
+    if (const auto t = lock_.taken_ns.find(step_); t != lock_.taken_ns.end()) {
+      const double ms = static_cast<double>(wall_ns() - t->second) / 1e6;
+      age_.ms.add(static_cast<std::int64_t>(std::ceil(ms)));
+      age_.steps.add(static_cast<std::int64_t>(std::floor(ms / (scenario_.controller.dt * 1e3))));
+      lock_.taken_ns.erase(lock_.taken_ns.begin(), std::next(t));
+    }
     lock_.heard.clear();  // the next step's states come only after its verdict
     for (auto& msg : finish_step(lock_.after, lock_.goals)) out.push_back(std::move(msg));
   }
@@ -82,14 +85,17 @@ std::vector<Message> Coordinator::on_hello(const Hello& hello) {
   begin_run(result_, scenario_, plan_, options_.trajectory);
   current_.assign(n_, MovingDisk{});
   for (std::size_t i = 0; i < n_; ++i) current_[i].position = starts_[i];
-  live_.states = lock_.after = current_;
-  live_.goals = lock_.goals = result_.goal;
+  lock_.after = current_;
+  lock_.goals = result_.goal;
   recorder_ = std::make_unique<StepRecorder>(result_, scenario_, current_);
   judge_.emplace(scenario_);
   for (std::size_t i = 0; i < n_; ++i) everyone_.push_back(static_cast<int>(i));
   step_ = 1;
   started_at_ = std::chrono::steady_clock::now();
-  return {GroupingMsg{plan_.group_of_robot(), starts_, plan_.goal_of_robot()}};
+  // Realtime: step 1 a little later, when every process has the grouping.
+  constexpr std::int64_t kStartDelayNs = 300'000'000;
+  const std::int64_t start = clock_ == Clock::kRealtime ? wall_ns() + kStartDelayNs : 0;
+  return {GroupingMsg{plan_.group_of_robot(), starts_, plan_.goal_of_robot(), start}};
 }
 
 void Coordinator::on_plan(const PlanMsg& plan) {
@@ -107,10 +113,8 @@ std::vector<Message> Coordinator::finish_step(const std::vector<MovingDisk>& aft
                                               const Points& goals) {
   verdict_ = judge_->judge(step_, after, goals);
   std::vector<Message> out;
-  // Lock step: the robot agents wait for it. Realtime: only a single cell needs it, for the
-  // states it carries.
-  if (clock_ == Clock::kLockstep || cells_.count() == 1)
-    out.push_back(verdict_message(after, goals));
+  // Lock step: the robot agents wait for it. Realtime: nobody does.
+  if (clock_ == Clock::kLockstep) out.push_back(verdict_message(after, goals));
   recorder_->push(after, goals, step_);
   current_ = after;
   if (!verdict_.formed && !verdict_.limit) {
@@ -134,7 +138,6 @@ Verdict Coordinator::verdict_message(const std::vector<MovingDisk>& after,
   v.step = step_;
   v.last = verdict_.formed || verdict_.limit;
   v.next = verdict_.next;
-  if (clock_ == Clock::kRealtime) v.next = StepMode{};  // realtime runs do not break stalls
   if (cells_.count() == 1) {
     v.states = after;
     v.goals = goals;
@@ -174,18 +177,6 @@ std::string Coordinator::progress() const {
   if (step_ == 0) return fmt::format("coordinator: waiting for {}", waiting_for());
   return fmt::format("coordinator: step {:>6}  {:>5}/{} robots at their goals", step_,
                      verdict_.at_goal_count, n_);
-}
-
-// ---------------------------------------------------------------------------- realtime
-
-std::chrono::microseconds Coordinator::tick_period() const {
-  return realtime_period(scenario_.controller.dt, clock_);
-}
-
-// Every dt, the latest state of every robot is the swarm after step_.
-std::vector<Message> Coordinator::tick() {
-  if (done_ || step_ == 0) return {};
-  return finish_step(live_.states, live_.goals);
 }
 
 }  // namespace swarmform::agents

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -50,7 +51,11 @@ class GroupAgent::Steering {
     if (clock_ == Clock::kRealtime) {
       if (s.step <= live_.latest_step[s.agent]) return;
       live_.latest_step[s.agent] = s.step;
-      for (std::size_t i : at) before_[static_cast<std::size_t>(s.robots[i])] = s.states[i];
+      if (live_.time_ns.empty()) live_.time_ns.assign(n_, 0);
+      for (std::size_t i : at) {
+        before_[static_cast<std::size_t>(s.robots[i])] = s.states[i];
+        live_.time_ns[static_cast<std::size_t>(s.robots[i])] = s.time_ns;
+      }
       return;
     }
     if (s.step < next_ - 1 || !lock_.seen.first(s.step, s.agent)) return;
@@ -85,6 +90,18 @@ class GroupAgent::Steering {
   // after the last step is never used: the coordinator judges.
   Command command() { return Command{next_++, group_, controller_->assign(before_), host_}; }
 
+  // Realtime: the age of its robots' states it commands from.
+  void add_age(DataAge& age, std::int64_t now_ns, double dt) const {
+    if (!controller_ || live_.time_ns.empty()) return;
+    for (int id : controller_->group().robots) {
+      const std::int64_t t = live_.time_ns[static_cast<std::size_t>(id)];
+      if (t == 0) continue;
+      const double ms = static_cast<double>(now_ns - t) / 1e6;
+      age.ms.add(static_cast<std::int64_t>(std::ceil(ms)));
+      age.steps.add(static_cast<std::int64_t>(std::floor(ms / (dt * 1e3))));
+    }
+  }
+
  private:
   const Scenario& scenario_;
   int group_, host_;
@@ -100,7 +117,8 @@ class GroupAgent::Steering {
     SeenOnce seen;
   } lock_;
   struct Realtime {
-    std::map<int, int> latest_step;  // robot agent -> its latest step
+    std::map<int, int> latest_step;     // robot agent -> its latest step
+    std::vector<std::int64_t> time_ns;  // by robot id: when its latest state was taken
   } live_;
 };
 
@@ -206,7 +224,11 @@ std::chrono::microseconds GroupAgent::tick_period() const {
 std::vector<Message> GroupAgent::tick() {
   if (done_ || group_of_.empty()) return {};
   std::vector<Steering*> all;
-  for (auto& s : groups_) all.push_back(s.get());
+  const std::int64_t now = wall_ns();
+  for (auto& s : groups_) {
+    all.push_back(s.get());
+    s->add_age(age_, now, scenario_.controller.dt);
+  }
   return commands(all);
 }
 

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -56,10 +58,7 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
   } else if (const auto* v = std::get_if<Verdict>(&m)) {
     if (v->robots.size() != v->states.size() || v->robots.size() != v->goals.size())
       throw std::runtime_error("malformed Verdict message");
-    if (clock_ == Clock::kRealtime)
-      take_latest(v->robots, v->states, v->goals, v->step);
-    else if (v->step >= step_ - 1)
-      lock_.verdicts.emplace(v->step, *v);
+    if (clock_ == Clock::kLockstep && v->step >= step_ - 1) lock_.verdicts.emplace(v->step, *v);
   }
   return clock_ == Clock::kLockstep ? try_step() : std::vector<Message>{};
 }
@@ -68,8 +67,10 @@ std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
   if (!group_of_.empty()) return {};
   if (g.group_of.size() != n_ || g.starts.size() != n_ || g.goals.size() != n_)
     throw std::runtime_error("malformed Grouping message");
-  for (int id : robots_) {
-    group_of_.push_back(g.group_of[static_cast<std::size_t>(id)]);
+  for (std::size_t j = 0; j < robots_.size(); ++j) {
+    const auto id = static_cast<std::size_t>(robots_[j]);
+    live_.goals[j] = g.goals[id];  // realtime: the plan's goals until the first command
+    group_of_.push_back(g.group_of[id]);
     group_goals_[group_of_.back()];  // one entry per group of my robots
   }
   for (std::size_t i = 0; i < n_; ++i) {
@@ -85,11 +86,23 @@ std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
   before_goals_ = g.starts;
   known_.resize(n_);
   for (std::size_t i = 0; i < n_; ++i) known_[i] = static_cast<int>(i);
-  live_.step_of.assign(n_, 0);
   std::vector<Message> out;
-  if (cells_.count() > 1) {
+  const bool realtime = clock_ == Clock::kRealtime;
+  if (cells_.count() > 1 || realtime) {
     interest_ = cells_of_interest();
     out.push_back(Interest{interest_});
+  }
+  if (realtime) {  // every robot in the cells it reads is at its start after step 0
+    live_.origin = std::chrono::steady_clock::now() +
+                   std::chrono::nanoseconds(g.start_ns > 0 ? g.start_ns - wall_ns() : 0);
+    live_.heard.resize(n_);
+    live_.latest.assign(n_, -1);
+    live_.steps.assign(n_, -1);
+    live_.reading.assign(static_cast<std::size_t>(cells_.count()), 0);
+    for (int c : interest_) live_.reading[static_cast<std::size_t>(c)] = 1;
+    for (std::size_t i = 0; i < n_; ++i)
+      if (live_.reading[static_cast<std::size_t>(cells_.cell_of(g.starts[i]))])
+        hear(static_cast<int>(i), Heard{0, before_[i], g.starts[i], 0});
   }
   for (const auto& m : std::exchange(early_, {}))
     for (auto& o : handle(m)) out.push_back(std::move(o));
@@ -115,7 +128,7 @@ void RobotAgent::on_command(const Command& c) {
 
 void RobotAgent::on_neighbours(const States& s) {
   if (s.cell >= cells_.count()) throw std::runtime_error("States names an unknown cell");
-  if (clock_ == Clock::kRealtime) return take_latest(s.robots, s.states, s.goals, s.step);
+  if (clock_ == Clock::kRealtime) return take_latest(s);
   if (s.step < step_ - 1 || !lock_.seen_cells.first(s.step, s.agent * cells_.count() + s.cell))
     return;
   lock_.neighbours.add(s.step, s.robots, s.states, s.goals);
@@ -126,7 +139,11 @@ void RobotAgent::on_neighbours(const States& s) {
 
 std::vector<int> RobotAgent::cells_of_interest() const {
   std::vector<char> near;
-  const double reach = step_reach(params_);
+  // Realtime: a robot entering a newly read cell is heard once its reader is matched; within
+  // kMatchS two robots close at most 2 V_p kMatchS.
+  constexpr double kMatchS = 0.5;
+  const double reach = step_reach(params_) +
+                       (clock_ == Clock::kRealtime ? 2 * params_.orca.max_speed * kMatchS : 0.0);
   for (int id : robots_)
     cells_.cells_near(before_[static_cast<std::size_t>(id)].position, reach, near);
   std::vector<int> cells;
@@ -136,9 +153,18 @@ std::vector<int> RobotAgent::cells_of_interest() const {
 }
 
 std::vector<Message> RobotAgent::step_mine(const Points& goals, StepMode mode) {
-  const RobotStepInput in{before_, before_goals_, known_, mode};
+  const bool realtime = clock_ == Clock::kRealtime;
+  const RobotStepInput in{before_, before_goals_, known_, mode, realtime ? &live_.steps : nullptr};
   const std::vector<MovingDisk> after =
       step_robots(robots_, goals, step_, in, scenario_, params_, pool_.get());
+  // Realtime: a robot that leaves a cell is sent there once more, so that its readers know
+  // it has gone (and forget it) rather than keep it as a robot gone silent.
+  std::vector<int> left(robots_.size(), -1);
+  if (realtime)
+    for (std::size_t j = 0; j < robots_.size(); ++j) {
+      const int was = cells_.cell_of(before_[static_cast<std::size_t>(robots_[j])].position);
+      if (was != cells_.cell_of(after[j].position)) left[j] = was;
+    }
   for (std::size_t j = 0; j < robots_.size(); ++j) {
     before_[static_cast<std::size_t>(robots_[j])] = after[j];
     before_goals_[static_cast<std::size_t>(robots_[j])] = goals[j];
@@ -152,16 +178,21 @@ std::vector<Message> RobotAgent::step_mine(const Points& goals, StepMode mode) {
     s.states.push_back(after[j]);
     s.goals.push_back(goals[j]);
   };
-  const bool cells = cells_.count() > 1;
+  const bool cells = cells_.count() > 1 || realtime;
   if (cells) mine_per_cell_.assign(static_cast<std::size_t>(cells_.count()), 0);
+  const std::int64_t now = wall_ns();
   for (std::size_t j = 0; j < robots_.size(); ++j) {
     const auto host = host_of_.find(group_of_[j]);
     const int g = host == host_of_.end() ? group_of_[j] : host->second;
-    add(by_group.try_emplace(g, States{step_, agent_, {}, {}, {}, g, -1}).first->second, j);
+    add(by_group.try_emplace(g, States{step_, agent_, {}, {}, {}, g, -1, now}).first->second, j);
     if (!cells) continue;
     const int c = cells_.cell_of(after[j].position);
     ++mine_per_cell_[static_cast<std::size_t>(c)];
-    add(by_cell.try_emplace(c, States{step_, agent_, {}, {}, {}, -1, c}).first->second, j);
+    add(by_cell.try_emplace(c, States{step_, agent_, {}, {}, {}, -1, c, now}).first->second, j);
+    if (left[j] >= 0)
+      add(by_cell.try_emplace(left[j], States{step_, agent_, {}, {}, {}, -1, left[j], now})
+              .first->second,
+          j);
   }
   std::vector<Message> out;
   for (auto& [g, s] : by_group) out.push_back(std::move(s));
@@ -170,6 +201,10 @@ std::vector<Message> RobotAgent::step_mine(const Points& goals, StepMode mode) {
     if (auto interest = cells_of_interest(); interest != interest_) {
       interest_ = std::move(interest);
       out.push_back(Interest{interest_});
+      if (realtime) {
+        live_.reading.assign(live_.reading.size(), 0);
+        for (int c : interest_) live_.reading[static_cast<std::size_t>(c)] = 1;
+      }
     }
   }
   ++step_;
@@ -250,25 +285,88 @@ std::chrono::microseconds RobotAgent::tick_period() const {
   return realtime_period(scenario_.controller.dt, clock_);
 }
 
-void RobotAgent::take_latest(const std::vector<int>& robots, const std::vector<MovingDisk>& states,
-                             const Points& goals, int step) {
-  if (live_.step_of.empty()) return;
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    const auto id = static_cast<std::size_t>(robots[i]);
-    if (slot_.count(robots[i]) || step <= live_.step_of[id]) continue;  // mine are exact
-    live_.step_of[id] = step;
-    before_[id] = states[i];
-    before_goals_[id] = goals[i];
+void RobotAgent::hear(int robot, const Heard& h) {
+  auto& ring = live_.heard[static_cast<std::size_t>(robot)];
+  if (ring.empty()) ring.resize(kHistory);
+  Heard& slot = ring[static_cast<std::size_t>(h.step % kHistory)];
+  if (slot.step < h.step) slot = h;
+  int& latest = live_.latest[static_cast<std::size_t>(robot)];
+  latest = std::max(latest, h.step);
+}
+
+void RobotAgent::take_latest(const States& s) {
+  if (live_.latest.empty()) return;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const auto id = static_cast<std::size_t>(s.robots[i]);
+    if (slot_.count(s.robots[i]) || s.step <= live_.latest[id] - kHistory) continue;
+    // Its newest state is in a cell this agent does not read: it has gone, and will be heard
+    // again when it comes back into one.
+    if (s.step >= live_.latest[id] &&
+        !live_.reading[static_cast<std::size_t>(cells_.cell_of(s.states[i].position))]) {
+      live_.latest[id] = -1;
+      live_.heard[id].clear();
+      continue;
+    }
+    hear(s.robots[i], Heard{s.step, s.states[i], s.goals[i], s.time_ns});
   }
 }
 
-// One step of my robots with what I know now: my robots exact, the others as last heard.
+// Each robot heard, at the state that bounds its path at step k best: after k - 1 (exact),
+// else the least uncertain one heard (orca.hpp bound_stale).
+void RobotAgent::prepare_realtime_step(std::int64_t now_ns) {
+  const int k = step_;
+  known_ = robots_;
+  for (int id : robots_) live_.steps[static_cast<std::size_t>(id)] = k - 1;
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (live_.latest[i] < 0 || slot_.count(static_cast<int>(i))) continue;
+    const Heard& newest = live_.heard[i][static_cast<std::size_t>(live_.latest[i] % kHistory)];
+    if (!live_.reading[static_cast<std::size_t>(cells_.cell_of(newest.state.position))]) {
+      live_.latest[i] = -1;  // in a cell no longer read: farther than a step's reach
+      live_.heard[i].clear();
+      continue;
+    }
+    const Heard* best = nullptr;
+    double least = 0;
+    for (const Heard& h : live_.heard[i]) {
+      if (h.step < 0) continue;
+      if (h.step == k - 1) {
+        best = &h;
+        break;
+      }
+      const double u = bound_stale(h.state, k - 1 - h.step, params_.orca).uncertainty;
+      if (!best || u < least) best = &h, least = u;
+    }
+    if (!best) continue;
+    known_.push_back(static_cast<int>(i));
+    before_[i] = best->state;
+    before_goals_[i] = best->goal;
+    live_.steps[i] = best->step;
+    // The age of the newest state heard of it.
+    live_.age.steps.add(k - 1 - live_.latest[i]);
+    if (newest.time_ns > 0) {
+      const double ms = static_cast<double>(now_ns - newest.time_ns) / 1e6;
+      live_.age.ms.add(static_cast<std::int64_t>(std::ceil(ms)));
+    }
+  }
+  std::sort(known_.begin(), known_.end());
+}
+
+// The steps due by now (one a tick, a few more when behind the wall clock), each on what it
+// has heard: its own robots exact, the others as prepare_realtime_step bounds them.
 std::vector<Message> RobotAgent::tick() {
   if (done_ || group_of_.empty()) return {};
-  known_.clear();
-  for (std::size_t i = 0; i < n_; ++i)
-    if (live_.step_of[i] >= 0) known_.push_back(static_cast<int>(i));
-  return step_mine(live_.goals, StepMode{});
+  const auto now = std::chrono::steady_clock::now();
+  const auto dt = std::chrono::duration<double>(scenario_.controller.dt);
+  // Steps due: step 1 at the origin, step k at origin + (k - 1) dt (a quarter-step early
+  // counts: ticks come every dt, a little late).
+  const int due = 1 + static_cast<int>(std::floor((now - *live_.origin) / dt + 0.25));
+  std::vector<Message> out;
+  for (int taken = 0; taken < kCatchUp && step_ <= due && !done_; ++taken) {
+    live_.age.behind.add(due - step_);
+    prepare_realtime_step(wall_ns());
+    for (auto& m : step_mine(live_.goals, StepMode{})) out.push_back(std::move(m));
+  }
+  return out;
 }
 
 }  // namespace swarmform::agents

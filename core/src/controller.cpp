@@ -121,13 +121,15 @@ Vec2 keep_right(const Vec2& v) {
 
 MovingDisk robot_step(std::size_t self, int step, const std::vector<MovingDisk>& robots,
                       const NeighborGrid& grid, const std::vector<Disk>& obstacles,
-                      const Vec2& preferred, const ControllerParams& params) {
+                      const Vec2& preferred, const ControllerParams& params,
+                      const StaleView* stale) {
   thread_local std::vector<int> neighbors;
-  grid.near(self, params.orca.neighbor_dist, params.orca.max_neighbors, contact_reach(params.orca),
-            &neighbors);
+  grid.near(self, params.orca.neighbor_dist, params.orca.max_neighbors,
+            contact_reach(params.orca) + (stale ? stale->largest : 0), &neighbors);
   MovingDisk next;
   const Vec2 want = nudge(preferred, self, step, params.orca.max_speed);
-  const OrcaProgram program(self, robots, neighbors, obstacles, params.orca);
+  const OrcaProgram program(self, robots, neighbors, obstacles, params.orca,
+                            stale ? &stale->uncertainty : nullptr);
   next.velocity = program.solve(want);
   if (obstructed(robots[self].velocity, want, next.velocity, params.orca))
     next.velocity = program.solve(keep_right(want));

@@ -270,6 +270,27 @@ double Braking::speed_for(double ratio, double cap) const {
   return lo;
 }
 
+// Robot j's state after step s is (p, v); step k is computed, lag e = k - 1 - s. Its path at
+// step k starts at p_{k-1} and reaches g(v_k) = reach(|v_k|) v_k / |v_k|. Each step changes
+// a velocity by at most q = a tau, so |v_k - v| <= (e + 1) q (later: (s - k) q), and p_{k-1}
+// is within tau q (1 + 2 + ... ) of p + e tau v. g is Lipschitz with reach' <= tau + S / a
+// for speeds up to S. Both ends of the true path are then within the bound of the ends of
+// the path from (p + e tau v, v), hence all of it (docs/method.md 6.3c).
+StaleBound bound_stale(const MovingDisk& state, int lag, const OrcaParams& p) {
+  const double q = p.max_accel * p.dt;
+  const double speed = state.velocity.norm();
+  const double e = std::abs(lag);
+  const double terms = lag > 0 ? e * (e + 1) / 2 : e * (e - 1) / 2;
+  const double dv = std::min(lag >= 0 ? (e + 1) * q : (e - 1) * q, speed + p.max_speed);
+  const double shift = std::min(p.dt * q * terms, e * p.dt * (speed + p.max_speed));
+  const double top = std::min(p.max_speed, speed + dv);
+  StaleBound b;
+  b.estimate.position = state.position + (lag * p.dt) * state.velocity;
+  b.estimate.velocity = state.velocity;
+  b.uncertainty = shift + (p.dt + top / p.max_accel) * dv;
+  return b;
+}
+
 namespace {
 double contact_radius(const OrcaParams& p) {
   return p.contact_radius > 0 ? p.contact_radius : p.radius;
@@ -295,15 +316,22 @@ namespace {
 // is at most per_speed(S) v'.n, so "|v'| <= S and v'.n <= share / per_speed(S)" suffices: a
 // half-plane, and the speed disk shrunk to S. S is the speed reachable this step, lowered where
 // needed so that braking on (v_b) stays allowed: the constraints can always all hold.
+//
+// A stale neighbour (docs/method.md 6.3c) has no shared slab: its new path is only known to lie
+// within `uncertainty` of its estimate's, so i keeps its new path 2r clear of all of that
+// (the whole gap is i's), or, if that cannot be, brakes on: then i's path is within its old
+// one, which the neighbour keeps clear of by either rule.
 struct Limits {
   double speed_cap = 0;
   Vec2 braking{0, 0};  // v_b, always allowed
+  bool must_brake = false;
 };
 
 // Appends the no-contact half-planes to `lines`.
 Limits no_contact_limits(std::size_t self, const std::vector<MovingDisk>& robots,
                          const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
-                         const OrcaParams& p, std::vector<Line>* lines) {
+                         const OrcaParams& p, const std::vector<double>* uncertainty,
+                         std::vector<Line>* lines) {
   const double contact = contact_radius(p);
   const Braking brake{p.dt, p.max_accel};
   auto path = [&](const MovingDisk& r) {
@@ -328,6 +356,17 @@ Limits no_contact_limits(std::size_t self, const std::vector<MovingDisk>& robots
   // `first` is the segment of the lower id, so both robots of a pair compute the same points.
   auto add = [&](const Segment& other, bool mine_first, double needed, double part) {
     Vec2 c_mine, c_other;
+    if (part == 0) {  // a stale neighbour: all of the gap, or brake on
+      closest_points(mine, other, &c_mine, &c_other);
+      const Vec2 n = c_other - c_mine;
+      const double d = n.norm();
+      if (d < needed) {
+        out.must_brake = true;
+        return;
+      }
+      sides.push_back({n / d, std::max(0.0, (c_mine - me.position).dot(n / d)) + (d - needed)});
+      return;
+    }
     if (mine_first)
       closest_points(mine, other, &c_mine, &c_other);
     else
@@ -345,9 +384,19 @@ Limits no_contact_limits(std::size_t self, const std::vector<MovingDisk>& robots
   };
   const double reach = brake.reach(p.max_speed);
   for (int j : neighbors) {
-    const MovingDisk& other = robots[static_cast<std::size_t>(j)];
-    if ((other.position - me.position).norm() > 2 * contact + 2 * reach) continue;
-    add(path(other), static_cast<std::size_t>(j) > self, 2 * contact * (1 + 1e-9), 0.5);
+    const auto k = static_cast<std::size_t>(j);
+    const MovingDisk& other = robots[k];
+    const double rho = uncertainty ? (*uncertainty)[k] : -1;
+    if ((other.position - me.position).norm() > 2 * contact + 2 * reach + std::max(0.0, rho))
+      continue;
+    if (rho < 0) {
+      add(path(other), k > self, 2 * contact * (1 + 1e-9), 0.5);
+    } else {  // its estimated path at this step: one step at its velocity, then braking
+      const double s = other.velocity.norm();
+      const Vec2 end =
+          s > 0 ? Vec2(other.position + other.velocity * brake.per_speed(s)) : other.position;
+      add(Segment{other.position, end}, true, (2 * contact + rho) * (1 + 1e-9), 0);
+    }
   }
   for (const Disk& o : obstacles) {
     if ((o.center - me.position).norm() > contact + o.radius + reach) continue;
@@ -378,11 +427,13 @@ bool satisfies(const Vec2& v, const std::vector<Line>& lines, std::size_t count,
 
 OrcaProgram::OrcaProgram(std::size_t self, const std::vector<MovingDisk>& robots,
                          const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
-                         const OrcaParams& p) {
+                         const OrcaParams& p, const std::vector<double>* uncertainty) {
   const MovingDisk& me = robots[self];
   lines_.reserve(obstacles.size() * 2 + neighbors.size() * 3);
-  const Limits limits = no_contact_limits(self, robots, neighbors, obstacles, p, &lines_);
+  const Limits limits =
+      no_contact_limits(self, robots, neighbors, obstacles, p, uncertainty, &lines_);
   braking_ = limits.braking;
+  must_brake_ = limits.must_brake;
   lens_ = VelocityLens{Vec2::Zero(), limits.speed_cap, me.velocity, p.max_accel * p.dt};
   safe_ = lines_.size();
   const double contact = contact_radius(p);
@@ -410,6 +461,7 @@ OrcaProgram::OrcaProgram(std::size_t self, const std::vector<MovingDisk>& robots
 }
 
 Vec2 OrcaProgram::solve(const Vec2& preferred) const {
+  if (must_brake_) return braking_;
   Vec2 result;
   const std::size_t failed = program2(lines_, lens_, preferred, false, &result);
   if (failed >= hard_ && failed < lines_.size()) {

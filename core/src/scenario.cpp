@@ -172,7 +172,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
     r.map(c, "controller",
           {"dt", "goal_tolerance", "max_steps", "time_horizon", "obstacle_time_horizon",
            "neighbor_dist", "max_neighbors", "safety_margin", "gain_distance", "reassign",
-           "stall_steps"});
+           "stall_steps", "allow_contacts"});
     auto& k = s.controller;
     auto pos = [&](const char* key, double& out) {
       if (c[key]) out = r.positive(c[key], std::string("controller.") + key);
@@ -198,6 +198,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
         r.fail("controller.safety_margin", c["safety_margin"], "must be between 0 and 1");
     }
     if (c["reassign"]) k.reassign = r.boolean(c["reassign"], "controller.reassign");
+    if (c["allow_contacts"])
+      k.allow_contacts = r.boolean(c["allow_contacts"], "controller.allow_contacts");
   }
   if (const YAML::Node sv = root["solver"]) {
     r.map(sv, "solver",

@@ -65,6 +65,7 @@ void begin_run(SimResult& res, const Scenario& scenario, const Plan& plan,
   res.goal = plan.goal_of_robot();
   res.min_robot_distance = min_pairwise_distance(plan.starts);
   res.contacts = res.penetrations = 0;
+  res.first_contact_step = res.first_penetration_step = 0;
   res.min_obstacle_clearance = clearance(plan.starts, scenario.obstacles, scenario.robots.radius);
   res.trajectory_options = trajectory;
   res.trajectory_every = std::max(1, trajectory.every);
@@ -89,11 +90,39 @@ void record_step(SimResult& res, const Scenario& scenario, const std::vector<Mov
   const PairSpacing spacing = pair_spacing(positions, 2 * scenario.robots.radius);
   res.min_robot_distance = std::min(res.min_robot_distance, spacing.least);
   res.contacts += spacing.closer;
+  if (spacing.closer > 0 && res.first_contact_step == 0) {
+    res.first_contact_step = step;
+    res.first_contact_pairs = spacing.closer;
+    res.first_contact_distance = spacing.least;
+  }
+  const std::size_t inside = res.penetrations;
   res.min_obstacle_clearance =
       std::min(res.min_obstacle_clearance,
                clearance(positions, scenario.obstacles, scenario.robots.radius, &res.penetrations));
+  if (res.penetrations > inside && res.first_penetration_step == 0)
+    res.first_penetration_step = step;
   keep(res, step, after);
   res.steps = step;
+}
+
+std::string contact_failure(const Scenario& scenario, const SimResult& res) {
+  if (scenario.controller.allow_contacts) return "";
+  if (res.first_contact_step > 0)
+    return res.first_contact_pairs == 1
+               ? fmt::format(
+                     "2 robots came within {:.4g} of each other at step {} (2r = {:.4g}; "
+                     "{} contacts in all)",
+                     res.first_contact_distance, res.first_contact_step, 2 * scenario.robots.radius,
+                     res.contacts)
+               : fmt::format(
+                     "{} pairs of robots came closer than 2r = {:.4g} at step {} (the "
+                     "closest within {:.4g}; {} contacts in all)",
+                     res.first_contact_pairs, 2 * scenario.robots.radius, res.first_contact_step,
+                     res.first_contact_distance, res.contacts);
+  if (res.first_penetration_step > 0)
+    return fmt::format("a robot entered an obstacle at step {} ({} robot-steps inside in all)",
+                       res.first_penetration_step, res.penetrations);
+  return "";
 }
 
 void end_run(SimResult& res, const std::vector<MovingDisk>& final_state,
@@ -188,6 +217,9 @@ nlohmann::json report_json(const Scenario& scenario, const Plan& plan, const Sim
                                     : nlohmann::json();
   j["contacts"] = res.contacts;
   j["obstacle_penetrations"] = res.penetrations;
+  if (res.first_contact_step > 0) j["first_contact_step"] = res.first_contact_step;
+  if (res.first_penetration_step > 0) j["first_penetration_step"] = res.first_penetration_step;
+  if (auto why = contact_failure(scenario, res); !why.empty()) j["failure"] = why;
   j["max_speed"] = res.max_speed;
   j["max_accel"] = res.max_accel;
   j["stalls"] = res.stalls;

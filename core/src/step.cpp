@@ -70,7 +70,26 @@ double step_reach(const ControllerParams& params) {
 std::vector<MovingDisk> step_robots(const std::vector<int>& ids, const Points& goals, int step,
                                     const RobotStepInput& in, const Scenario& scenario,
                                     const ControllerParams& params, ThreadPool* pool) {
-  const NeighborGrid grid(in.before, in.known, params.orca.neighbor_dist);
+  // Realtime: the robots heard at another step than k-1 as estimates with an uncertainty.
+  thread_local std::vector<MovingDisk> estimates;
+  thread_local std::vector<double> uncertainty;
+  double largest = 0;
+  if (in.steps) {
+    estimates = in.before;
+    uncertainty.assign(in.before.size(), -1);
+    for (int id : in.known) {
+      const auto i = static_cast<std::size_t>(id);
+      const int lag = step - 1 - (*in.steps)[i];
+      if (lag == 0) continue;
+      const StaleBound b = bound_stale(in.before[i], lag, params.orca);
+      estimates[i] = b.estimate;
+      uncertainty[i] = b.uncertainty;
+      largest = std::max(largest, b.uncertainty);
+    }
+  }
+  const std::vector<MovingDisk>& robots = in.steps ? estimates : in.before;
+  const StaleView view{uncertainty, largest};
+  const NeighborGrid grid(robots, in.known, params.orca.neighbor_dist);
   ControllerParams p = params;
   p.steer_around = !in.mode.breaking;  // a stall may come from steering itself
   auto at_goal = [&](std::size_t id) {
@@ -81,7 +100,8 @@ std::vector<MovingDisk> step_robots(const std::vector<int>& ids, const Points& g
     const auto id = static_cast<std::size_t>(ids[j]);
     Vec2 pref = preferred_velocity(in.before[id].position, goals[j], scenario.obstacles, p);
     if (in.mode.breaking) pref = break_symmetry(id, pref, at_goal(id), in.mode.stalls);
-    after[j] = robot_step(id, step, in.before, grid, scenario.obstacles, pref, p);
+    after[j] =
+        robot_step(id, step, robots, grid, scenario.obstacles, pref, p, in.steps ? &view : nullptr);
   };
   if (pool)
     pool->parallel_for(ids.size(), one);

@@ -27,17 +27,26 @@ void DdsBus::follow_my_groups(const std::vector<agents::Message>& messages) {
 }
 
 void write_wire_counts(const std::string& path, agents::Role role, int id, int steps,
-                       const WireCounts& c) {
+                       const WireCounts& c, const agents::DataAge* age) {
+  nlohmann::json j{{"role", agents::role_name(role)},
+                   {"id", id},
+                   {"steps", steps},
+                   {"samples_written", c.samples_written},
+                   {"bytes_written", c.bytes_written},
+                   {"samples_read", c.samples_read},
+                   {"bytes_read", c.bytes_read}};
+  auto tally = [](const agents::Tally& t) {
+    nlohmann::json pairs = nlohmann::json::array();
+    for (const auto& [value, count] : t.counts()) pairs.push_back({value, count});
+    return pairs;
+  };
+  if (age && age->steps.total() + age->behind.total() > 0) {
+    j["age_steps"] = tally(age->steps);
+    j["age_ms"] = tally(age->ms);
+    j["behind"] = tally(age->behind);
+  }
   std::ofstream f(path);
-  f << nlohmann::json{{"role", agents::role_name(role)},
-                      {"id", id},
-                      {"steps", steps},
-                      {"samples_written", c.samples_written},
-                      {"bytes_written", c.bytes_written},
-                      {"samples_read", c.samples_read},
-                      {"bytes_read", c.bytes_read}}
-           .dump()
-    << "\n";
+  f << j.dump() << "\n";
   if (!f) throw InputError(path, "--stats", "cannot write the file");
 }
 

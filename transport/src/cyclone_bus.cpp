@@ -100,9 +100,10 @@ void to_wire(const a::GroupingMsg& m, swarmform_wire_Grouping& o, Scratch& s) {
   lend(o.group_of, m.group_of, s);
   lend(o.starts, m.starts, s);
   lend(o.goals, m.goals, s);
+  o.start_ns = m.start_ns;
 }
 a::GroupingMsg from_wire(const swarmform_wire_Grouping& o) {
-  return {ints(o.group_of), points(o.starts), points(o.goals)};
+  return {ints(o.group_of), points(o.starts), points(o.goals), o.start_ns};
 }
 
 void to_wire(const a::PlanMsg& m, swarmform_wire_GroupPlan& o, Scratch& s) {
@@ -148,9 +149,11 @@ void to_wire(const a::States& m, swarmform_wire_RobotStates& o, Scratch& s) {
   lend(o.goals, m.goals, s);
   o.group = m.group;
   o.cell = m.cell;
+  o.time_ns = m.time_ns;
 }
 a::States from_wire(const swarmform_wire_RobotStates& o) {
-  return {o.step, o.agent, ints(o.robots), motions(o.states), points(o.goals), o.group, o.cell};
+  return {o.step,          o.agent, ints(o.robots), motions(o.states),
+          points(o.goals), o.group, o.cell,         o.time_ns};
 }
 
 void to_wire(const a::Verdict& m, swarmform_wire_Verdict& o, Scratch& s) {

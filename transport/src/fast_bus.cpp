@@ -84,9 +84,10 @@ void to_wire(const a::GroupingMsg& m, w::Grouping& o) {
   o.group_of(m.group_of);
   o.starts(wire(m.starts));
   o.goals(wire(m.goals));
+  o.start_ns(m.start_ns);
 }
 a::GroupingMsg from_wire(const w::Grouping& o) {
-  return {o.group_of(), plain(o.starts()), plain(o.goals())};
+  return {o.group_of(), plain(o.starts()), plain(o.goals()), o.start_ns()};
 }
 
 void to_wire(const a::PlanMsg& m, w::GroupPlan& o) {
@@ -147,10 +148,11 @@ void to_wire(const a::States& m, w::RobotStates& o) {
   o.goals(wire(m.goals));
   o.group(m.group);
   o.cell(m.cell);
+  o.time_ns(m.time_ns);
 }
 a::States from_wire(const w::RobotStates& o) {
   return {o.step(),         o.agent(), o.robots(), plain(o.states()),
-          plain(o.goals()), o.group(), o.cell()};
+          plain(o.goals()), o.group(), o.cell(),   o.time_ns()};
 }
 
 void to_wire(const a::Verdict& m, w::Verdict& o) {

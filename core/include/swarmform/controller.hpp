@@ -52,11 +52,20 @@ bool obstructed(const Vec2& velocity, const Vec2& preferred, const Vec2& chosen,
                 const OrcaParams& params);
 Vec2 keep_right(const Vec2& v);
 
+// Neighbours heard late or early (realtime runs): by robot index, the uncertainty of each
+// robot's entry in `robots` (< 0: stepped on the same states, exact; see OrcaProgram), and
+// the largest, by which the search for neighbours that could touch is widened.
+struct StaleView {
+  const std::vector<double>& uncertainty;
+  double largest = 0;
+};
+
 // One robot's step at `step`: its collision-free velocity (23) against its neighbours of any
 // group and the obstacles (kept right when obstructed), and its new position (24).
 MovingDisk robot_step(std::size_t self, int step, const std::vector<MovingDisk>& robots,
                       const NeighborGrid& grid, const std::vector<Disk>& obstacles,
-                      const Vec2& preferred, const ControllerParams& params);
+                      const Vec2& preferred, const ControllerParams& params,
+                      const StaleView* stale = nullptr);
 
 // The stall detector of the whole formation (run by the simulator, or by the coordinator of a
 // distributed run). A stall: within `stall_steps` the robots' total remaining distance to

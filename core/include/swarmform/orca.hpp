@@ -39,6 +39,17 @@ struct Braking {
   double speed_for(double ratio, double cap) const;
 };
 
+// A neighbour this robot does not step with on the same states (a realtime run: another
+// process's robot, heard late or early). From its state after step s, for step k (lag = k - 1 -
+// s, not 0): `estimate` is its state after step k - 1 as if it had kept its velocity, and
+// whatever it does within its limits, the path it commits to at step k (move one step, then
+// brake) lies within `uncertainty` of the path `estimate` would commit to (docs/method.md 6.3c).
+struct StaleBound {
+  MovingDisk estimate;
+  double uncertainty = 0;
+};
+StaleBound bound_stale(const MovingDisk& state, int lag, const OrcaParams& params);
+
 // Every robot within this distance gets a no-contact line (2 r plus two full braking reaches):
 // farther ones cannot touch it this step whatever both do.
 double contact_reach(const OrcaParams& params);
@@ -63,9 +74,12 @@ struct OrcaLine {
 // and solved for one preferred velocity or more.
 class OrcaProgram {
  public:
+  // `uncertainty` (by robot index, or null for none): < 0 for a robot stepped on the same
+  // states as this one (its state after the last step, exact), else the robot's entry in
+  // `robots` is a StaleBound's estimate with that uncertainty.
   OrcaProgram(std::size_t self, const std::vector<MovingDisk>& robots,
               const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
-              const OrcaParams& params);
+              const OrcaParams& params, const std::vector<double>* uncertainty = nullptr);
   Vec2 solve(const Vec2& preferred) const;
 
  private:
@@ -73,6 +87,7 @@ class OrcaProgram {
   std::size_t safe_ = 0, obstacle_lines_ = 0, hard_ = 0;  // where each kind ends
   VelocityLens lens_;
   Vec2 braking_{0, 0};
+  bool must_brake_ = false;  // a stale neighbour too close to be kept clear of: brake on
 };
 
 // The new velocity of robot `self` (an index into `robots`): the velocity of the allowed set

@@ -42,10 +42,16 @@ struct SimResult {
   int steps = 0;
   double sim_time_s = 0, wall_time_s = 0;
   double total_distance = 0;
-  double min_robot_distance = 0;        // least centre-to-centre distance at any step
-  double min_obstacle_clearance = 0;    // least surface gap to an obstacle at any step
-  std::size_t contacts = 0;             // robot pairs closer than 2 r, summed over steps
-  std::size_t penetrations = 0;         // robots inside an obstacle, summed over steps
+  double min_robot_distance = 0;      // least centre-to-centre distance at any step
+  double min_obstacle_clearance = 0;  // least surface gap to an obstacle at any step
+  std::size_t contacts = 0;           // robot pairs closer than 2 r, summed over steps
+  std::size_t penetrations = 0;       // robots inside an obstacle, summed over steps
+  // The first step with a contact (0: none), its pairs closer than 2r and their least distance;
+  // the first step with a robot inside an obstacle.
+  int first_contact_step = 0;
+  std::size_t first_contact_pairs = 0;
+  double first_contact_distance = 0;
+  int first_penetration_step = 0;
   double max_speed = 0, max_accel = 0;  // largest |v| and |v(k) - v(k-1)| / tau seen
   int stalls = 0;                       // times the symmetry-breaking rule was applied
   std::vector<int> group_of;            // per robot
@@ -60,6 +66,10 @@ struct SimResult {
 };
 
 SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions& options = {});
+
+// Why a run that touched is a failure ("2 robots came within 1.3 of each other at step 812"),
+// or "" if no robot touched another or an obstacle, or the scenario allows contacts.
+std::string contact_failure(const Scenario& scenario, const SimResult& result);
 
 // The bookkeeping of a run, shared by the simulator and the coordinator of a distributed run
 // so both report the same numbers: begin with the plan, then one call per step with the

@@ -72,11 +72,16 @@ double step_reach(const ControllerParams& params);
 // it headed for then; only the robots in `known` are read, which must include every robot
 // within step_reach() of one of `ids`. With a pool the robots are stepped in parallel; the
 // result is the same.
+// A realtime run steps on what it has heard: `steps` (by robot id) then gives the step each
+// known robot's state is after; those not after k-1 are taken as StaleBounds (orca.hpp), which
+// keeps every two robots apart whatever step each acts on (docs/method.md 6.3c). `ids` must be
+// after k-1.
 struct RobotStepInput {
   const std::vector<MovingDisk>& before;
   const Points& before_goals;
   const std::vector<int>& known;
   StepMode mode;
+  const std::vector<int>* steps = nullptr;
 };
 std::vector<MovingDisk> step_robots(const std::vector<int>& ids, const Points& goals, int step,
                                     const RobotStepInput& in, const Scenario& scenario,

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "swarmform/agents/data_age.hpp"
 #include "swarmform/agents/messages.hpp"
 
 namespace swarmform::agents {
@@ -42,6 +43,8 @@ class Agent {
   // The realtime clock: tick() is due every tick_period() of wall time (zero: never).
   virtual std::chrono::microseconds tick_period() const { return std::chrono::microseconds(0); }
   virtual std::vector<Message> tick() { return {}; }
+  // Realtime: the age of what it acted on (null: nothing to say).
+  virtual const DataAge* data_age() const { return nullptr; }
 
  protected:
   bool done_ = false;

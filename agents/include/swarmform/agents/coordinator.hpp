@@ -34,8 +34,7 @@ class Coordinator : public Agent {
   int last_step() const override { return step_ > 0 ? step_ - 1 : 0; }
   std::optional<int> pacing_step() const override { return step_; }
   std::string progress() const override;
-  std::chrono::microseconds tick_period() const override;
-  std::vector<Message> tick() override;
+  const DataAge* data_age() const override { return &age_; }
 
   // After done(): the plan and the run, as `swarmform sim` reports them.
   const Plan& plan() const { return plan_; }
@@ -77,20 +76,18 @@ class Coordinator : public Agent {
   // Records every step into result_ off the critical path; after result_, so it ends first.
   std::unique_ptr<StepRecorder> recorder_;
 
-  // Lock step: each step's States gathered until complete.
+  // Each step's States gathered until complete, then judged and recorded, in step order.
+  // Realtime runs too: each robot agent steps on its own, and a step is every robot after
+  // its own step k, exactly as the robot agents took it.
   struct Lockstep {
     StepStates states;
     SeenOnce seen;
     std::map<int, std::size_t> heard;  // robot agent -> its robots heard of step_
     std::vector<MovingDisk> after;     // the step being judged, by robot id
     Points goals;
+    std::map<int, std::int64_t> taken_ns;  // realtime: by step, when its first state was taken
   } lock_;
-  // Realtime: the latest state and goal of every robot, judged every dt.
-  struct Realtime {
-    std::map<int, int> latest_step;  // (robot agent, group agent) -> its latest step
-    std::vector<MovingDisk> states;
-    Points goals;
-  } live_;
+  DataAge age_;  // realtime: from a step's first state being taken to its judgement
 };
 
 }  // namespace swarmform::agents

@@ -28,6 +28,7 @@ class GroupAgent : public Agent {
   int last_step() const override;  // the least over its groups
   std::chrono::microseconds tick_period() const override;
   std::vector<Message> tick() override;
+  const DataAge* data_age() const override { return &age_; }
   int id() const { return id_; }
 
  private:
@@ -40,6 +41,7 @@ class GroupAgent : public Agent {
   std::vector<int> slot_of_group_;                 // group id -> index into groups_, or -1
   std::vector<int> group_of_;                      // every robot's, once the grouping is in
   std::unique_ptr<ThreadPool> pool_;
+  DataAge age_;  // realtime: of the states each command is made from
 };
 
 }  // namespace swarmform::agents

@@ -40,10 +40,13 @@ struct Hello {
 // Coordinator -> all: the group of every robot, every start, and every robot's goal in the
 // plan (by robot id). The coordinator solves the layout once, since the rule that keeps
 // letters apart couples every group; each group agent then steers its own.
+// `start_ns`: realtime runs, the wall time (wall_ns()) at which step 1 is due in every process,
+// so that all take step k at the same time.
 struct GroupingMsg {
   std::vector<int> group_of;
   Points starts;
   Points goals;
+  std::int64_t start_ns = 0;
 };
 
 // Group agent -> coordinator: its group is planned; its goals in the order of its robots.
@@ -79,6 +82,8 @@ struct Command {
 // it. One sample per reader: `group` >= 0 is the copy for group agent `group` (its robots of
 // that agent's groups; the coordinator reads these copies too), `cell` >= 0 the copy for the
 // robot agents near that cell (its robots in the cell, cells.hpp).
+// `time_ns` is when the step was taken (wall_ns(), data_age.hpp): realtime runs measure the age
+// of what they act on by it.
 struct States {
   int step = 0;
   int agent = 0;
@@ -87,6 +92,7 @@ struct States {
   Points goals;
   int group = -1;
   int cell = -1;
+  std::int64_t time_ns = 0;
 };
 
 // Coordinator -> robot agents, after each step of the lock step: what the next step needs of

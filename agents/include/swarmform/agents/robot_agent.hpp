@@ -7,6 +7,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -33,6 +34,7 @@ class RobotAgent : public Agent {
   int last_step() const override { return step_ - 1; }
   std::chrono::microseconds tick_period() const override;
   std::vector<Message> tick() override;
+  const DataAge* data_age() const override { return &live_.age; }
 
  private:
   std::vector<Message> on_grouping(const GroupingMsg& g);
@@ -41,7 +43,8 @@ class RobotAgent : public Agent {
   // Step step_ of my robots from before_ (valid for known_) and the goals of my robots;
   // returns what it sends: its states to the coordinator, to its groups and to its cells.
   std::vector<Message> step_mine(const Points& goals, StepMode mode);
-  // The cells within a step's reach of my robots, in before_.
+  // The cells within a step's reach of my robots, in before_ (realtime: and the distance two
+  // robots close while a new cell's reader is matched).
   std::vector<int> cells_of_interest() const;
 
   const Scenario& scenario_;
@@ -90,13 +93,30 @@ class RobotAgent : public Agent {
   std::vector<Message> try_step();
   bool heard_every_neighbour(int step, const Verdict& v) const;
 
-  // Realtime: the latest state heard of every robot, and my robots' latest goals.
+  // Realtime: each step when its wall time comes (catching up a few steps a tick when late),
+  // on the states it has heard of other robots, each at the step that bounds it best
+  // (docs/method.md 6.3c): a few recent states of every robot in the cells it reads.
+  struct Heard {
+    int step = -1;
+    MovingDisk state;
+    Vec2 goal{0, 0};
+    std::int64_t time_ns = 0;
+  };
+  static constexpr int kHistory = 8;  // states kept per robot
+  static constexpr int kCatchUp = 3;  // steps at most per tick when behind the wall clock
   struct Realtime {
-    std::vector<int> step_of;  // by robot id: the step of its latest state, -1 unknown
+    std::vector<std::vector<Heard>> heard;  // by robot id: by step % kHistory, or empty
+    std::vector<int> latest;                // by robot id: its latest step heard, -1 none
+    std::vector<int> steps;                 // by robot id: the step of its state in before_
+    std::vector<char> reading;              // by cell: among interest_
     Points goals;
+    std::optional<std::chrono::steady_clock::time_point> origin;  // when step 1 was due
+    DataAge age;
   } live_;
-  void take_latest(const std::vector<int>& robots, const std::vector<MovingDisk>& states,
-                   const Points& goals, int step);
+  void hear(int robot, const Heard& h);
+  void take_latest(const States& s);
+  // before_, known_ and live_.steps for step step_ from what was heard.
+  void prepare_realtime_step(std::int64_t now_ns);
 };
 
 }  // namespace swarmform::agents

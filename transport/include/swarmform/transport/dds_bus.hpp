@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "swarmform/agents/bus.hpp"
+#include "swarmform/agents/data_age.hpp"
 #include "swarmform/run_spec.hpp"
 
 namespace swarmform::transport {
@@ -81,9 +82,10 @@ class DdsBus : public agents::Bus {
 };
 
 // Writes {"role", "id", "steps", "samples_written", "bytes_written", "samples_read",
-// "bytes_read"} to `path` (the --stats of a process); throws InputError if it cannot.
+// "bytes_read"} and, given, the data age tallies ("age_steps", "age_ms", "behind": [[value,
+// count], ...]) to `path` (the --stats of a process); throws InputError if it cannot.
 void write_wire_counts(const std::string& path, agents::Role role, int id, int steps,
-                       const WireCounts& counts);
+                       const WireCounts& counts, const agents::DataAge* age = nullptr);
 
 // A participant with a writer and a reader on every topic (idl/README.md). Throws
 // std::runtime_error if DDS refuses.

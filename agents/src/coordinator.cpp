@@ -113,8 +113,18 @@ std::vector<Message> Coordinator::finish_step(const std::vector<MovingDisk>& aft
                                               const Points& goals) {
   verdict_ = judge_->judge(step_, after, goals);
   std::vector<Message> out;
-  // Lock step: the robot agents wait for it. Realtime: nobody does.
-  if (clock_ == Clock::kLockstep) out.push_back(verdict_message(after, goals));
+  // Lock step: the robot agents wait for it. Realtime: nobody does; it is sent only when the
+  // stall breaking starts or ends, which the robot agents then apply from their next step.
+  if (clock_ == Clock::kLockstep) {
+    out.push_back(verdict_message(after, goals));
+  } else if (verdict_.next.breaking != mode_sent_.breaking ||
+             verdict_.next.stalls != mode_sent_.stalls) {
+    mode_sent_ = verdict_.next;
+    Verdict v;
+    v.step = step_;
+    v.next = mode_sent_;
+    out.push_back(v);
+  }
   recorder_->push(after, goals, step_);
   current_ = after;
   if (!verdict_.formed && !verdict_.limit) {

@@ -146,6 +146,10 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
     if (g->starts.size() != n || g->group_of.size() != n || g->goals.size() != n)
       throw std::runtime_error("malformed Grouping message");
     group_of_ = g->group_of;
+    if (clock_ == Clock::kRealtime && g->start_ns > 0)
+      origin_ = std::chrono::steady_clock::now() +
+                std::chrono::nanoseconds(g->start_ns - wall_ns()) +
+                std::chrono::microseconds(static_cast<long>(scenario_.controller.dt * 0.5e6));
     for (auto& s : groups_)
       for (auto& o : s->on_grouping(*g)) out.push_back(std::move(o));
     return out;

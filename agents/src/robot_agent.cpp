@@ -59,6 +59,10 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
     if (v->robots.size() != v->states.size() || v->robots.size() != v->goals.size())
       throw std::runtime_error("malformed Verdict message");
     if (clock_ == Clock::kLockstep && v->step >= step_ - 1) lock_.verdicts.emplace(v->step, *v);
+    if (clock_ == Clock::kRealtime && v->step > live_.mode_step) {  // the stall breaking
+      live_.mode_step = v->step;
+      live_.mode = v->next;
+    }
   }
   return clock_ == Clock::kLockstep ? try_step() : std::vector<Message>{};
 }
@@ -364,7 +368,7 @@ std::vector<Message> RobotAgent::tick() {
   for (int taken = 0; taken < kCatchUp && step_ <= due && !done_; ++taken) {
     live_.age.behind.add(due - step_);
     prepare_realtime_step(wall_ns());
-    for (auto& m : step_mine(live_.goals, StepMode{})) out.push_back(std::move(m));
+    for (auto& m : step_mine(live_.goals, live_.mode)) out.push_back(std::move(m));
   }
   return out;
 }

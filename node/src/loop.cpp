@@ -136,6 +136,13 @@ NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o
         for (const auto& m : agent.tick()) bus.publish(m);
         next_tick += tick_period;
         if (next_tick < now) next_tick = now + tick_period;  // fell behind: skip, do not rush
+        // On the run's clock: every process's step k starts at the same time, so each has
+        // the others' step k - 1 (docs/distributed.md, "Realtime").
+        if (const auto origin = agent.tick_origin()) {
+          const auto after = Wall::now() - *origin;
+          const auto periods = after.count() < 0 ? 0 : after / tick_period + 1;
+          next_tick = *origin + periods * tick_period;
+        }
       }
       const auto wake = tick_period.count() > 0 ? std::min(next_beat, next_tick) : next_beat;
       const auto left = std::chrono::duration_cast<std::chrono::microseconds>(wake - Wall::now());

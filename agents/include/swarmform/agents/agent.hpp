@@ -40,8 +40,12 @@ class Agent {
   // a line of progress output, printed about once a second ("" for none).
   virtual std::string progress() const { return ""; }
 
-  // The realtime clock: tick() is due every tick_period() of wall time (zero: never).
+  // The realtime clock: tick() is due every tick_period() of wall time (zero: never), at
+  // tick_origin() plus a whole number of periods once it has one (the run's common clock).
   virtual std::chrono::microseconds tick_period() const { return std::chrono::microseconds(0); }
+  virtual std::optional<std::chrono::steady_clock::time_point> tick_origin() const {
+    return std::nullopt;
+  }
   virtual std::vector<Message> tick() { return {}; }
   // Realtime: the age of what it acted on (null: nothing to say).
   virtual const DataAge* data_age() const { return nullptr; }

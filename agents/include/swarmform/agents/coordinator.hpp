@@ -87,7 +87,8 @@ class Coordinator : public Agent {
     Points goals;
     std::map<int, std::int64_t> taken_ns;  // realtime: by step, when its first state was taken
   } lock_;
-  DataAge age_;  // realtime: from a step's first state being taken to its judgement
+  DataAge age_;         // realtime: from a step's first state being taken to its judgement
+  StepMode mode_sent_;  // realtime: the stall breaking last sent
 };
 
 }  // namespace swarmform::agents

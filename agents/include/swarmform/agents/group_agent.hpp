@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "swarmform/agents/agent.hpp"
@@ -28,6 +29,11 @@ class GroupAgent : public Agent {
   int last_step() const override;  // the least over its groups
   std::chrono::microseconds tick_period() const override;
   std::vector<Message> tick() override;
+  // Realtime: half a step after each step is due, when the robots' states after it are in,
+  // so that the command for step k + 1 is made from the states after step k, as in lock step.
+  std::optional<std::chrono::steady_clock::time_point> tick_origin() const override {
+    return origin_;
+  }
   const DataAge* data_age() const override { return &age_; }
   int id() const { return id_; }
 
@@ -42,6 +48,7 @@ class GroupAgent : public Agent {
   std::vector<int> group_of_;                      // every robot's, once the grouping is in
   std::unique_ptr<ThreadPool> pool_;
   DataAge age_;  // realtime: of the states each command is made from
+  std::optional<std::chrono::steady_clock::time_point> origin_;
 };
 
 }  // namespace swarmform::agents

@@ -33,6 +33,9 @@ class RobotAgent : public Agent {
   std::string waiting_for() const override;
   int last_step() const override { return step_ - 1; }
   std::chrono::microseconds tick_period() const override;
+  std::optional<std::chrono::steady_clock::time_point> tick_origin() const override {
+    return live_.origin;
+  }
   std::vector<Message> tick() override;
   const DataAge* data_age() const override { return &live_.age; }
 
@@ -111,6 +114,8 @@ class RobotAgent : public Agent {
     std::vector<char> reading;              // by cell: among interest_
     Points goals;
     std::optional<std::chrono::steady_clock::time_point> origin;  // when step 1 was due
+    StepMode mode;  // the stall breaking, as the coordinator last said
+    int mode_step = 0;
     DataAge age;
   } live_;
   void hear(int robot, const Heard& h);

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <utility>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -51,10 +53,12 @@ class GroupAgent::Steering {
     if (clock_ == Clock::kRealtime) {
       if (s.step <= live_.latest_step[s.agent]) return;
       live_.latest_step[s.agent] = s.step;
-      if (live_.time_ns.empty()) live_.time_ns.assign(n_, 0);
+      if (live_.time_ns.empty()) live_.time_ns.assign(n_, 0), live_.step_of.assign(n_, 0);
       for (std::size_t i : at) {
-        before_[static_cast<std::size_t>(s.robots[i])] = s.states[i];
-        live_.time_ns[static_cast<std::size_t>(s.robots[i])] = s.time_ns;
+        const auto id = static_cast<std::size_t>(s.robots[i]);
+        before_[id] = s.states[i];
+        live_.time_ns[id] = s.time_ns;
+        live_.step_of[id] = s.step;
       }
       return;
     }
@@ -90,6 +94,25 @@ class GroupAgent::Steering {
   // after the last step is never used: the coordinator judges.
   Command command() { return Command{next_++, group_, controller_->assign(before_), host_}; }
 
+  // Realtime: a command is due as soon as every robot of the group has a state after a step
+  // it did not command from (then it is the lock step's command), or at the tick at the latest.
+  bool fresh() const {
+    if (!controller_ || live_.step_of.empty()) return false;
+    int least = INT_MAX;
+    for (int id : controller_->group().robots)
+      least = std::min(least, live_.step_of[static_cast<std::size_t>(id)]);
+    return least > live_.commanded_from;
+  }
+  Command command_fresh() {
+    int least = INT_MAX;
+    for (int id : controller_->group().robots)
+      least = std::min(least, live_.step_of[static_cast<std::size_t>(id)]);
+    live_.commanded_from = least;
+    live_.since_tick = true;
+    return command();
+  }
+  bool commanded_since_tick() { return std::exchange(live_.since_tick, false); }
+
   // Realtime: the age of its robots' states it commands from.
   void add_age(DataAge& age, std::int64_t now_ns, double dt) const {
     if (!controller_ || live_.time_ns.empty()) return;
@@ -119,6 +142,9 @@ class GroupAgent::Steering {
   struct Realtime {
     std::map<int, int> latest_step;     // robot agent -> its latest step
     std::vector<std::int64_t> time_ns;  // by robot id: when its latest state was taken
+    std::vector<int> step_of;           // by robot id: the step of its latest state
+    int commanded_from = 0;             // the step the last fresh command was made from
+    bool since_tick = false;            // a fresh command since the last tick
   } live_;
 };
 
@@ -182,9 +208,25 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
 }
 
 // Lock step: the commands of every group whose states are all in, assigned in parallel.
+// Realtime: those of every group with a state after a new step of each of its robots.
 std::vector<Message> GroupAgent::flush() {
   std::vector<Message> out;
-  if (clock_ != Clock::kLockstep) return out;
+  if (clock_ == Clock::kRealtime) {
+    if (done_ || group_of_.empty()) return out;
+    std::vector<Steering*> ready;
+    for (auto& s : groups_)
+      if (s->fresh()) ready.push_back(s.get());
+    if (ready.empty()) return out;
+    const std::int64_t now = wall_ns();
+    for (auto* s : ready) s->add_age(age_, now, scenario_.controller.dt);
+    out.resize(ready.size());
+    auto one = [&](std::size_t k) { out[k] = ready[k]->command_fresh(); };
+    if (pool_)
+      pool_->parallel_for(ready.size(), one);
+    else
+      for (std::size_t k = 0; k < ready.size(); ++k) one(k);
+    return out;
+  }
   while (!done_) {
     std::vector<Steering*> ready;
     for (auto& s : groups_)
@@ -224,16 +266,18 @@ std::chrono::microseconds GroupAgent::tick_period() const {
   return realtime_period(scenario_.controller.dt, clock_);
 }
 
-// Realtime: every dt, commands from the latest state of each robot of each of its groups.
+// Realtime: every dt, commands from the latest state of each robot of each group that had no
+// fresh command since the last tick (some robot agent is late).
 std::vector<Message> GroupAgent::tick() {
   if (done_ || group_of_.empty()) return {};
-  std::vector<Steering*> all;
+  std::vector<Steering*> late;
   const std::int64_t now = wall_ns();
   for (auto& s : groups_) {
-    all.push_back(s.get());
+    if (s->commanded_since_tick()) continue;
+    late.push_back(s.get());
     s->add_age(age_, now, scenario_.controller.dt);
   }
-  return commands(all);
+  return commands(late);
 }
 
 }  // namespace swarmform::agents

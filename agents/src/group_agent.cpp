@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
-#include <utility>
 #include <map>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "swarmform/parallel.hpp"
 
@@ -43,7 +43,7 @@ class GroupAgent::Steering {
     before_goals_ = g.starts;
     std::vector<Message> out{
         PlanMsg{group_, controller_->group().robots, controller_->group().goals}};
-    if (clock_ == Clock::kLockstep) out.push_back(command());  // step 1: from the starts
+    out.push_back(command());  // step 1: from the starts
     return out;
   }
 

@@ -4,6 +4,10 @@
 # one, the robot agents on the others, over DDS between the namespaces. The trajectory must
 # equal `swarmform sim`'s. Everything it made is removed at the end.
 # Usage: test_namespaces.sh SWARMFORM SOURCE_DIR WORK_DIR DOMAIN [DDS] [SCENARIO ROBOT_HOSTS]
+#   LOSS=N (environment): every namespace drops N per mille of the UDP datagrams it sends
+#   (nftables; this kernel has no netem). PARTITION=S: once the steps run, robot host 1 is cut
+#   off (all its UDP dropped both ways) for S seconds, then healed; with LOST=1 the run must
+#   then end with exit 1 naming a lost process, and nothing may be left running.
 #   default: ZZU on 3 namespaces; with a scenario, its groups are dealt out to ROBOT_HOSTS
 #   robot hosts in turn (from `swarmform plan`), so each host holds whole groups, and each host
 #   runs one process per role: one group agent hosts every group, one robot agent per host
@@ -71,8 +75,46 @@ for h, robots in enumerate(hosts):
           f"robots: {sorted(robots)}, robots_per_agent: {len(robots)}}}")
 PY
 fi
+loss=${LOSS:-0} partition=${PARTITION:-} lost=${LOST:-0}
+if [ "$loss" -gt 0 ] || [ -n "$partition" ]; then
+  command -v nft >/dev/null || { echo "SKIP: needs nftables (nft)"; exit 77; }
+fi
+if [ "$loss" -gt 0 ]; then
+  for n in "${ns[@]}"; do
+    ip netns exec "$n" nft add table inet sfloss
+    ip netns exec "$n" nft "add chain inet sfloss out { type filter hook output priority 0; }"
+    ip netns exec "$n" nft add rule inet sfloss out meta l4proto udp numgen random mod 1000 "<" "$loss" drop
+  done
+fi
 code=0
-"$cli" launch "$work/plan.yaml" --out "$work/run" > "$work/launch.log" 2>&1 || code=$?
+if [ -n "$partition" ]; then
+  "$cli" launch "$work/plan.yaml" --out "$work/run" > "$work/launch.log" 2>&1 &
+  launch=$!
+  for _ in $(seq 600); do grep -q "robots at their goals" "$work/launch.log" 2>/dev/null && break; sleep 0.05; done
+  cut=${ns[1]}
+  ip netns exec "$cut" nft add table inet sfcut
+  ip netns exec "$cut" nft "add chain inet sfcut in { type filter hook input priority 0; }"
+  ip netns exec "$cut" nft "add chain inet sfcut out { type filter hook output priority 0; }"
+  ip netns exec "$cut" nft add rule inet sfcut in iifname eth0 meta l4proto udp drop
+  ip netns exec "$cut" nft add rule inet sfcut out oifname eth0 meta l4proto udp drop
+  echo "cut robot host 1 off for $partition s"
+  sleep "$partition"
+  ip netns exec "$cut" nft delete table inet sfcut 2>/dev/null || true
+  echo "healed"
+  wait "$launch" || code=$?
+  if [ "$lost" = 1 ]; then
+    sleep 0.5
+    left=0
+    for n in "${ns[@]}"; do left=$((left + $(ip netns pids "$n" | wc -l))); done
+    if [ "$code" -eq 1 ] && grep -q "lost: silent" "$work/launch.log" && [ "$left" -eq 0 ]; then
+      echo "PASS: the partition was noticed ($(grep -o "[a-z]* agent [0-9]* lost" "$work/launch.log" | head -1)), exit 1, nothing left running"
+      exit 0
+    fi
+    cat "$work/launch.log"; echo "FAIL: exit $code, $left processes left; expected exit 1 naming a lost process"; exit 1
+  fi
+else
+  "$cli" launch "$work/plan.yaml" --out "$work/run" > "$work/launch.log" 2>&1 || code=$?
+fi
 # A scenario cut short for a benchmark ends at its step limit: exit 1 with that reason.
 if [ "$code" -ne 0 ] && ! { [ "$code" -eq 1 ] && grep -q "step limit" "$work/launch.log"; }; then
   cat "$work/launch.log"; echo "FAIL: the launch failed (exit $code)"; exit 1

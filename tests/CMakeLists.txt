@@ -65,6 +65,36 @@ add_test(NAME Deploy.ThreeNamespacesMatchSim
                  ${CMAKE_CURRENT_BINARY_DIR}/namespaces_test 121 mixed)
 set_tests_properties(Deploy.ThreeNamespacesMatchSim PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 
+# Lossy links (nftables drops a share of every namespace's outgoing UDP) and partitions of a
+# robot host: the lock step still forms with exit 0 and sim's trajectory; a partition longer
+# than --lost-after is exit 1 naming the lost agent, with nothing left running.
+set(SWARMFORM_NS_DOMAIN 130)
+foreach(loss 50 200)
+  foreach(dds cyclonedds fastdds mixed)
+    math(EXPR percent "${loss} / 10")
+    set(test_name Deploy.Loss${percent}Percent_${dds})
+    add_test(NAME ${test_name}
+             COMMAND ${CMAKE_COMMAND} -E env LOSS=${loss}
+                     ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform>
+                     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/loss_${loss}_${dds}
+                     ${SWARMFORM_NS_DOMAIN} ${dds})
+    set_tests_properties(${test_name} PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+    math(EXPR SWARMFORM_NS_DOMAIN "${SWARMFORM_NS_DOMAIN} + 1")
+  endforeach()
+endforeach()
+add_test(NAME Deploy.PartitionOfOneSecondHeals
+         COMMAND ${CMAKE_COMMAND} -E env PARTITION=1
+                 ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/partition_heals 136 cyclonedds
+                 ${PROJECT_SOURCE_DIR}/scenarios/tests/uncc600_short.yaml 2)
+add_test(NAME Deploy.PartitionLongerThanLostAfterIsExit1
+         COMMAND ${CMAKE_COMMAND} -E env PARTITION=4 LOST=1
+                 ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/partition_lost 137 cyclonedds
+                 ${PROJECT_SOURCE_DIR}/scenarios/tests/uncc600_short.yaml 2)
+set_tests_properties(Deploy.PartitionOfOneSecondHeals Deploy.PartitionLongerThanLostAfterIsExit1
+                     PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+
 # The same at swarm scale: 2,000 robots of 20 groups on four namespaces (the coordinator and the
 # group agents on one, whole groups on each of three robot hosts), the whole formation. About
 # 100 s here; not in the sanitizer build, whose ManyCells test runs the same protocol at 600.

@@ -23,4 +23,5 @@ inline constexpr int kNamespacesAtScale = 123;  // deploy/test_namespaces.sh, 2,
 inline constexpr int kRealtimeStopped = 124;
 inline constexpr int kRealtime500 = 125;
 inline constexpr int kRealtimeOverload = 126;
+// 130 .. 137: deploy/test_namespaces.sh with loss and partitions (tests/CMakeLists.txt)
 }  // namespace swarmform::test_domain

@@ -57,7 +57,7 @@ std::size_t payload_bytes(const Message& m) {
         else if constexpr (std::is_same_v<T, States>)
           return 4 * kInt + 8 + ints(x.robots) + motions(x.states) + points(x.goals);
         else if constexpr (std::is_same_v<T, Heartbeat>)
-          return 3 * kInt + 8;
+          return 4 * kInt + 8;
         else if constexpr (std::is_same_v<T, Verdict>)
           return 3 * kInt + 2 + ints(x.cell_counts) + ints(x.robots) + motions(x.states) +
                  points(x.goals);

@@ -6,6 +6,8 @@
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <thread>
 
 namespace swarmform::node {
@@ -47,18 +49,25 @@ class Progress {
   int last_step_ = 0;
 };
 
-// Publishes a heartbeat every period until destroyed.
+// Publishes a heartbeat every period until destroyed, and at once when asked.
 class Beater {
  public:
   Beater(agents::Bus& bus, const NodeOptions& o, const std::atomic<int>& last_step)
-      : thread_([&bus, o, &last_step, this] {
-          std::uint64_t beats = 0;
+      : bus_(bus), o_(o), last_step_(last_step), thread_([this] {
           std::unique_lock lock(mutex_);
           while (!stop_) {
-            bus.publish(agents::Heartbeat{o.role, o.id, last_step.load(), ++beats});
-            wake_.wait_for(lock, o.heartbeat_period, [this] { return stop_; });
+            beat_now();
+            wake_.wait_for(lock, o_.heartbeat_period, [this] { return stop_; });
           }
         }) {}
+  void set(agents::Liveness state) {
+    state_.store(static_cast<int>(state));
+    beat_now();
+  }
+  void beat_now() {
+    bus_.publish(agents::Heartbeat{o_.role, o_.id, last_step_.load(), ++beats_,
+                                   static_cast<agents::Liveness>(state_.load())});
+  }
   ~Beater() {
     {
       std::lock_guard lock(mutex_);
@@ -69,11 +78,60 @@ class Beater {
   }
 
  private:
+  agents::Bus& bus_;
+  const NodeOptions& o_;
+  const std::atomic<int>& last_step_;
+  std::atomic<int> state_{0};
+  std::atomic<std::uint64_t> beats_{0};
   std::mutex mutex_;
   std::condition_variable wake_;
   bool stop_ = false;
   std::thread thread_;  // last: starts after the members it uses
 };
+
+using agents::Liveness;
+using Peer = std::pair<int, int>;  // (role, id)
+
+// The coordinator, the run over: it says so (and repeats the final Control, which a lossy
+// link may have dropped) until every process it heard has said it finished, or for
+// `lost_after` at most, then releases them.
+void close_run(agents::Bus& bus, Beater& beater, const NodeOptions& o,
+               const std::map<Peer, Wall::time_point>& heard,
+               const std::optional<agents::Control>& last_control) {
+  beater.set(Liveness::kFinished);
+  std::set<Peer> finished;
+  const auto until = Wall::now() + o.lost_after;
+  auto resend = Wall::now() + std::chrono::milliseconds(200);
+  while (Wall::now() < until && finished.size() < heard.size()) {
+    bus.wait(std::chrono::milliseconds(20));
+    for (const auto& m : bus.receive())
+      if (const auto* h = std::get_if<agents::Heartbeat>(&m))
+        if (h->state != Liveness::kRunning && heard.count({static_cast<int>(h->role), h->id}))
+          finished.insert({static_cast<int>(h->role), h->id});
+    if (Wall::now() >= resend) {
+      if (last_control) bus.publish(*last_control);
+      beater.beat_now();
+      resend += std::chrono::milliseconds(200);
+    }
+  }
+  for (int i = 0; i < 3; ++i) {  // a released heartbeat lost on the way costs a bounded wait
+    beater.set(Liveness::kReleased);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+// An agent that has seen the run end: it says so until the coordinator releases it, or for
+// `lost_after` at most. It never reports the coordinator lost from here.
+void linger(agents::Bus& bus, Beater& beater, const NodeOptions& o) {
+  beater.set(Liveness::kFinished);
+  const auto until = Wall::now() + o.lost_after;
+  while (Wall::now() < until) {
+    bus.wait(std::chrono::milliseconds(20));
+    for (const auto& m : bus.receive())
+      if (const auto* h = std::get_if<agents::Heartbeat>(&m))
+        if (h->role == agents::Role::kCoordinator && h->state == Liveness::kReleased) return;
+  }
+}
 
 }  // namespace
 
@@ -93,6 +151,12 @@ NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o
   // thousands of robots) is alive, not lost.
   std::atomic<int> last_step{agent.last_step()};
   Beater beater(bus, o, last_step);
+  std::optional<agents::Control> last_control;  // the coordinator's, repeated at the end
+  bool coordinator_finished = false;            // an agent heard that the run is over
+  auto send = [&](const agents::Message& m) {
+    if (const auto* c = std::get_if<agents::Control>(&m)) last_control = *c;
+    bus.publish(m);
+  };
 
   auto fail = [&](std::string why) {
     result.ok = false;
@@ -107,8 +171,8 @@ NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o
   };
 
   try {
-    for (const auto& m : agent.start()) bus.publish(m);
-    while (!agent.done()) {
+    for (const auto& m : agent.start()) send(m);
+    while (!agent.done() && !coordinator_finished) {
       if (o.interrupted && o.interrupted->load())
         return fail(fmt::format("{} {} interrupted", role_name(o.role), o.id));
       const auto now = Wall::now();
@@ -133,7 +197,7 @@ NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o
                                   seconds(o.start_timeout)));
       }
       if (tick_period.count() > 0 && now >= next_tick) {
-        for (const auto& m : agent.tick()) bus.publish(m);
+        for (const auto& m : agent.tick()) send(m);
         next_tick += tick_period;
         if (next_tick < now) next_tick = now + tick_period;  // fell behind: skip, do not rush
         // On the run's clock: every process's step k starts at the same time, so each has
@@ -157,6 +221,9 @@ NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o
           if (coordinator || h->role == Role::kCoordinator)
             last_heard[{static_cast<int>(h->role), h->id}] = received_at;
           heard_coordinator = heard_coordinator || h->role == Role::kCoordinator;
+          // The coordinator says the run is over: its stop was lost on the way.
+          if (!coordinator && h->role == Role::kCoordinator && h->state != Liveness::kRunning)
+            coordinator_finished = true;
           continue;
         }
         if (const auto* c = std::get_if<agents::Config>(&m)) {
@@ -179,9 +246,9 @@ NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o
             return result;
           }
         }
-        for (const auto& out : agent.handle(m)) bus.publish(out);
+        for (const auto& out : agent.handle(m)) send(out);
       }
-      for (const auto& out : agent.flush()) bus.publish(out);
+      for (const auto& out : agent.flush()) send(out);
       // Up to the receive, not now: a peer heard while this process was busy (planning
       // thousands of robots) is not lost.
       for (const auto& [who, when] : last_heard)
@@ -193,6 +260,10 @@ NodeResult run_node(agents::Agent& agent, agents::Bus& bus, const NodeOptions& o
   } catch (const std::exception& e) {
     return fail(fmt::format("{} {}: {}", role_name(o.role), o.id, e.what()));
   }
+  if (coordinator)
+    close_run(bus, beater, o, last_heard, last_control);
+  else
+    linger(bus, beater, o);
   result.ok = true;
   return result;
 }

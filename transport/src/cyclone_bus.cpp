@@ -182,9 +182,10 @@ void to_wire(const a::Heartbeat& m, swarmform_wire_Heartbeat& o, Scratch&) {
   o.id = m.id;
   o.step = m.step;
   o.beat = m.beat;
+  o.state = static_cast<int32_t>(m.state);
 }
 a::Heartbeat from_wire(const swarmform_wire_Heartbeat& o) {
-  return {static_cast<a::Role>(o.role), o.id, o.step, o.beat};
+  return {static_cast<a::Role>(o.role), o.id, o.step, o.beat, static_cast<a::Liveness>(o.state)};
 }
 
 // ------------------------------------------------------------------ topics
@@ -297,6 +298,14 @@ Domains& domains() {
   return d;
 }
 
+// Loss (docs/dds-notes.md, "Loss"): a reader asks again for what it missed at once rather
+// than 100 ms later, and a writer repeats its heartbeat every few ms while samples are
+// unacknowledged: a lock step waits for every sample, so each lost datagram's delay is a
+// step's.
+constexpr const char* kLossTuning =
+    "<NackDelay>0ms</NackDelay><AutoReschedNackDelay>10ms</AutoReschedNackDelay>"
+    "<HeartbeatInterval min=\"1ms\" minsched=\"2ms\" max=\"100ms\">5ms</HeartbeatInterval>";
+
 std::string config_xml(const NetworkSpec& n) {
   std::string peers;
   for (const auto& p : n.peers) peers += fmt::format("<Peer address=\"{}\"/>", p);
@@ -315,10 +324,10 @@ std::string config_xml(const NetworkSpec& n) {
       "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
       "<Peers>{}</Peers><LeaseDuration>6s</LeaseDuration><SPDPInterval>1s</SPDPInterval></"
       "Discovery>"
-      "<Internal><SocketReceiveBufferSize max=\"{}B\"/></Internal>"
+      "<Internal><SocketReceiveBufferSize max=\"{}B\"/>{}</Internal>"
       "<Tracing><Verbosity>none</Verbosity></Tracing>"
       "</Domain></CycloneDDS>",
-      n.address, sizes, n.max_participants_per_host, peers, kSocketBufferBytes);
+      n.address, sizes, n.max_participants_per_host, peers, kSocketBufferBytes, kLossTuning);
 }
 
 class CycloneBus : public TopicBus<CycloneTopic> {

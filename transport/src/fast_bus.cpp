@@ -177,9 +177,11 @@ void to_wire(const a::Heartbeat& m, w::Heartbeat& o) {
   o.id(m.id);
   o.step(m.step);
   o.beat(m.beat);
+  o.state(static_cast<int>(m.state));
 }
 a::Heartbeat from_wire(const w::Heartbeat& o) {
-  return {static_cast<a::Role>(o.role()), o.id(), o.step(), o.beat()};
+  return {static_cast<a::Role>(o.role()), o.id(), o.step(), o.beat(),
+          static_cast<a::Liveness>(o.state())};
 }
 
 // ------------------------------------------------------------------ topics
@@ -202,6 +204,9 @@ SWARMFORM_WIRE(States, RobotStates)
 SWARMFORM_WIRE(Verdict, Verdict)
 SWARMFORM_WIRE(Heartbeat, Heartbeat)
 #undef SWARMFORM_WIRE
+
+// The reliable writers' heartbeat period (see FastTopic::open).
+constexpr std::uint32_t kHeartbeatNs = 2'000'000;
 
 template <class Q>
 void common_qos(Q& q, TopicQos t) {
@@ -237,7 +242,12 @@ class FastTopic : public dds::DataReaderListener {
     if (write && !writer_) {
       dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
       common_qos(wq, TopicOf<Msg>::qos);
-      wq.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, 100'000'000);
+      // Loss: a reader asks for a lost sample only when a heartbeat tells it what it missed,
+      // so the heartbeat period is the delay of every lost datagram, and a lock step waits
+      // for every sample: 100 ms made 5 % loss cost 95 % of the rate. Fast DDS sends the
+      // periodic heartbeat only while samples are unacknowledged (docs/dds-notes.md).
+      wq.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, kHeartbeatNs);
+      wq.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
       writer_ = pub_->create_datawriter(topic_, wq);
       if (!writer_)
         throw std::runtime_error(fmt::format("Fast DDS: cannot create a writer on {}", name_));
@@ -246,6 +256,7 @@ class FastTopic : public dds::DataReaderListener {
     if (read && !reader_) {
       dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
       common_qos(rq, TopicOf<Msg>::qos);
+      rq.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 0);
       reader_ = sub_->create_datareader(topic_, rq, this, dds::StatusMask::data_available());
       if (!reader_)
         throw std::runtime_error(fmt::format("Fast DDS: cannot create a reader on {}", name_));

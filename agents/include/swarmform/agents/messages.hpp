@@ -118,11 +118,16 @@ struct Interest {
 enum class Role { kCoordinator = 0, kGroupAgent = 1, kRobotAgent = 2 };
 std::string role_name(Role role);  // "group agent"
 
+// The end of a run is a handshake (docs/distributed.md, "Failure"): an agent that has seen
+// the stop says kFinished; the coordinator, once the run is over, says kFinished until every
+// agent has, or a bounded wait has passed, then kReleased, and only then ends.
+enum class Liveness { kRunning = 0, kFinished = 1, kReleased = 2 };
 struct Heartbeat {
   Role role = Role::kCoordinator;
   int id = 0;
   int step = 0;  // the last step it finished
   std::uint64_t beat = 0;
+  Liveness state = Liveness::kRunning;
 };
 
 using Message = std::variant<Config, Hello, GroupingMsg, PlanMsg, Control, Command, States,

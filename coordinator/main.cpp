@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
                "coordinator"};
   node::ProcessArgs args;
   node::add_process_options(app, args, agents::Role::kCoordinator);
-  node::exit_now(node::guarded_main(app, argc, argv, [&] {
+  node::exit_now(node::guarded_main(app, argc, argv, [&]() -> int {
     const auto t0 = std::chrono::steady_clock::now();
     const node::Process p = node::resolve(args);
     const auto dir = out_dir(args.out, p.scenario.name);
@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
     if (!r.ok) {
       fmt::print(stderr, "coordinator: run failed: {}\n", r.failure);
       std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the stop reaches everyone
-      return r.bad_input ? kExitBadInput : kExitNotFormed;
+      // Ends here, the bus still open (node::exit_now).
+      node::exit_now(r.bad_input ? kExitBadInput : kExitNotFormed);
     }
     const auto end = std::chrono::steady_clock::now();
     const double wall = std::chrono::duration<double>(end - t0).count();
@@ -59,8 +60,10 @@ int main(int argc, char** argv) {
                {"steps_per_s", rate}});
     if (auto why = contact_failure(p.scenario, coordinator.result()); !why.empty()) {
       fmt::print(stderr, "coordinator: run failed: {}\n", why);
-      return kExitNotFormed;
+      // Ends here, the bus still open (node::exit_now).
+      node::exit_now(kExitNotFormed);
     }
-    return coordinator.result().formed ? kExitDone : kExitNotFormed;
+    // Ends here, the bus still open (node::exit_now).
+    node::exit_now(coordinator.result().formed ? kExitDone : kExitNotFormed);
   }));
 }

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   CLI::App app{"swarmform group agent: steers the robots of one group or several", "group_agent"};
   node::ProcessArgs args;
   node::add_process_options(app, args, agents::Role::kGroupAgent);
-  node::exit_now(node::guarded_main(app, argc, argv, [&] {
+  node::exit_now(node::guarded_main(app, argc, argv, [&]() -> int {
     const node::Process p = node::resolve(args);
     const int groups = group_count(p.scenario, p.method);
     std::vector<int> hosted;
@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
       transport::write_wire_counts(args.stats, agents::Role::kGroupAgent, id, agent.last_step(),
                                    bus->counts(), agent.data_age());
     if (!r.ok) fmt::print(stderr, "group_agent {}: {}\n", id, r.failure);
-    return r.ok ? kExitDone : r.bad_input ? kExitBadInput : kExitNotFormed;
+    // Ends here, the bus still open (node::exit_now).
+    node::exit_now(r.ok ? kExitDone : r.bad_input ? kExitBadInput : kExitNotFormed);
   }));
 }

@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   CLI::App app{"swarmform robot agent: hosts robots and moves them with ORCA", "robot_agent"};
   node::ProcessArgs args;
   node::add_process_options(app, args, agents::Role::kRobotAgent);
-  node::exit_now(node::guarded_main(app, argc, argv, [&] {
+  node::exit_now(node::guarded_main(app, argc, argv, [&]() -> int {
     const node::Process p = node::resolve(args);
     std::vector<int> ids;
     try {
@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
       transport::write_wire_counts(args.stats, agents::Role::kRobotAgent, id, agent.last_step(),
                                    bus->counts(), agent.data_age());
     if (!r.ok) fmt::print(stderr, "robot_agent {}: {}\n", id, r.failure);
-    return r.ok ? kExitDone : r.bad_input ? kExitBadInput : kExitNotFormed;
+    // Ends here, the bus still open (node::exit_now).
+    node::exit_now(r.ok ? kExitDone : r.bad_input ? kExitBadInput : kExitNotFormed);
   }));
 }

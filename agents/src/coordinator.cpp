@@ -113,12 +113,15 @@ std::vector<Message> Coordinator::finish_step(const std::vector<MovingDisk>& aft
                                               const Points& goals) {
   verdict_ = judge_->judge(step_, after, goals);
   std::vector<Message> out;
-  // Lock step: the robot agents wait for it. Realtime: nobody does; it is sent only when the
-  // stall breaking starts or ends, which the robot agents then apply from their next step.
+  // Lock step: the robot agents wait for it. Realtime: nobody does; it is sent when the stall
+  // breaking starts or ends, which the robot agents then apply from their next step, and
+  // every kProgressEvery steps, so that no robot agent runs so far ahead of the judgement
+  // that the samples it waits for fall out of the topics' history (RobotAgent::kAhead).
+  constexpr int kProgressEvery = 16;
   if (clock_ == Clock::kLockstep) {
     out.push_back(verdict_message(after, goals));
   } else if (verdict_.next.breaking != mode_sent_.breaking ||
-             verdict_.next.stalls != mode_sent_.stalls) {
+             verdict_.next.stalls != mode_sent_.stalls || step_ % kProgressEvery == 0) {
     mode_sent_ = verdict_.next;
     Verdict v;
     v.step = step_;

@@ -59,7 +59,7 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
     if (v->robots.size() != v->states.size() || v->robots.size() != v->goals.size())
       throw std::runtime_error("malformed Verdict message");
     if (clock_ == Clock::kLockstep && v->step >= step_ - 1) lock_.verdicts.emplace(v->step, *v);
-    if (clock_ == Clock::kRealtime && v->step > live_.mode_step) {  // the stall breaking
+    if (clock_ == Clock::kRealtime && v->step > live_.mode_step) {  // judged; stall breaking
       live_.mode_step = v->step;
       live_.mode = v->next;
     }
@@ -365,7 +365,8 @@ std::vector<Message> RobotAgent::tick() {
   // counts: ticks come every dt, a little late).
   const int due = 1 + static_cast<int>(std::floor((now - *live_.origin) / dt + 0.25));
   std::vector<Message> out;
-  for (int taken = 0; taken < kCatchUp && step_ <= due && !done_; ++taken) {
+  for (int taken = 0;
+       taken < kCatchUp && step_ <= due && step_ <= live_.mode_step + kAhead && !done_; ++taken) {
     live_.age.behind.add(due - step_);
     prepare_realtime_step(wall_ns());
     for (auto& m : step_mine(live_.goals, live_.mode)) out.push_back(std::move(m));

@@ -107,6 +107,9 @@ class RobotAgent : public Agent {
   };
   static constexpr int kHistory = 8;  // states kept per robot
   static constexpr int kCatchUp = 3;  // steps at most per tick when behind the wall clock
+  // Steps at most past the coordinator's last judged step it heard of: further, and the
+  // coordinator could lose this agent's samples, which the topics keep 64 deep.
+  static constexpr int kAhead = 40;
   struct Realtime {
     std::vector<std::vector<Heard>> heard;  // by robot id: by step % kHistory, or empty
     std::vector<int> latest;                // by robot id: its latest step heard, -1 none
@@ -114,8 +117,8 @@ class RobotAgent : public Agent {
     std::vector<char> reading;              // by cell: among interest_
     Points goals;
     std::optional<std::chrono::steady_clock::time_point> origin;  // when step 1 was due
-    StepMode mode;  // the stall breaking, as the coordinator last said
-    int mode_step = 0;
+    StepMode mode;      // the stall breaking, as the coordinator last said
+    int mode_step = 0;  // the step it last judged
     DataAge age;
   } live_;
   void hear(int robot, const Heard& h);

@@ -12,6 +12,13 @@
 
 using namespace swarmform;
 
+// The sanitizers make every QP several times slower; the time limits' bounds scale with it.
+#ifdef __SANITIZE_ADDRESS__
+constexpr double kSlowdown = 3;
+#else
+constexpr double kSlowdown = 1;
+#endif
+
 namespace {
 
 // Reference: min over (alpha, d) of sum |p_i - alpha s_pi(i) - d|^2 for one permutation and one
@@ -351,7 +358,8 @@ TEST(PlacePatterns, TheTimeLimitEndsTheSearch) {
     EXPECT_NE(std::string(e.what()).find("solver.time_limit"), std::string::npos) << e.what();
   }
   // The limit plus the heuristic's last QP: far below what the search would take.
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+            5.0 * kSlowdown);
 }
 
 TEST(PlacePatterns, TheTimeLimitEndsTheHeuristicToo) {
@@ -368,5 +376,6 @@ TEST(PlacePatterns, TheTimeLimitEndsTheHeuristicToo) {
   } catch (const InfeasibleError& e) {
     EXPECT_NE(std::string(e.what()).find("solver.time_limit"), std::string::npos) << e.what();
   }
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 4.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+            4.0 * kSlowdown);
 }

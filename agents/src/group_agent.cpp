@@ -60,6 +60,7 @@ class GroupAgent::Steering {
         live_.time_ns[id] = s.time_ns;
         live_.step_of[id] = s.step;
       }
+      live_.news = true;
       return;
     }
     if (s.step < next_ - 1 || !lock_.seen.first(s.step, s.agent)) return;
@@ -92,7 +93,10 @@ class GroupAgent::Steering {
 
   // Command{next_} from its robots' states after the step before (in before_). A command
   // after the last step is never used: the coordinator judges.
-  Command command() { return Command{next_++, group_, controller_->assign(before_), host_}; }
+  Command command() {
+    live_.news = false;
+    return Command{next_++, group_, controller_->assign(before_), host_};
+  }
 
   // Realtime: a command is due as soon as every robot of the group has a state after a step
   // it did not command from (then it is the lock step's command), or at the tick at the latest.
@@ -112,6 +116,9 @@ class GroupAgent::Steering {
     return command();
   }
   bool commanded_since_tick() { return std::exchange(live_.since_tick, false); }
+  // A state came in since its last command (else a command would only repeat the last one,
+  // and change the assignment's warm start).
+  bool has_news() const { return live_.news; }
 
   // Realtime: the age of its robots' states it commands from.
   void add_age(DataAge& age, std::int64_t now_ns, double dt) const {
@@ -145,6 +152,7 @@ class GroupAgent::Steering {
     std::vector<int> step_of;           // by robot id: the step of its latest state
     int commanded_from = 0;             // the step the last fresh command was made from
     bool since_tick = false;            // a fresh command since the last tick
+    bool news = false;                  // a state since the last command
   } live_;
 };
 
@@ -175,7 +183,7 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
     if (clock_ == Clock::kRealtime && g->start_ns > 0)
       origin_ = std::chrono::steady_clock::now() +
                 std::chrono::nanoseconds(g->start_ns - wall_ns()) +
-                std::chrono::microseconds(static_cast<long>(scenario_.controller.dt * 0.5e6));
+                std::chrono::microseconds(static_cast<long>(scenario_.controller.dt * 0.8e6));
     for (auto& s : groups_)
       for (auto& o : s->on_grouping(*g)) out.push_back(std::move(o));
     return out;
@@ -219,13 +227,7 @@ std::vector<Message> GroupAgent::flush() {
     if (ready.empty()) return out;
     const std::int64_t now = wall_ns();
     for (auto* s : ready) s->add_age(age_, now, scenario_.controller.dt);
-    out.resize(ready.size());
-    auto one = [&](std::size_t k) { out[k] = ready[k]->command_fresh(); };
-    if (pool_)
-      pool_->parallel_for(ready.size(), one);
-    else
-      for (std::size_t k = 0; k < ready.size(); ++k) one(k);
-    return out;
+    return commands(ready, true);
   }
   while (!done_) {
     std::vector<Steering*> ready;
@@ -238,9 +240,11 @@ std::vector<Message> GroupAgent::flush() {
   return out;
 }
 
-std::vector<Message> GroupAgent::commands(const std::vector<Steering*>& ready) {
+std::vector<Message> GroupAgent::commands(const std::vector<Steering*>& ready, bool fresh) {
   std::vector<Message> out(ready.size());
-  auto one = [&](std::size_t k) { out[k] = ready[k]->command(); };
+  auto one = [&](std::size_t k) {
+    out[k] = fresh ? ready[k]->command_fresh() : ready[k]->command();
+  };
   if (pool_)
     pool_->parallel_for(ready.size(), one);
   else
@@ -273,7 +277,7 @@ std::vector<Message> GroupAgent::tick() {
   std::vector<Steering*> late;
   const std::int64_t now = wall_ns();
   for (auto& s : groups_) {
-    if (s->commanded_since_tick()) continue;
+    if (s->commanded_since_tick() || !s->has_news()) continue;
     late.push_back(s.get());
     s->add_age(age_, now, scenario_.controller.dt);
   }

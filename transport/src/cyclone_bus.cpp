@@ -301,7 +301,8 @@ Domains& domains() {
 // Loss (docs/dds-notes.md, "Loss"): a reader asks again for what it missed at once rather
 // than 100 ms later, and a writer repeats its heartbeat every few ms while samples are
 // unacknowledged: a lock step waits for every sample, so each lost datagram's delay is a
-// step's.
+// step's. Real networks only: loopback does not lose datagrams, and there the heartbeats
+// cost a third of the rate of ZZU with 36 processes (150 against 100 steps/s).
 constexpr const char* kLossTuning =
     "<NackDelay>0ms</NackDelay><AutoReschedNackDelay>10ms</AutoReschedNackDelay>"
     "<HeartbeatInterval min=\"1ms\" minsched=\"2ms\" max=\"100ms\">5ms</HeartbeatInterval>";
@@ -327,7 +328,8 @@ std::string config_xml(const NetworkSpec& n) {
       "<Internal><SocketReceiveBufferSize max=\"{}B\"/>{}</Internal>"
       "<Tracing><Verbosity>none</Verbosity></Tracing>"
       "</Domain></CycloneDDS>",
-      n.address, sizes, n.max_participants_per_host, peers, kSocketBufferBytes, kLossTuning);
+      n.address, sizes, n.max_participants_per_host, peers, kSocketBufferBytes,
+      n.address.starts_with("127.") ? "" : kLossTuning);
 }
 
 class CycloneBus : public TopicBus<CycloneTopic> {

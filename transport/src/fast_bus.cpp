@@ -205,8 +205,11 @@ SWARMFORM_WIRE(Verdict, Verdict)
 SWARMFORM_WIRE(Heartbeat, Heartbeat)
 #undef SWARMFORM_WIRE
 
-// The reliable writers' heartbeat period (see FastTopic::open).
-constexpr std::uint32_t kHeartbeatNs = 2'000'000;
+// The reliable writers' heartbeat period (see FastTopic::open): short on a real network,
+// where datagrams get lost; on loopback, where they do not, the short period only costs
+// (a third of the rate of ZZU with 36 processes, measured with Cyclone's equivalent).
+constexpr std::uint32_t kLossyHeartbeatNs = 2'000'000;
+constexpr std::uint32_t kLoopbackHeartbeatNs = 100'000'000;
 
 template <class Q>
 void common_qos(Q& q, TopicQos t) {
@@ -230,8 +233,8 @@ class FastTopic : public dds::DataReaderListener {
   using Wire = typename Traits<Msg>::Wire;
   using Message = Msg;
   FastTopic(dds::DomainParticipant* p, dds::Publisher* pub, dds::Subscriber* sub, Inbox& inbox,
-            std::string name)
-      : inbox_(inbox), pub_(pub), sub_(sub), name_(std::move(name)) {
+            std::string name, std::uint32_t heartbeat_ns)
+      : inbox_(inbox), pub_(pub), sub_(sub), name_(std::move(name)), heartbeat_ns_(heartbeat_ns) {
     dds::TypeSupport type(new typename Traits<Msg>::PubSub());
     type.register_type(p);  // once per participant; later calls for the same type are no-ops
     topic_ = p->create_topic(name_, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
@@ -246,7 +249,7 @@ class FastTopic : public dds::DataReaderListener {
       // so the heartbeat period is the delay of every lost datagram, and a lock step waits
       // for every sample: 100 ms made 5 % loss cost 95 % of the rate. Fast DDS sends the
       // periodic heartbeat only while samples are unacknowledged (docs/dds-notes.md).
-      wq.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, kHeartbeatNs);
+      wq.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, heartbeat_ns_);
       wq.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
       writer_ = pub_->create_datawriter(topic_, wq);
       if (!writer_)
@@ -284,6 +287,7 @@ class FastTopic : public dds::DataReaderListener {
   dds::Publisher* pub_;
   dds::Subscriber* sub_;
   std::string name_;
+  std::uint32_t heartbeat_ns_;
   dds::Topic* topic_ = nullptr;
   dds::DataWriter* writer_ = nullptr;
   dds::DataReader* reader_ = nullptr;
@@ -353,9 +357,12 @@ class FastBus : public TopicBus<FastTopic> {
     auto* pub = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     auto* sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (!pub || !sub) throw std::runtime_error("Fast DDS: cannot create publisher and subscriber");
-    open_topics(o, [this, pub, sub]<class M>(std::type_identity<M>, const std::string& name) {
-      return std::make_unique<FastTopic<M>>(participant_, pub, sub, inbox_, name);
-    });
+    const std::uint32_t heartbeat =
+        o.network.address.starts_with("127.") ? kLoopbackHeartbeatNs : kLossyHeartbeatNs;
+    open_topics(
+        o, [this, pub, sub, heartbeat]<class M>(std::type_identity<M>, const std::string& name) {
+          return std::make_unique<FastTopic<M>>(participant_, pub, sub, inbox_, name, heartbeat);
+        });
   }
   ~FastBus() override {
     if (!participant_) return;

@@ -29,8 +29,9 @@ class GroupAgent : public Agent {
   int last_step() const override;  // the least over its groups
   std::chrono::microseconds tick_period() const override;
   std::vector<Message> tick() override;
-  // Realtime: half a step after each step is due, when the robots' states after it are in,
-  // so that the command for step k + 1 is made from the states after step k, as in lock step.
+  // Realtime: 0.8 of a step after each step is due: the deadline of a group's command for the
+  // next step when not all of its robots' states came in before (a fresh command goes out as
+  // soon as they have, GroupAgent::flush), late enough for slow agents, early enough to arrive.
   std::optional<std::chrono::steady_clock::time_point> tick_origin() const override {
     return origin_;
   }
@@ -39,7 +40,8 @@ class GroupAgent : public Agent {
 
  private:
   class Steering;  // one group
-  std::vector<Message> commands(const std::vector<Steering*>& ready);
+  // Each ready group's command, in parallel; `fresh`: from a new step of all its robots.
+  std::vector<Message> commands(const std::vector<Steering*>& ready, bool fresh = false);
   const Scenario& scenario_;
   Clock clock_;
   int id_;

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 #include <stdexcept>
 
 #include "step_recorder.hpp"
@@ -54,9 +53,7 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     lock_.states.take(step_, lock_.after, lock_.goals);
     lock_.seen.forget_before(step_ + 1);
     if (const auto t = lock_.taken_ns.find(step_); t != lock_.taken_ns.end()) {
-      const double ms = static_cast<double>(wall_ns() - t->second) / 1e6;
-      age_.ms.add(static_cast<std::int64_t>(std::ceil(ms)));
-      age_.steps.add(static_cast<std::int64_t>(std::floor(ms / (scenario_.controller.dt * 1e3))));
+      age_.add_wall(t->second, wall_ns(), scenario_.controller.dt);
       lock_.taken_ns.erase(lock_.taken_ns.begin(), std::next(t));
     }
     lock_.heard.clear();  // the next step's states come only after its verdict

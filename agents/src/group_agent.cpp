@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <climits>
-#include <cmath>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -101,17 +100,10 @@ class GroupAgent::Steering {
   // Realtime: a command is due as soon as every robot of the group has a state after a step
   // it did not command from (then it is the lock step's command), or at the tick at the latest.
   bool fresh() const {
-    if (!controller_ || live_.step_of.empty()) return false;
-    int least = INT_MAX;
-    for (int id : controller_->group().robots)
-      least = std::min(least, live_.step_of[static_cast<std::size_t>(id)]);
-    return least > live_.commanded_from;
+    return controller_ && !live_.step_of.empty() && least_step() > live_.commanded_from;
   }
   Command command_fresh() {
-    int least = INT_MAX;
-    for (int id : controller_->group().robots)
-      least = std::min(least, live_.step_of[static_cast<std::size_t>(id)]);
-    live_.commanded_from = least;
+    live_.commanded_from = least_step();
     live_.since_tick = true;
     return command();
   }
@@ -120,16 +112,20 @@ class GroupAgent::Steering {
   // and change the assignment's warm start).
   bool has_news() const { return live_.news; }
 
+  // Realtime: the step of the oldest latest state among its robots.
+  int least_step() const {
+    int least = INT_MAX;
+    for (int id : controller_->group().robots)
+      least = std::min(least, live_.step_of[static_cast<std::size_t>(id)]);
+    return least;
+  }
+
   // Realtime: the age of its robots' states it commands from.
   void add_age(DataAge& age, std::int64_t now_ns, double dt) const {
     if (!controller_ || live_.time_ns.empty()) return;
-    for (int id : controller_->group().robots) {
-      const std::int64_t t = live_.time_ns[static_cast<std::size_t>(id)];
-      if (t == 0) continue;
-      const double ms = static_cast<double>(now_ns - t) / 1e6;
-      age.ms.add(static_cast<std::int64_t>(std::ceil(ms)));
-      age.steps.add(static_cast<std::int64_t>(std::floor(ms / (dt * 1e3))));
-    }
+    for (int id : controller_->group().robots)
+      if (const std::int64_t t = live_.time_ns[static_cast<std::size_t>(id)]; t > 0)
+        age.add_wall(t, now_ns, dt);
   }
 
  private:

@@ -102,8 +102,7 @@ std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
     live_.heard.resize(n_);
     live_.latest.assign(n_, -1);
     live_.steps.assign(n_, -1);
-    live_.reading.assign(static_cast<std::size_t>(cells_.count()), 0);
-    for (int c : interest_) live_.reading[static_cast<std::size_t>(c)] = 1;
+    read_interest();
     for (std::size_t i = 0; i < n_; ++i)
       if (live_.reading[static_cast<std::size_t>(cells_.cell_of(g.starts[i]))])
         hear(static_cast<int>(i), Heard{0, before_[i], g.starts[i], 0});
@@ -205,10 +204,7 @@ std::vector<Message> RobotAgent::step_mine(const Points& goals, StepMode mode) {
     if (auto interest = cells_of_interest(); interest != interest_) {
       interest_ = std::move(interest);
       out.push_back(Interest{interest_});
-      if (realtime) {
-        live_.reading.assign(live_.reading.size(), 0);
-        for (int c : interest_) live_.reading[static_cast<std::size_t>(c)] = 1;
-      }
+      if (realtime) read_interest();
     }
   }
   ++step_;
@@ -289,6 +285,11 @@ std::chrono::microseconds RobotAgent::tick_period() const {
   return realtime_period(scenario_.controller.dt, clock_);
 }
 
+void RobotAgent::read_interest() {
+  live_.reading.assign(static_cast<std::size_t>(cells_.count()), 0);
+  for (int c : interest_) live_.reading[static_cast<std::size_t>(c)] = 1;
+}
+
 void RobotAgent::hear(int robot, const Heard& h) {
   auto& ring = live_.heard[static_cast<std::size_t>(robot)];
   if (ring.empty()) ring.resize(kHistory);
@@ -347,10 +348,7 @@ void RobotAgent::prepare_realtime_step(std::int64_t now_ns) {
     live_.steps[i] = best->step;
     // The age of the newest state heard of it.
     live_.age.steps.add(k - 1 - live_.latest[i]);
-    if (newest.time_ns > 0) {
-      const double ms = static_cast<double>(now_ns - newest.time_ns) / 1e6;
-      live_.age.ms.add(static_cast<std::int64_t>(std::ceil(ms)));
-    }
+    if (newest.time_ns > 0) live_.age.ms.add(ms_between(newest.time_ns, now_ns));
   }
   std::sort(known_.begin(), known_.end());
 }

@@ -50,10 +50,20 @@ class Tally {
 // emulation then runs slower than real time (docs/distributed.md, "Realtime").
 inline constexpr int kBehindBudgetSteps = 3;
 
+// Milliseconds from `taken_ns` to `now_ns` (wall_ns()), rounded up.
+inline std::int64_t ms_between(std::int64_t taken_ns, std::int64_t now_ns) {
+  return (now_ns - taken_ns + 999'999) / 1'000'000;
+}
+
 struct DataAge {
   Tally steps;   // how many steps old each state acted on was
   Tally ms;      // and in wall time
   Tally behind;  // per step taken: how many steps it was behind the wall clock
+  // A state taken at `taken_ns`, acted on at `now_ns`, its age in steps of `dt` s from that.
+  void add_wall(std::int64_t taken_ns, std::int64_t now_ns, double dt) {
+    ms.add(ms_between(taken_ns, now_ns));
+    steps.add(static_cast<std::int64_t>(static_cast<double>(now_ns - taken_ns) / (dt * 1e9)));
+  }
 };
 
 }  // namespace swarmform::agents

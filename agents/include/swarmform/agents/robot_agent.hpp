@@ -121,6 +121,7 @@ class RobotAgent : public Agent {
     int mode_step = 0;  // the step it last judged
     DataAge age;
   } live_;
+  void read_interest();  // live_.reading from interest_
   void hear(int robot, const Heard& h);
   void take_latest(const States& s);
   // before_, known_ and live_.steps for step step_ from what was heard.

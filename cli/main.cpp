@@ -227,6 +227,10 @@ int main(int argc, char** argv) {
   auto* launch =
       app.add_subcommand("launch", "the processes of a launch plan (deploy/), on one host or all");
   cli::add_launch_options(launch, launch_opts);
+  cli::KeysOptions keys_opts;
+  auto* keys = app.add_subcommand(
+      "keys", "a DDS-Security key set (CA, governance, an identity per process) for a plan or run");
+  cli::add_keys_options(keys, keys_opts);
   std::string render_dir;
   bool render_png = false;
   auto* render =
@@ -240,6 +244,7 @@ int main(int argc, char** argv) {
     if (*run) return cli::run_distributed(run_opts);
     if (*launch) return cli::run_launch_plan(launch_opts);
     if (*render) return run_render(render_dir, render_png);
+    if (*keys) return cli::make_keys(keys_opts);
     return kExitBadInput;
   });
 }

@@ -21,6 +21,7 @@
 #include "swarmform/parse.hpp"
 #include "swarmform/planner.hpp"
 #include "swarmform/scenario.hpp"
+#include "swarmform/transport/keystore.hpp"
 
 namespace swarmform::cli {
 
@@ -214,11 +215,36 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
       fmt::format("DDS domain id, 0..{} (default 0); one per concurrent run", kMaxDomain));
   cmd->add_option("--out", o.out, "output folder (default ./out/<scenario name>)");
   cmd->add_flag("--verbose", o.verbose, "say when each process ends");
+  cmd->add_flag("--secure", o.secure,
+                "DDS-Security (authenticated, access-controlled, encrypted) with a fresh key set "
+                "in <out>/keys");
+  cmd->add_option("--security", o.security,
+                  "DDS-Security with this key set (made by `swarmform keys DIR --scenario ...`)");
   add_trajectory_option(cmd, o.trajectory_every);
 }
 
-int run_distributed(const RunOptions& o) {
-  const Scenario s = load_scenario(o.scenario);  // bad input stops here, before any process
+namespace {
+
+// A process under DDS-Security: its identity and its vendor (which certificate it shows).
+struct Secured {
+  transport::IdentitySpec identity;
+  Vendor vendor;
+};
+
+// The processes of `swarmform run`, and who they are under DDS-Security, without starting
+// anything: `run` starts them, `keys --scenario` makes their identities.
+struct RunProcesses {
+  Scenario scenario;
+  int group_agents = 0, robot_agents = 0;
+  std::vector<launch::ProcessSpec> procs;
+  std::vector<Secured> secured;  // procs' identities, in their order
+};
+
+RunProcesses run_processes_of(const RunOptions& o, const fs::path& dir, const fs::path& logs,
+                              const std::string& security) {
+  RunProcesses r;
+  r.scenario = load_scenario(o.scenario);  // bad input stops here, before any process
+  const Scenario& s = r.scenario;
   if (auto why = domain_problem(o.spec.domain); !why.empty())
     throw InputError("command line", "--domain", why);
   const int n = s.robots.count;
@@ -238,66 +264,111 @@ int run_distributed(const RunOptions& o) {
   std::iota(all_groups.begin(), all_groups.end(), 0);
   const auto group_agents = launch::group_agent_layout(all_groups, groups_per_agent);
   const std::uint64_t seed = o.seed.value_or(s.robots.seed);
-  const fs::path dir = out_dir(o.out, s.name);
-  const fs::path logs = fresh_logs(dir);
 
   const Points starts = make_starts(s, seed);
   const std::vector<int> group_of = layout_groups(s, starts, seed, o.spec.method, per_agent > 1);
   const std::vector<std::vector<int>> layout =
       launch::robot_agent_layout(starts, group_of, per_agent);
-  const int robot_agents = static_cast<int>(layout.size());
-  const int group_agent_count = static_cast<int>(group_agents.size());
+  r.robot_agents = static_cast<int>(layout.size());
+  r.group_agents = static_cast<int>(group_agents.size());
   check_participants("command line", "", 1 + group_agents.size() + layout.size(),
                      group_agents.size(), layout.size(), "--robots-per-agent",
                      "--groups-per-agent");
   node::ProcessArgs common = common_args(o.scenario, seed, o.spec);
+  common.security = security;
   // Probing fewer participant indices than the default is less discovery traffic, and faster.
   common.max_participants =
-      std::min(kMaxParticipantsPerHost, 1 + group_agent_count + robot_agents + 8);
+      std::min(kMaxParticipantsPerHost, 1 + r.group_agents + r.robot_agents + 8);
   int index = 0;  // mixed: processes alternate vendors
+  auto add = [&](Role role, const node::ProcessArgs& a, std::string name, int id,
+                 std::vector<int> groups_hosted, const std::string& log) {
+    r.procs.push_back({.name = std::move(name),
+                       .argv = node::to_argv(program(role), a, role),
+                       .coordinator = role == Role::kCoordinator,
+                       .log = log});
+    r.secured.push_back(
+        {{transport::identity_name(role, id), role, std::move(groups_hosted)}, a.dds});
+  };
   auto args = [&] {
     node::ProcessArgs a = common;
     a.dds = vendor_of(o.spec.dds, index++);
     return a;
   };
-  std::vector<launch::ProcessSpec> procs;
   auto stats = [&](const std::string& name) { return (logs / (name + ".stats.json")).string(); };
   node::ProcessArgs c = args();
   c.out = dir.string();
   c.trajectory_every = checked_trajectory_every(o.trajectory_every);
   c.stats = stats("coordinator");
-  procs.push_back({.name = "coordinator",
-                   .argv = node::to_argv(program(Role::kCoordinator), c, Role::kCoordinator),
-                   .coordinator = true,
-                   .log = ""});
+  add(Role::kCoordinator, c, "coordinator", 0, {}, "");
   for (const auto& hosted : group_agents) {
     node::ProcessArgs a = args();
     a.groups = format_id_ranges(hosted);
     const int g = hosted.front();
     a.stats = stats(fmt::format("group_agent_{}", g));
-    procs.push_back({.name = fmt::format("group_agent {} (groups {})", g, a.groups),
-                     .argv = node::to_argv(program(Role::kGroupAgent), a, Role::kGroupAgent),
-                     .coordinator = false,
-                     .log = (logs / fmt::format("group_agent_{}.log", g)).string()});
+    add(Role::kGroupAgent, a, fmt::format("group_agent {} (groups {})", g, a.groups), g, hosted,
+        (logs / fmt::format("group_agent_{}.log", g)).string());
   }
-  for (int agent = 0; agent < robot_agents; ++agent) {
+  for (int agent = 0; agent < r.robot_agents; ++agent) {
     node::ProcessArgs a = args();
     a.robots = format_id_ranges(layout[static_cast<std::size_t>(agent)]);
     a.agent = agent;
     a.stats = stats(fmt::format("robot_agent_{}", agent));
-    procs.push_back({.name = fmt::format("robot_agent {} (robots {})", agent, a.robots),
-                     .argv = node::to_argv(program(Role::kRobotAgent), a, Role::kRobotAgent),
-                     .coordinator = false,
-                     .log = (logs / fmt::format("robot_agent_{}.log", agent)).string()});
+    add(Role::kRobotAgent, a, fmt::format("robot_agent {} (robots {})", agent, a.robots), agent,
+        {}, (logs / fmt::format("robot_agent_{}.log", agent)).string());
   }
+  return r;
+}
+
+// The identities of `secured`, each once.
+std::vector<transport::IdentitySpec> identities_of(const std::vector<Secured>& secured) {
+  std::vector<transport::IdentitySpec> ids;
+  for (const auto& p : secured) ids.push_back(p.identity);
+  return ids;
+}
+
+// Every process's files in the key set, checked before any process starts (exit 2 naming the
+// file), and the vendor mix it can run.
+void check_key_set(const std::string& security, const std::vector<Secured>& secured,
+                   int domain) {
+  for (const auto& p : secured)
+    transport::check_identity(transport::identity_files(security, p.identity.name, p.vendor),
+                              domain);
+}
+
+}  // namespace
+
+int run_distributed(const RunOptions& o) {
+  if (o.secure && !o.security.empty())
+    throw InputError("command line", "--secure",
+                     "give --secure (a fresh key set) or --security DIR, not both");
+  const std::string name = load_scenario(o.scenario).name;
+  const fs::path dir = out_dir(o.out, name);
+  const fs::path keys = dir / "keys";
+  const std::string security =
+      o.secure ? fs::absolute(keys).string()
+               : o.security.empty() ? "" : fs::absolute(o.security).string();
+  const fs::path logs = fresh_logs(dir);
+  const RunProcesses r = run_processes_of(o, dir, logs, security);
+  if (o.secure) {
+    fs::remove_all(keys);  // fresh: never a key set of an earlier run
+    transport::KeystoreOptions ko;
+    ko.domain = o.spec.domain;
+    transport::make_keystore(keys.string(), identities_of(r.secured), ko);
+  }
+  if (!security.empty()) check_key_set(security, r.secured, o.spec.domain);
   fmt::print(
       "{}: starting {} processes on this host (1 coordinator, {} group agent(s), {} robot "
-      "agent(s)), DDS {}, domain {}, clock {}\n",
-      s.name, procs.size(), group_agent_count, robot_agents, to_string(o.spec.dds), o.spec.domain,
-      to_string(o.spec.clock));
-  const int code = launch_and_report(procs, logs, o.verbose);
-  report_wire(dir, n);
+      "agent(s)), DDS {}, domain {}, clock {}{}\n",
+      r.scenario.name, r.procs.size(), r.group_agents, r.robot_agents, to_string(o.spec.dds),
+      o.spec.domain, to_string(o.spec.clock),
+      security.empty() ? "" : ", DDS-Security (" + security + ")");
+  const int code = launch_and_report(r.procs, logs, o.verbose);
+  report_wire(dir, r.scenario.robots.count);
   return code;
+}
+
+std::vector<transport::IdentitySpec> run_identities(const RunOptions& o) {
+  return identities_of(run_processes_of(o, "out", "out/logs", "").secured);
 }
 
 void add_launch_options(CLI::App* cmd, LaunchOptions& o) {
@@ -308,15 +379,19 @@ void add_launch_options(CLI::App* cmd, LaunchOptions& o) {
   cmd->add_flag("--verbose", o.verbose, "say when each process ends");
 }
 
-int run_launch_plan(const LaunchOptions& o) {
-  const launch::LaunchPlan plan = launch::load_plan(o.plan);
+namespace {
+
+// The processes of a launch plan on `host` ("": every host), and every process's identity.
+struct PlanProcesses {
+  std::vector<launch::ProcessSpec> procs;  // those of `host`
+  std::vector<Secured> secured, secured_here;
+};
+
+PlanProcesses plan_processes_of(const launch::LaunchPlan& plan, const LaunchOptions& o,
+                                const fs::path& dir, const fs::path& logs) {
   const Scenario& s = plan.scenario;
-  bool found = o.host.empty();
-  for (const auto& h : plan.hosts) found = found || h.name == o.host;
-  if (!found)
-    throw InputError(o.plan, "--host", fmt::format("no host named '{}' in the plan", o.host));
-  const fs::path dir = out_dir(o.out, s.name);
-  const fs::path logs = fresh_logs(dir);
+  PlanProcesses r;
+  std::vector<launch::ProcessSpec>& procs = r.procs;
   std::vector<std::string> peers;
   for (const auto& h : plan.hosts) peers.push_back(h.address);
   const std::uint64_t seed = plan.seed.value_or(s.robots.seed);
@@ -325,13 +400,15 @@ int run_launch_plan(const LaunchOptions& o) {
   for (const auto& h : plan.hosts) shared = shared || h.robots_per_agent > 1;
   const std::vector<int> group_of = layout_groups(s, starts, seed, plan.spec.method, shared);
   int index = 0;
-  std::vector<launch::ProcessSpec> procs;
   for (const auto& h : plan.hosts) {
     const bool here = o.host.empty() || o.host == h.name;
     auto add = [&](Role role, node::ProcessArgs a, const std::string& name,
-                   const std::string& log) {
+                   const std::string& log, int id, std::vector<int> groups) {
       a.dds = vendor_of(plan.spec.dds, index++);
+      const Secured secured{{transport::identity_name(role, id), role, std::move(groups)}, a.dds};
+      r.secured.push_back(secured);
       if (!here) return;
+      r.secured_here.push_back(secured);
       std::vector<std::string> argv = node::to_argv(program(role), a, role);
       if (o.host.empty() && !h.netns.empty())
         argv.insert(argv.begin(), {"/usr/sbin/ip", "netns", "exec", h.netns});
@@ -345,12 +422,13 @@ int run_launch_plan(const LaunchOptions& o) {
     common.address = h.address;
     common.threads = h.threads;
     common.peers = peers;
+    common.security = plan.security;
     if (h.coordinator) {
       node::ProcessArgs a = common;
       a.out = dir.string();
       a.trajectory_every = plan.trajectory_every;
       a.stats = (logs / "coordinator.stats.json").string();
-      add(Role::kCoordinator, a, "coordinator", "");
+      add(Role::kCoordinator, a, "coordinator", "", 0, {});
     }
     std::vector<int> host_group_ids = h.groups;
     std::sort(host_group_ids.begin(), host_group_ids.end());
@@ -360,7 +438,8 @@ int run_launch_plan(const LaunchOptions& o) {
       a.groups = format_id_ranges(hosted);
       a.stats = (logs / fmt::format("group_agent_{}.stats.json", hosted.front())).string();
       add(Role::kGroupAgent, a, fmt::format("group_agent {}", hosted.front()),
-          (logs / fmt::format("group_agent_{}.log", hosted.front())).string());
+          (logs / fmt::format("group_agent_{}.log", hosted.front())).string(), hosted.front(),
+          hosted);
     }
     // The host's robots laid out by group and place, as `swarmform run` does.
     Points host_starts;
@@ -383,13 +462,35 @@ int run_launch_plan(const LaunchOptions& o) {
       a.agent = ids.front();
       a.stats = (logs / fmt::format("robot_agent_{}.stats.json", ids.front())).string();
       add(Role::kRobotAgent, a, fmt::format("robot_agent {}", ids.front()),
-          (logs / fmt::format("robot_agent_{}.log", ids.front())).string());
+          (logs / fmt::format("robot_agent_{}.log", ids.front())).string(), ids.front(), {});
     }
   }
-  fmt::print("{}: starting {} processes of {} ({}), DDS {}, domain {}\n", s.name, procs.size(),
-             o.plan, o.host.empty() ? "every host" : "host " + o.host, to_string(plan.spec.dds),
-             plan.spec.domain);
-  const int code = launch_and_report(procs, logs, o.verbose);
+  return r;
+}
+
+}  // namespace
+
+std::vector<transport::IdentitySpec> plan_identities(const launch::LaunchPlan& plan) {
+  return identities_of(plan_processes_of(plan, {}, "out", "out/logs").secured);
+}
+
+int run_launch_plan(const LaunchOptions& o) {
+  const launch::LaunchPlan plan = launch::load_plan(o.plan);
+  const Scenario& s = plan.scenario;
+  bool found = o.host.empty();
+  for (const auto& h : plan.hosts) found = found || h.name == o.host;
+  if (!found)
+    throw InputError(o.plan, "--host", fmt::format("no host named '{}' in the plan", o.host));
+  const fs::path dir = out_dir(o.out, s.name);
+  const fs::path logs = fresh_logs(dir);
+  const PlanProcesses r = plan_processes_of(plan, o, dir, logs);
+  // This host's identities only: a host holds the keys of its own processes.
+  if (!plan.security.empty()) check_key_set(plan.security, r.secured_here, plan.spec.domain);
+  fmt::print("{}: starting {} processes of {} ({}), DDS {}, domain {}{}\n", s.name,
+             r.procs.size(), o.plan, o.host.empty() ? "every host" : "host " + o.host,
+             to_string(plan.spec.dds), plan.spec.domain,
+             plan.security.empty() ? "" : ", DDS-Security (" + plan.security + ")");
+  const int code = launch_and_report(r.procs, logs, o.verbose);
   report_wire(dir, s.robots.count);  // this host's processes only, when run per host
   return code;
 }

@@ -6,7 +6,9 @@
 #include <optional>
 #include <string>
 
+#include "swarmform/launch/plan.hpp"
 #include "swarmform/run_spec.hpp"
+#include "swarmform/transport/keystore.hpp"
 
 namespace swarmform::cli {
 
@@ -20,6 +22,8 @@ struct RunOptions {
   int trajectory_every = 0;
   std::string out;
   bool verbose = false;
+  bool secure = false;   // DDS-Security with a fresh key set in <out>/keys
+  std::string security;  // DDS-Security with this key set (`swarmform keys`)
 };
 void add_run_options(CLI::App* cmd, RunOptions& o);
 
@@ -28,6 +32,8 @@ void add_trajectory_option(CLI::App* cmd, int& every);
 // `every` if it is 0 or more, else an InputError naming the option.
 int checked_trajectory_every(int every);
 int run_distributed(const RunOptions& o);
+// The identities of the processes `swarmform run` would start (for `swarmform keys`).
+std::vector<transport::IdentitySpec> run_identities(const RunOptions& o);
 
 // `swarmform launch PLAN`: the processes of a launch plan (deploy/README.md), all of them or
 // those of one host.
@@ -39,5 +45,18 @@ struct LaunchOptions {
 };
 void add_launch_options(CLI::App* cmd, LaunchOptions& o);
 int run_launch_plan(const LaunchOptions& o);
+// The identities of every process of a plan, on every host.
+std::vector<transport::IdentitySpec> plan_identities(const launch::LaunchPlan& plan);
+
+// `swarmform keys DIR`: a DDS-Security key set for a plan's or a run's processes.
+struct KeysOptions {
+  std::string dir;
+  std::string plan;
+  RunOptions run;  // --scenario and the layout options of `run`
+  int days = 3650;
+  bool new_ca = false;
+};
+void add_keys_options(CLI::App* cmd, KeysOptions& o);
+int make_keys(const KeysOptions& o);
 
 }  // namespace swarmform::cli

@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
     auto bus_options = transport::BusOptions::for_role(agents::Role::kCoordinator, "coordinator",
                                                        p.vendor, p.domain, p.network);
     bus_options.groups = group_count(p.scenario, p.method);
+    bus_options.security =
+        transport::SecuritySpec::of(args.security, args.identity, agents::Role::kCoordinator, 0);
     auto bus = transport::open_bus(bus_options);
     agents::CoordinatorOptions options;
     options.trajectory.every = args.trajectory_every;

@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
                                                        fmt::format("group_agent {}", id), p.vendor,
                                                        p.domain, p.network);
     bus_options.hosted = hosted;
+    bus_options.security =
+        transport::SecuritySpec::of(args.security, args.identity, agents::Role::kGroupAgent, id);
     auto bus = transport::open_bus(bus_options);
     agents::GroupAgent agent(p.scenario, hosted, p.clock, args.threads);
     const node::NodeResult r =

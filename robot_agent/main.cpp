@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
                                                        fmt::format("robot_agent {}", id), p.vendor,
                                                        p.domain, p.network);
     bus_options.robots = ids;
+    bus_options.security =
+        transport::SecuritySpec::of(args.security, args.identity, agents::Role::kRobotAgent, id);
     auto bus = transport::open_bus(bus_options);
     agents::RobotAgent agent(p.scenario, id, ids, starts, p.clock, args.threads);
     const node::NodeResult r =

@@ -12,6 +12,7 @@ set(SWARMFORM_TEST_LIBS_test_node swarmform_node)
 set(SWARMFORM_TEST_LIBS_test_cli nlohmann_json::nlohmann_json)
 set(SWARMFORM_TEST_LIBS_test_distributed nlohmann_json::nlohmann_json)
 set(SWARMFORM_TEST_LIBS_test_realtime nlohmann_json::nlohmann_json)
+set(SWARMFORM_TEST_LIBS_test_security swarmform_keystore nlohmann_json::nlohmann_json)
 file(GLOB SWARMFORM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${SWARMFORM_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -26,7 +27,7 @@ foreach(src ${SWARMFORM_TESTS})
     SWARMFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SWARMFORM_CLI="$<TARGET_FILE:swarmform>")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  if(name STREQUAL "test_distributed" OR name STREQUAL "test_realtime")  # dozens of processes
+  if(name STREQUAL "test_distributed" OR name STREQUAL "test_realtime" OR name STREQUAL "test_security")  # dozens of processes
                                                                             # each: one at a time
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
   else()
@@ -106,3 +107,10 @@ if(NOT SWARMFORM_SANITIZE)
   set_tests_properties(Deploy.FourNamespaces2000RobotsMatchSim PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
                        SKIP_RETURN_CODE 77)
 endif()
+
+# DDS-Security: key sets (unit), secure runs of each vendor against sim, intruders, the wire.
+add_executable(intruder intruder.cpp)
+target_link_libraries(intruder PRIVATE swarmform_transport CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+set_target_properties(intruder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+add_dependencies(test_security swarmform intruder)
+target_compile_definitions(test_security PRIVATE SWARMFORM_INTRUDER="$<TARGET_FILE:intruder>")

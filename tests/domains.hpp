@@ -23,5 +23,12 @@ inline constexpr int kNamespacesAtScale = 123;  // deploy/test_namespaces.sh, 2,
 inline constexpr int kRealtimeStopped = 124;
 inline constexpr int kRealtime500 = 125;
 inline constexpr int kRealtimeOverload = 126;
+inline constexpr int kSecureCyclone = 140;
+inline constexpr int kSecureFast = 141;
+inline constexpr int kSecureMixed = 142;
+inline constexpr int kSecurePlainControl = 143;
+inline constexpr int kSecureBadInput = 144;
+inline constexpr int kWirePlain = 145;
+inline constexpr int kWireSecure = 146;
 // 130 .. 137: deploy/test_namespaces.sh with loss and partitions (tests/CMakeLists.txt)
 }  // namespace swarmform::test_domain

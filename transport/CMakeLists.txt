@@ -25,7 +25,13 @@ target_compile_options(swarmform_fast_types PRIVATE -w)  # generated code
 find_package(CycloneDDS REQUIRED)
 idlc_generate(TARGET swarmform_cyclone_types FILES ${SWARMFORM_IDL} DEFAULT_EXTENSIBILITY final)
 
+# DDS-Security key sets: OpenSSL only, no DDS (the swarmform CLI makes them).
+find_package(OpenSSL REQUIRED)
+add_library(swarmform_keystore STATIC src/keystore.cpp)
+target_include_directories(swarmform_keystore PUBLIC include PRIVATE src)
+target_link_libraries(swarmform_keystore PUBLIC swarmform_agents PRIVATE OpenSSL::Crypto fmt::fmt)
+
 add_library(swarmform_transport STATIC src/bus.cpp src/fast_bus.cpp src/cyclone_bus.cpp)
 target_include_directories(swarmform_transport PUBLIC include PRIVATE src)
-target_link_libraries(swarmform_transport PUBLIC swarmform_agents
+target_link_libraries(swarmform_transport PUBLIC swarmform_agents swarmform_keystore
                       PRIVATE swarmform_fast_types swarmform_cyclone_types CycloneDDS::ddsc Threads::Threads)

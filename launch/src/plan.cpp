@@ -73,7 +73,8 @@ LaunchPlan load_plan(const std::string& path) {
   const YamlReader r(path, std::filesystem::path(path).parent_path());
   const YAML::Node root = YamlReader::load(text.str(), path);  // const: lookups never insert
   r.map(root, "",
-        {"scenario", "seed", "method", "dds", "clock", "domain", "trajectory_every", "hosts"});
+        {"scenario", "seed", "method", "dds", "clock", "domain", "trajectory_every", "security",
+         "hosts"});
 
   LaunchPlan plan;
   plan.file = path;
@@ -94,6 +95,13 @@ LaunchPlan load_plan(const std::string& path) {
       r.fail("domain", d, problem);
   }
 
+  if (const YAML::Node sec = root["security"]) {
+    plan.security = std::filesystem::absolute(r.path(r.text(sec, "security"))).string();
+    if (!std::filesystem::is_directory(plan.security))
+      r.fail("security", sec,
+             fmt::format("'{}' is not a folder (make one with `swarmform keys DIR --plan {}`)",
+                         plan.security, path));
+  }
   if (!std::filesystem::is_regular_file(plan.scenario_file))
     r.fail("scenario", scenario,
            fmt::format("'{}' is not a file (relative names are read from the plan's folder)",

@@ -36,6 +36,11 @@ void add_process_options(CLI::App& app, ProcessArgs& a, Role role) {
                  "seconds of silence after which a peer is lost (default 2)");
   app.add_option("--start-timeout", a.start_timeout_s,
                  "seconds for everyone to show up (default 30)");
+  app.add_option("--security", a.security,
+                 "DDS-Security key set (a folder made by `swarmform keys`); default: unsecured");
+  app.add_option("--identity", a.identity,
+                 "this process's identity in the key set (default: coordinator, "
+                 "group_agent_<first group>, robot_agent_<agent id>)");
   app.add_option("--stats", a.stats,
                  "write this process's samples and payload bytes sent and received (JSON) here");
   switch (role) {
@@ -85,6 +90,8 @@ std::vector<std::string> to_argv(const std::string& program, const ProcessArgs& 
   if (a.seed) v.insert(v.end(), {"--seed", std::to_string(*a.seed)});
   if (!a.peers.empty()) v.insert(v.end(), {"--peers", join(a.peers)});
   if (!a.stats.empty()) v.insert(v.end(), {"--stats", a.stats});
+  if (!a.security.empty()) v.insert(v.end(), {"--security", a.security});
+  if (!a.identity.empty()) v.insert(v.end(), {"--identity", a.identity});
   switch (role) {
     case Role::kCoordinator:
       if (!a.out.empty()) v.insert(v.end(), {"--out", a.out});

@@ -6,12 +6,18 @@
 
 #include "backends.hpp"
 #include "swarmform/error.hpp"
+#include "swarmform/transport/keystore.hpp"
 
 namespace swarmform::transport {
 
 void validate(const BusOptions& o) {
   if (auto why = domain_problem(o.domain); !why.empty()) throw std::invalid_argument(why);
   if (auto why = network_problem(o.network); !why.empty()) throw std::invalid_argument(why);
+  if (o.security.on()) {
+    if (o.security.identity.empty())
+      throw InputError("command line", "--identity", "a secured process needs an identity");
+    check_identity(identity_files(o.security.dir, o.security.identity, o.vendor), o.domain);
+  }
 }
 
 void DdsBus::follow_my_groups(const std::vector<agents::Message>& messages) {

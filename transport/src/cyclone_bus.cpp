@@ -5,6 +5,7 @@
 // speaks.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -17,6 +18,7 @@
 #include "inbox.hpp"
 #include "swarm.h"
 #include "topic_bus.hpp"
+#include "swarmform/transport/keystore.hpp"
 #include "topics.hpp"
 
 namespace swarmform::transport {
@@ -332,6 +334,33 @@ std::string config_xml(const NetworkSpec& n) {
       n.address.starts_with("127.") ? "" : kLossTuning);
 }
 
+// DDS-Security with the builtin plugins of Debian's build (docs/security-research.md 4): all
+// 15 properties or none. A library name without a folder is found where Debian puts them.
+dds_qos_t* security_qos(const SecuritySpec& s) {
+  const IdentityFiles f = identity_files(s.dir, s.identity, Vendor::kCycloneDds);
+  auto uri = [](const std::string& path) { return "file:" + path; };
+  dds_qos_t* q = dds_create_qos();
+  auto prop = [q](const char* name, const std::string& value) {
+    dds_qset_prop(q, name, value.c_str());
+  };
+  prop("dds.sec.auth.library.path", "dds_security_auth");
+  prop("dds.sec.auth.library.init", "init_authentication");
+  prop("dds.sec.auth.library.finalize", "finalize_authentication");
+  prop("dds.sec.auth.identity_ca", uri(f.ca));
+  prop("dds.sec.auth.identity_certificate", uri(f.cert));
+  prop("dds.sec.auth.private_key", uri(f.key));
+  prop("dds.sec.crypto.library.path", "dds_security_crypto");
+  prop("dds.sec.crypto.library.init", "init_crypto");
+  prop("dds.sec.crypto.library.finalize", "finalize_crypto");
+  prop("dds.sec.access.library.path", "dds_security_ac");
+  prop("dds.sec.access.library.init", "init_access_control");
+  prop("dds.sec.access.library.finalize", "finalize_access_control");
+  prop("dds.sec.access.permissions_ca", uri(f.ca));
+  prop("dds.sec.access.governance", uri(f.governance));
+  prop("dds.sec.access.permissions", uri(f.permissions));
+  return q;
+}
+
 class CycloneBus : public TopicBus<CycloneTopic> {
  public:
   explicit CycloneBus(const BusOptions& o) : TopicBus(o), domain_(o.domain) {
@@ -348,10 +377,21 @@ class CycloneBus : public TopicBus<CycloneTopic> {
       }
       ++users;
     }
-    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_), nullptr, nullptr);
+    dds_qos_t* qos = o.security.on() ? security_qos(o.security) : nullptr;
+    participant_ = dds_create_participant(static_cast<dds_domainid_t>(domain_), qos, nullptr);
+    if (qos) dds_delete_qos(qos);
     if (participant_ < 0) {
       release_domain();
-      check(participant_, fmt::format("create participant on domain {}", domain_));
+      check(participant_, fmt::format("create participant on domain {}{}", domain_,
+                                      o.security.on() ? " (DDS-Security refused the identity)" : ""));
+    }
+    if (o.security.on()) {
+      dds_guid_t guid;
+      check(dds_get_guid(participant_, &guid), "get the participant's GUID");
+      const auto want = guid_prefix_of(
+          identity_files(o.security.dir, o.security.identity, Vendor::kCycloneDds).cert);
+      if (!std::equal(want.begin(), want.end(), guid.v))
+        throw std::runtime_error("Cyclone DDS: the participant runs without DDS-Security");
     }
     open_topics(o, [this]<class M>(std::type_identity<M>, const std::string& name) {
       return std::make_unique<CycloneTopic<M>>(participant_, inbox_, name);

@@ -16,6 +16,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <algorithm>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -25,6 +26,7 @@
 #include "inbox.hpp"
 #include "swarmPubSubTypes.h"
 #include "topic_bus.hpp"
+#include "swarmform/transport/keystore.hpp"
 #include "topics.hpp"
 
 namespace swarmform::transport {
@@ -311,6 +313,23 @@ Locator_t locator(const std::string& address) {
   return l;
 }
 
+// DDS-Security with the builtin plugins (docs/security-research.md 3). Without the auth
+// plugin property Fast DDS runs unsecured and says nothing, so FastBus checks the GUID.
+void add_security(dds::DomainParticipantQos& q, const SecuritySpec& s) {
+  const IdentityFiles f = identity_files(s.dir, s.identity, Vendor::kFastDds);
+  auto uri = [](const std::string& path) { return "file://" + path; };  // the only form read
+  auto& p = q.properties().properties();
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(f.ca));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(f.cert));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(f.key));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(f.ca));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 dds::DomainParticipantQos participant_qos(const BusOptions& o) {
   dds::DomainParticipantQos q = dds::PARTICIPANT_QOS_DEFAULT;
   q.name(o.name.empty() ? "swarmform" : o.name);
@@ -341,6 +360,7 @@ dds::DomainParticipantQos participant_qos(const BusOptions& o) {
   b.discovery_config.leaseDuration_announcementperiod = Duration_t(1, 0);
   b.discovery_config.initial_announcements.count = 5;
   b.discovery_config.initial_announcements.period = Duration_t(0, 100'000'000);
+  if (o.security.on()) add_security(q, o.security);
   return q;
 }
 
@@ -353,7 +373,15 @@ class FastBus : public TopicBus<FastTopic> {
         factory->create_participant(static_cast<dds::DomainId_t>(o.domain), participant_qos(o));
     if (!participant_)
       throw std::runtime_error(
-          fmt::format("Fast DDS: cannot create a participant on domain {}", o.domain));
+          fmt::format("Fast DDS: cannot create a participant on domain {}{}", o.domain,
+                      o.security.on() ? " (DDS-Security refused the identity's files)" : ""));
+    if (o.security.on()) {
+      const auto& prefix = participant_->guid().guidPrefix.value;
+      const auto want = guid_prefix_of(
+          identity_files(o.security.dir, o.security.identity, Vendor::kFastDds).cert);
+      if (!std::equal(want.begin(), want.end(), prefix))
+        throw std::runtime_error("Fast DDS: the participant runs without DDS-Security");
+    }
     auto* pub = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     auto* sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (!pub || !sub) throw std::runtime_error("Fast DDS: cannot create publisher and subscriber");

@@ -49,7 +49,8 @@ class TopicBus : public DdsBus {
     if (!std::holds_alternative<agents::Interest>(m)) count_written(m);
     if (const auto* h = std::get_if<agents::Heartbeat>(&m);
         h && h->role == agents::Role::kCoordinator)
-      return pulse_->write(*h);
+      return pulse_ ? pulse_->write(*h)
+                    : throw std::logic_error("this process may not write the coordinator's pulse");
     if (const auto* c = std::get_if<agents::Command>(&m))
       return writable(commands_, c->group, command_topic_name(c->group)).write(*c);
     if (const auto* s = std::get_if<agents::States>(&m)) {
@@ -58,14 +59,21 @@ class TopicBus : public DdsBus {
       if (s->cell >= 0) return writable(cells_, s->cell, cell_topic_name(s->cell)).write(*s);
     }
     if (const auto* i = std::get_if<agents::Interest>(&m)) {  // never sent: open the readers
-      for (int cell : i->cells) topic(cells_, cell, cell_topic_name(cell)).open(true, false);
+      for (int cell : i->cells)
+        attempt([&] { topic(cells_, cell, cell_topic_name(cell)).open(true, false); });
       return;
     }
     std::visit(
         [&](const auto& msg) {
           using M = std::decay_t<decltype(msg)>;
-          if constexpr (!std::is_same_v<M, agents::Command> && !std::is_same_v<M, agents::Interest>)
-            std::get<std::unique_ptr<TopicT<M>>>(topics_)->write(msg);
+          if constexpr (!std::is_same_v<M, agents::Command> &&
+                        !std::is_same_v<M, agents::Interest>) {
+            auto& t = std::get<std::unique_ptr<TopicT<M>>>(topics_);
+            if (!t)
+              throw std::logic_error(
+                  fmt::format("this process's role does not write {}", TopicOf<M>::name));
+            t->write(msg);
+          }
         },
         m);
   }
@@ -77,27 +85,39 @@ class TopicBus : public DdsBus {
   }
   bool wait(std::chrono::milliseconds timeout) override { return inbox_.wait(timeout); }
   void follow_group(int group) override {
-    topic(commands_, group, command_topic_name(group)).open(true, false);
-    if (!role_) topic(group_states_, group, group_states_topic_name(group)).open(true, false);
+    attempt([&] { topic(commands_, group, command_topic_name(group)).open(true, false); });
+    if (!role_)
+      attempt(
+          [&] { topic(group_states_, group, group_states_topic_name(group)).open(true, false); });
   }
 
  protected:
   // `make(std::type_identity<M>{}, name)` makes the backend's topic for message M. Opens the
-  // endpoints of the role's topics, and the writer of a group agent's command topic.
+  // endpoints of the role's topics, and the writer of a group agent's command topic. A topic
+  // the role neither reads nor writes is not made: under DDS-Security its permissions do
+  // not grant it.
   template <class Make>
   void open_topics(const BusOptions& o, Make make) {
     std::apply(
         [&](auto&... t) {
           auto one = [&](auto& topic) {
             using M = typename std::decay_t<decltype(topic)>::element_type::Message;
-            topic = make(std::type_identity<M>{}, TopicOf<M>::name);
-            topic->open(reads(o.role, TopicOf<M>::topic), writes(o.role, TopicOf<M>::topic));
+            const bool read = reads(o.role, TopicOf<M>::topic),
+                       write = writes(o.role, TopicOf<M>::topic);
+            if (!read && !write) return;
+            attempt([&] {
+              auto made = make(std::type_identity<M>{}, TopicOf<M>::name);
+              topic = std::move(made);
+              topic->open(read, write);
+            });
           };
           (one(t), ...);
         },
         topics_);
-    pulse_ = make(std::type_identity<agents::Heartbeat>{}, kPulseTopic);
-    pulse_->open(reads(o.role, Topic::kPulse), writes(o.role, Topic::kPulse));
+    attempt([&] {
+      pulse_ = make(std::type_identity<agents::Heartbeat>{}, kPulseTopic);
+      pulse_->open(reads(o.role, Topic::kPulse), writes(o.role, Topic::kPulse));
+    });
     make_command_ = [make](const std::string& name) {
       return make(std::type_identity<agents::Command>{}, name);
     };

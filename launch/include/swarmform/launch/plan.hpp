@@ -31,6 +31,9 @@ struct LaunchPlan {
   int trajectory_every = 0;  // 0: by size (core/sim.hpp)
   RunSpec spec;  // method, clock, dds (default cyclonedds, the fastest here: docs/results.md)
   std::vector<HostPlan> hosts;
+  // DDS-Security key set (`swarmform keys --plan`), resolved against the plan's folder; "":
+  // unsecured. Each host needs only its own processes' identities in it.
+  std::string security;
 };
 
 // Reads and checks a plan against its scenario: one coordinator, every group and every

@@ -40,6 +40,10 @@ struct ProcessArgs {
   int max_participants = 100;
   double lost_after_s = 2.0;
   double start_timeout_s = 30.0;
+  // DDS-Security: the key set (`swarmform keys`; "" runs unsecured) and the identity in it
+  // ("": the role's default, transport/keystore.hpp identity_name).
+  std::string security;
+  std::string identity;
   // Where to write this process's wire counts (JSON) when it ends; "" for nowhere.
   std::string stats;
   // The coordinator's output folder ("": ./out/<scenario name>), and which steps its

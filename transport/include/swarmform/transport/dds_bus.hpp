@@ -13,8 +13,22 @@
 #include "swarmform/agents/bus.hpp"
 #include "swarmform/agents/data_age.hpp"
 #include "swarmform/run_spec.hpp"
+#include "swarmform/transport/keystore.hpp"
 
 namespace swarmform::transport {
+
+// DDS-Security: the key set (`swarmform keys`) and the identity in it this participant
+// uses. No folder: an unsecured participant.
+struct SecuritySpec {
+  std::string dir;
+  std::string identity;  // "coordinator", "group_agent_3", "robot_agent_0", ...
+  bool on() const { return !dir.empty(); }
+  // A process's: `identity` if given, else its role's default (keystore.hpp identity_name).
+  static SecuritySpec of(std::string dir, std::string identity, agents::Role role, int id) {
+    if (identity.empty()) identity = identity_name(role, id);
+    return {std::move(dir), std::move(identity)};
+  }
+};
 
 struct BusOptions {
   Vendor vendor = Vendor::kCycloneDds;
@@ -27,6 +41,10 @@ struct BusOptions {
   std::vector<int> hosted;  // a group agent's groups: it writes their commands
   int groups = 0;           // the coordinator's: it reads the states of each of the groups
   std::vector<int> robots;  // a robot agent's robots: it reads their groups' commands
+  SecuritySpec security;
+  // Tools that probe a secured domain (tests/intruder.cpp): an endpoint or topic DDS refuses
+  // is left out and noted (DdsBus::denied) instead of failing the bus.
+  bool skip_denied = false;
 
   static BusOptions for_role(agents::Role role, std::string name, Vendor vendor, int domain,
                              NetworkSpec network) {
@@ -41,7 +59,8 @@ struct BusOptions {
 };
 
 // Checks what DDS would otherwise reject later or silently get wrong (core's domain_problem
-// and network_problem); throws std::invalid_argument with the field and the problem.
+// and network_problem; throws std::invalid_argument with the field and the problem) and,
+// secured, the identity's files (check_identity: InputError naming the file).
 void validate(const BusOptions& options);
 
 // Messages this process wrote are never delivered back to it (as with MemoryHub). Each
@@ -54,9 +73,12 @@ struct WireCounts {
 
 class DdsBus : public agents::Bus {
  public:
-  explicit DdsBus(const BusOptions& o) : role_(o.role), robots_(o.robots) {}
+  explicit DdsBus(const BusOptions& o)
+      : role_(o.role), skip_denied_(o.skip_denied), robots_(o.robots) {}
   // Deliver the commands of this group too (and, with no role, its states copies).
   virtual void follow_group(int group) = 0;
+  // What DDS refused (skip_denied only).
+  const std::vector<std::string>& denied() const { return denied_; }
   WireCounts counts() const {
     return {written_.load(), bytes_written_.load(), read_.load(), bytes_read_.load()};
   }
@@ -74,6 +96,18 @@ class DdsBus : public agents::Bus {
   // For a robot agent: follows the groups of its robots when a grouping is among `messages`.
   void follow_my_groups(const std::vector<agents::Message>& messages);
   std::optional<agents::Role> role_;
+  // Runs `make`; with skip_denied, a refusal is noted instead of thrown.
+  template <class F>
+  void attempt(F&& make) {
+    if (!skip_denied_) return make();
+    try {
+      make();
+    } catch (const std::exception& e) {
+      denied_.push_back(e.what());
+    }
+  }
+  bool skip_denied_ = false;
+  std::vector<std::string> denied_;
 
  private:
   std::vector<int> robots_;

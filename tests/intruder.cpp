@@ -1,0 +1,79 @@
+// A participant that should not be there (tests/test_security.cpp): it joins a run's domain
+// with no credentials, or with an identity of its own that has a robot agent's permissions,
+// tries to read every group's states and to stop the run and command its robots, and says in
+// JSON what it read and what DDS refused it.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "swarmform/transport/dds_bus.hpp"
+#include "swarmform/transport/keystore.hpp"
+
+using namespace swarmform;
+
+int main(int argc, char** argv) {
+  CLI::App app{"swarmform test intruder", "intruder"};
+  std::string dds = "cyclonedds", enroll, security;
+  int domain = 0, groups = 3, cells = 64;
+  double seconds = 5;
+  app.add_option("--dds", dds);
+  app.add_option("--domain", domain);
+  app.add_option("--groups", groups);
+  app.add_option("--cells", cells);
+  app.add_option("--seconds", seconds);
+  app.add_option("--enroll", enroll,
+                 "make itself an identity with a robot agent's permissions in this key set (with "
+                 "the set's CA key), and end");
+  app.add_option("--security", security, "join with its identity in this key set");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    transport::BusOptions o;
+    o.vendor = dds == "fastdds" ? Vendor::kFastDds : Vendor::kCycloneDds;
+    o.domain = domain;
+    o.name = "intruder";
+    o.skip_denied = true;  // role: none, every topic it is let have
+    if (!enroll.empty()) {
+      transport::KeystoreOptions ko;
+      ko.domain = domain;
+      transport::make_keystore(enroll, {{"intruder", agents::Role::kRobotAgent, {}}}, ko);
+      return 0;
+    }
+    if (!security.empty()) o.security = {security, "intruder"};
+    auto bus = transport::open_bus(o);
+    for (int g = 0; g < groups; ++g) bus->follow_group(g);
+    std::vector<int> all_cells(static_cast<std::size_t>(cells));
+    for (int c = 0; c < cells; ++c) all_cells[static_cast<std::size_t>(c)] = c;
+    bus->publish(agents::Interest{all_cells});
+    int states = 0, messages = 0, refused = 0;
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    for (int step = 1; std::chrono::steady_clock::now() < end; ++step) {
+      auto attempt = [&](const agents::Message& m) {
+        try {
+          bus->publish(m);
+        } catch (const std::exception&) {
+          ++refused;
+        }
+      };
+      attempt(agents::Control{step, true, false, "stopped by an intruder"});
+      for (int g = 0; g < groups; ++g) attempt(agents::Command{step, g, std::vector<int>(64, 0), 0});
+      for (const auto& m : bus->receive()) {
+        ++messages;
+        states += std::holds_alternative<agents::States>(m);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    nlohmann::json j{{"messages_read", messages},
+                     {"states_read", states},
+                     {"writes_refused", refused},
+                     {"denied", bus->denied()}};
+    fmt::print("{}\n", j.dump());
+    std::fflush(stdout);
+    std::_Exit(0);  // no DDS teardown (node/process.hpp exit_now)
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "intruder: {}\n", e.what());
+    return 1;
+  }
+}

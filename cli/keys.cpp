@@ -12,7 +12,8 @@ namespace swarmform::cli {
 
 void add_keys_options(CLI::App* cmd, KeysOptions& o) {
   cmd->add_option("dir", o.dir, "the key set's folder (made if missing)")->required();
-  auto* plan = cmd->add_option("--plan", o.plan, "identities for every process of this launch plan");
+  auto* plan =
+      cmd->add_option("--plan", o.plan, "identities for every process of this launch plan");
   auto* scenario = cmd->add_option("--scenario", o.run.scenario,
                                    "identities for the processes `swarmform run SCENARIO` starts "
                                    "(with the same layout options)");

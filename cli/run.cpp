@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -225,6 +226,22 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
 
 namespace {
 
+// Fast DDS 2.9 and Cyclone DDS 0.10 authenticate each other (keystore.hpp orders the
+// handshakes), but with 8 or more processes secured together a reader made after the
+// handshake (a robot agent's command reader, made once it knows its groups) can stay
+// unmatched, and the run stalls (docs/dds-notes.md 9b, bench/probe_secure_mixed.sh).
+constexpr const char* kMixedUnsecurable =
+    "mixed vendors cannot run secured: Fast DDS 2.9 and Cyclone DDS 0.10 with DDS-Security "
+    "lose endpoint matches between them (a run of 8 or more processes can stall for good); "
+    "use one vendor (cyclonedds or fastdds) for a secure run";
+
+// SWARMFORM_TRY_SECURE_MIXED=1 lets the mix run secured anyway, to measure the problem
+// (bench/probe_secure_mixed.sh) or to try newer vendor builds.
+bool try_secure_mixed() {
+  const char* v = std::getenv("SWARMFORM_TRY_SECURE_MIXED");
+  return v && std::string(v) == "1";
+}
+
 // A process under DDS-Security: its identity and its vendor (which certificate it shows).
 struct Secured {
   transport::IdentitySpec identity;
@@ -249,13 +266,17 @@ RunProcesses run_processes_of(const RunOptions& o, const fs::path& dir, const fs
     throw InputError("command line", "--domain", why);
   const int n = s.robots.count;
   const int robot_agents_wanted = default_robot_agents();
-  const int per_agent = o.robots_per_agent.value_or(
-      n <= kSmallSwarm ? 1 : (n + robot_agents_wanted - 1) / robot_agents_wanted);
+  // DDS-Security authenticates every pair of participants: the paper's picture of 36
+  // processes is 630 handshakes, more than Cyclone DDS 0.10 completes in the start timeout on
+  // two cores (docs/dds-notes.md, "Security"), so a secure run defaults to the fuller layout.
+  const bool small = n <= kSmallSwarm && security.empty();
+  const int per_agent =
+      o.robots_per_agent.value_or(small ? 1 : (n + robot_agents_wanted - 1) / robot_agents_wanted);
   if (per_agent < 1 || per_agent > n)
     throw InputError("command line", "--robots-per-agent",
                      fmt::format("{}: must be 1..{}", per_agent, n));
   const int groups = group_count(s, o.spec.method);
-  const int groups_per_agent = o.groups_per_agent.value_or(n <= kSmallSwarm ? 1 : groups);
+  const int groups_per_agent = o.groups_per_agent.value_or(small ? 1 : groups);
   if (groups_per_agent < 1 || groups_per_agent > groups)
     throw InputError("command line", "--groups-per-agent",
                      fmt::format("{}: must be 1..{} (this run has {} group(s))", groups_per_agent,
@@ -313,8 +334,8 @@ RunProcesses run_processes_of(const RunOptions& o, const fs::path& dir, const fs
     a.robots = format_id_ranges(layout[static_cast<std::size_t>(agent)]);
     a.agent = agent;
     a.stats = stats(fmt::format("robot_agent_{}", agent));
-    add(Role::kRobotAgent, a, fmt::format("robot_agent {} (robots {})", agent, a.robots), agent,
-        {}, (logs / fmt::format("robot_agent_{}.log", agent)).string());
+    add(Role::kRobotAgent, a, fmt::format("robot_agent {} (robots {})", agent, a.robots), agent, {},
+        (logs / fmt::format("robot_agent_{}.log", agent)).string());
   }
   return r;
 }
@@ -328,8 +349,7 @@ std::vector<transport::IdentitySpec> identities_of(const std::vector<Secured>& s
 
 // Every process's files in the key set, checked before any process starts (exit 2 naming the
 // file), and the vendor mix it can run.
-void check_key_set(const std::string& security, const std::vector<Secured>& secured,
-                   int domain) {
+void check_key_set(const std::string& security, const std::vector<Secured>& secured, int domain) {
   for (const auto& p : secured)
     transport::check_identity(transport::identity_files(security, p.identity.name, p.vendor),
                               domain);
@@ -341,14 +361,16 @@ int run_distributed(const RunOptions& o) {
   if (o.secure && !o.security.empty())
     throw InputError("command line", "--secure",
                      "give --secure (a fresh key set) or --security DIR, not both");
+  if ((o.secure || !o.security.empty()) && o.spec.dds == VendorMix::kMixed && !try_secure_mixed())
+    throw InputError("command line", "--dds", kMixedUnsecurable);
   const std::string name = load_scenario(o.scenario).name;
   const fs::path dir = out_dir(o.out, name);
   const fs::path keys = dir / "keys";
-  const std::string security =
-      o.secure ? fs::absolute(keys).string()
-               : o.security.empty() ? "" : fs::absolute(o.security).string();
+  const std::string security = o.secure             ? fs::absolute(keys).string()
+                               : o.security.empty() ? ""
+                                                    : fs::absolute(o.security).string();
+  const RunProcesses r = run_processes_of(o, dir, dir / "logs", security);  // checks first
   const fs::path logs = fresh_logs(dir);
-  const RunProcesses r = run_processes_of(o, dir, logs, security);
   if (o.secure) {
     fs::remove_all(keys);  // fresh: never a key set of an earlier run
     transport::KeystoreOptions ko;
@@ -368,7 +390,7 @@ int run_distributed(const RunOptions& o) {
 }
 
 std::vector<transport::IdentitySpec> run_identities(const RunOptions& o) {
-  return identities_of(run_processes_of(o, "out", "out/logs", "").secured);
+  return identities_of(run_processes_of(o, "out", "out/logs", "(a key set)").secured);
 }
 
 void add_launch_options(CLI::App* cmd, LaunchOptions& o) {
@@ -402,8 +424,8 @@ PlanProcesses plan_processes_of(const launch::LaunchPlan& plan, const LaunchOpti
   int index = 0;
   for (const auto& h : plan.hosts) {
     const bool here = o.host.empty() || o.host == h.name;
-    auto add = [&](Role role, node::ProcessArgs a, const std::string& name,
-                   const std::string& log, int id, std::vector<int> groups) {
+    auto add = [&](Role role, node::ProcessArgs a, const std::string& name, const std::string& log,
+                   int id, std::vector<int> groups) {
       a.dds = vendor_of(plan.spec.dds, index++);
       const Secured secured{{transport::identity_name(role, id), role, std::move(groups)}, a.dds};
       r.secured.push_back(secured);
@@ -483,12 +505,14 @@ int run_launch_plan(const LaunchOptions& o) {
     throw InputError(o.plan, "--host", fmt::format("no host named '{}' in the plan", o.host));
   const fs::path dir = out_dir(o.out, s.name);
   const fs::path logs = fresh_logs(dir);
+  if (!plan.security.empty() && plan.spec.dds == VendorMix::kMixed && !try_secure_mixed())
+    throw InputError(o.plan, "dds", kMixedUnsecurable);
   const PlanProcesses r = plan_processes_of(plan, o, dir, logs);
   // This host's identities only: a host holds the keys of its own processes.
   if (!plan.security.empty()) check_key_set(plan.security, r.secured_here, plan.spec.domain);
-  fmt::print("{}: starting {} processes of {} ({}), DDS {}, domain {}{}\n", s.name,
-             r.procs.size(), o.plan, o.host.empty() ? "every host" : "host " + o.host,
-             to_string(plan.spec.dds), plan.spec.domain,
+  fmt::print("{}: starting {} processes of {} ({}), DDS {}, domain {}{}\n", s.name, r.procs.size(),
+             o.plan, o.host.empty() ? "every host" : "host " + o.host, to_string(plan.spec.dds),
+             plan.spec.domain,
              plan.security.empty() ? "" : ", DDS-Security (" + plan.security + ")");
   const int code = launch_and_report(r.procs, logs, o.verbose);
   report_wire(dir, s.robots.count);  // this host's processes only, when run per host

@@ -7,7 +7,9 @@
 #   LOSS=N (environment): every namespace drops N per mille of the UDP datagrams it sends
 #   (nftables; this kernel has no netem). PARTITION=S: once the steps run, robot host 1 is cut
 #   off (all its UDP dropped both ways) for S seconds, then healed; with LOST=1 the run must
-#   then end with exit 1 naming a lost process, and nothing may be left running.
+#   then end with exit 1 naming a lost process, and nothing may be left running. SECURE=1:
+#   DDS-Security with a key set made for the plan (`swarmform keys --plan`), and no scenario
+#   text in a capture of the traffic between the hosts.
 #   default: ZZU on 3 namespaces; with a scenario, its groups are dealt out to ROBOT_HOSTS
 #   robot hosts in turn (from `swarmform plan`), so each host holds whole groups, and each host
 #   runs one process per role: one group agent hosts every group, one robot agent per host
@@ -75,7 +77,15 @@ for h, robots in enumerate(hosts):
           f"robots: {sorted(robots)}, robots_per_agent: {len(robots)}}}")
 PY
 fi
-loss=${LOSS:-0} partition=${PARTITION:-} lost=${LOST:-0}
+loss=${LOSS:-0} partition=${PARTITION:-} lost=${LOST:-0} secure=${SECURE:-0}
+if [ "$secure" = 1 ]; then  # DDS-Security: a key set for the plan, and the wire watched
+  "$cli" keys "$work/keys" --plan "$work/plan.yaml" > /dev/null
+  echo "security: $work/keys" >> "$work/plan.yaml"
+  command -v tcpdump >/dev/null || { echo "SKIP: needs tcpdump"; exit 77; }
+  ip netns exec "${ns[0]}" tcpdump -i br0 -n -U -w "$work/br0.pcap" udp > "$work/tcpdump.log" 2>&1 &
+  capture=$!
+  sleep 1.5
+fi
 if [ "$loss" -gt 0 ] || [ -n "$partition" ]; then
   command -v nft >/dev/null || { echo "SKIP: needs nftables (nft)"; exit 77; }
 fi
@@ -118,6 +128,14 @@ fi
 # A scenario cut short for a benchmark ends at its step limit: exit 1 with that reason.
 if [ "$code" -ne 0 ] && ! { [ "$code" -eq 1 ] && grep -q "step limit" "$work/launch.log"; }; then
   cat "$work/launch.log"; echo "FAIL: the launch failed (exit $code)"; exit 1
+fi
+if [ "$secure" = 1 ]; then
+  kill -INT "$capture"; wait "$capture" || true
+  bytes=$(stat -c %s "$work/br0.pcap")
+  plain=$( (grep -a -o -E "workspace|max_speed" "$work/br0.pcap" || true) | wc -l)
+  echo "secure: $bytes bytes captured between the hosts, $plain plaintext matches of the scenario"
+  [ "$bytes" -gt 100000 ] || { echo "FAIL: the capture saw nothing, so it proves nothing"; exit 1; }
+  [ "$plain" -eq 0 ] || { echo "FAIL: scenario text on the wire of a secure run"; exit 1; }
 fi
 "$cli" sim "$scenario" --out "$work/sim" > /dev/null || true  # a step-limited run is exit 1
 grep -h "steps/s\|wire:" "$work/launch.log" || true

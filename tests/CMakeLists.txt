@@ -93,7 +93,18 @@ add_test(NAME Deploy.PartitionLongerThanLostAfterIsExit1
                  ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/partition_lost 137 cyclonedds
                  ${PROJECT_SOURCE_DIR}/scenarios/tests/uncc600_short.yaml 2)
-set_tests_properties(Deploy.PartitionOfOneSecondHeals Deploy.PartitionLongerThanLostAfterIsExit1
+# DDS-Security across hosts, for each vendor: a key set for the plan, sim's trajectory, the
+# wire between the hosts without scenario text.
+add_test(NAME Deploy.SecureThreeNamespacesMatchSim_cyclonedds
+         COMMAND ${CMAKE_COMMAND} -E env SECURE=1
+                 ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/namespaces_secure_cyc 138 cyclonedds)
+add_test(NAME Deploy.SecureThreeNamespacesMatchSim_fastdds
+         COMMAND ${CMAKE_COMMAND} -E env SECURE=1
+                 ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/namespaces_secure_fast 139 fastdds)
+set_tests_properties(Deploy.SecureThreeNamespacesMatchSim_cyclonedds Deploy.SecureThreeNamespacesMatchSim_fastdds
+                     Deploy.PartitionOfOneSecondHeals Deploy.PartitionLongerThanLostAfterIsExit1
                      PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 
 # The same at swarm scale: 2,000 robots of 20 groups on four namespaces (the coordinator and the

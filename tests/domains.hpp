@@ -25,7 +25,6 @@ inline constexpr int kRealtime500 = 125;
 inline constexpr int kRealtimeOverload = 126;
 inline constexpr int kSecureCyclone = 140;
 inline constexpr int kSecureFast = 141;
-inline constexpr int kSecureMixed = 142;
 inline constexpr int kSecurePlainControl = 143;
 inline constexpr int kSecureBadInput = 144;
 inline constexpr int kWirePlain = 145;

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -16,7 +17,8 @@ using namespace swarmform;
 
 int main(int argc, char** argv) {
   CLI::App app{"swarmform test intruder", "intruder"};
-  std::string dds = "cyclonedds", enroll, security;
+  std::string dds = "cyclonedds", enroll, security, report;
+  bool read_only = false;
   int domain = 0, groups = 3, cells = 64;
   double seconds = 5;
   app.add_option("--dds", dds);
@@ -28,6 +30,8 @@ int main(int argc, char** argv) {
                  "make itself an identity with a robot agent's permissions in this key set (with "
                  "the set's CA key), and end");
   app.add_option("--security", security, "join with its identity in this key set");
+  app.add_option("--report", report, "write the JSON report here (stdout has DDS's logs)");
+  app.add_flag("--read-only", read_only, "only read (the control run of the tests)");
   CLI11_PARSE(app, argc, argv);
   try {
     transport::BusOptions o;
@@ -57,8 +61,11 @@ int main(int argc, char** argv) {
           ++refused;
         }
       };
-      attempt(agents::Control{step, true, false, "stopped by an intruder"});
-      for (int g = 0; g < groups; ++g) attempt(agents::Command{step, g, std::vector<int>(64, 0), 0});
+      if (!read_only) {
+        attempt(agents::Control{step, true, false, "stopped by an intruder"});
+        for (int g = 0; g < groups; ++g)
+          attempt(agents::Command{step, g, std::vector<int>(64, 0), 0});
+      }
       for (const auto& m : bus->receive()) {
         ++messages;
         states += std::holds_alternative<agents::States>(m);
@@ -69,7 +76,7 @@ int main(int argc, char** argv) {
                      {"states_read", states},
                      {"writes_refused", refused},
                      {"denied", bus->denied()}};
-    fmt::print("{}\n", j.dump());
+    std::ofstream(report) << j.dump() << "\n";
     std::fflush(stdout);
     std::_Exit(0);  // no DDS teardown (node/process.hpp exit_now)
   } catch (const std::exception& e) {

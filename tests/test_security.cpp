@@ -199,7 +199,9 @@ struct Intruder {
     pid_ = fork();
     if (pid_ == 0) {
       execl("/bin/sh", "sh", "-c",
-            ("exec " + intruder() + " " + args + " > " + out.string() + " 2>&1").c_str(),
+            ("exec " + intruder() + " " + args + " --report " + out.string() + " > " +
+             out.string() + ".log 2>&1")
+                .c_str(),
             nullptr);
       _exit(127);
     }
@@ -209,7 +211,7 @@ struct Intruder {
     waitpid(pid_, &status, 0);
     pid_ = 0;
     const std::string text = read(out_);
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read(out_.string() + ".log");
     try {
       return nlohmann::json::parse(text);
     } catch (const std::exception&) {
@@ -242,7 +244,7 @@ void expect_secure_run_unaffected(const std::string& dds, int domain) {
   const std::string vendor = dds == "mixed" ? "fastdds" : dds;
   k = shell(intruder() + " --enroll " + keys.string() + " --domain " + d);
   ASSERT_EQ(k.code, 0) << k.output;
-  const std::string common = " --dds " + vendor + " --domain " + d + " --seconds 14";
+  const std::string common = " --dds " + vendor + " --domain " + d + " --seconds 8";
   Intruder anonymous(common, dir / "anonymous.json");
   Intruder insider(common + " --security " + keys.string(), dir / "insider.json");
   const Result r = shell(cli() + " run " + scenario("zzu.yaml") + " --dds " + dds + " --domain " +
@@ -267,11 +269,33 @@ TEST(Security, FastDdsSecureRunIsSimsWithIntrudersAround) {
   expect_secure_run_unaffected("fastdds", td::kSecureFast);
 }
 
+TEST(Security, MixedVendorsSecuredAreRefusedWithExitCode2) {
+  // They authenticate each other (the key set makes Cyclone DDS begin every handshake), but
+  // with 8 or more processes some endpoints never match (bench/probe_secure_mixed.sh).
+  const fs::path dir = temp_dir("secure_mixed");
+  Result r =
+      shell(cli() + " run " + scenario("zzu.yaml") + " --dds mixed --secure --out " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--dds: mixed vendors cannot run secured"), std::string::npos)
+      << r.output;
+  fs::create_directories(dir);
+  std::ofstream(dir / "plan.yaml")
+      << "scenario: " << scenario("zzu.yaml") << "\ndds: mixed\nsecurity: " << dir.string()
+      << "\nhosts:\n  - {name: a, address: 127.0.0.1, "
+         "coordinator: true, groups: 0-2, robots: 0-31}\n";
+  r = shell(cli() + " launch " + (dir / "plan.yaml").string() + " --out " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("plan.yaml: dds: mixed vendors cannot run secured"), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "keys")) << "nothing is made before the refusal";
+}
+
 TEST(Security, TheIntruderReadsAnUnsecuredRun) {
   // The control of the tests above: without DDS-Security the same intruder reads the states.
   const std::string d = std::to_string(td::kSecurePlainControl);
   const fs::path dir = temp_dir("plain_control");
-  Intruder anonymous(" --dds cyclonedds --domain " + d + " --seconds 10", dir / "anonymous.json");
+  Intruder anonymous(" --dds cyclonedds --domain " + d + " --seconds 10 --read-only",
+                     dir / "anonymous.json");
   const Result r = shell(cli() + " run " + scenario("zzu.yaml") + " --dds cyclonedds --domain " +
                          d + " --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -287,20 +311,20 @@ TEST(Security, BadKeySetIsExitCode2NamingTheFile) {
                   " --domain " + d)
                 .code,
             0);
-  fs::remove(keys / "robot_agent_3" / "key.pem");
+  fs::remove(keys / "robot_agent_1" / "key.pem");
   const std::string run = cli() + " run " + scenario("zzu.yaml") + " --out " + dir.string() +
                           " --security " + keys.string();
   Result r = shell(run + " --domain " + d);
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("robot_agent_3/key.pem"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("robot_agent_1/key.pem"), std::string::npos) << r.output;
   r = shell(run + " --domain 3");  // the key set is for another domain
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("governance.p7s"), std::string::npos) << r.output;
   // A process started by hand with it says the same.
-  r = shell(bin("robot_agent") + " --scenario " + scenario("zzu.yaml") + " --robots 3 --domain " +
-            d + " --security " + keys.string());
+  r = shell(bin("robot_agent") + " --scenario " + scenario("zzu.yaml") +
+            " --robots 3 --agent 1 --domain " + d + " --security " + keys.string());
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_NE(r.output.find("robot_agent_3/key.pem"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("robot_agent_1/key.pem"), std::string::npos) << r.output;
   r = shell(cli() + " run " + scenario("zzu.yaml") + " --secure --security " + keys.string());
   EXPECT_EQ(r.code, 2) << r.output;
   r = shell(cli() + " keys " + keys.string());
@@ -309,7 +333,8 @@ TEST(Security, BadKeySetIsExitCode2NamingTheFile) {
 }
 
 TEST(Security, NoScenarioTextOnTheWireOfASecureRun) {
-  if (geteuid() != 0 || shell("command -v tcpdump").code != 0) GTEST_SKIP() << "needs root, tcpdump";
+  if (geteuid() != 0 || shell("command -v tcpdump").code != 0)
+    GTEST_SKIP() << "needs root, tcpdump";
   // Matches of the scenario's keys in the payloads of the run's domain, captured on lo.
   auto plaintext_matches = [](const std::string& flags, int domain) {
     const fs::path dir = temp_dir("wire_" + std::to_string(domain));

@@ -17,8 +17,8 @@
 #include "dds/dds.h"
 #include "inbox.hpp"
 #include "swarm.h"
-#include "topic_bus.hpp"
 #include "swarmform/transport/keystore.hpp"
+#include "topic_bus.hpp"
 #include "topics.hpp"
 
 namespace swarmform::transport {
@@ -382,8 +382,9 @@ class CycloneBus : public TopicBus<CycloneTopic> {
     if (qos) dds_delete_qos(qos);
     if (participant_ < 0) {
       release_domain();
-      check(participant_, fmt::format("create participant on domain {}{}", domain_,
-                                      o.security.on() ? " (DDS-Security refused the identity)" : ""));
+      check(participant_,
+            fmt::format("create participant on domain {}{}", domain_,
+                        o.security.on() ? " (DDS-Security refused the identity)" : ""));
     }
     if (o.security.on()) {
       dds_guid_t guid;

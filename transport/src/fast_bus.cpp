@@ -6,6 +6,7 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -16,7 +17,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <algorithm>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -25,8 +25,8 @@
 #include "backends.hpp"
 #include "inbox.hpp"
 #include "swarmPubSubTypes.h"
-#include "topic_bus.hpp"
 #include "swarmform/transport/keystore.hpp"
+#include "topic_bus.hpp"
 #include "topics.hpp"
 
 namespace swarmform::transport {
@@ -385,8 +385,12 @@ class FastBus : public TopicBus<FastTopic> {
     auto* pub = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     auto* sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (!pub || !sub) throw std::runtime_error("Fast DDS: cannot create publisher and subscriber");
-    const std::uint32_t heartbeat =
-        o.network.address.starts_with("127.") ? kLoopbackHeartbeatNs : kLossyHeartbeatNs;
+    // Secured, every heartbeat is a protected submessage per reader: at 2 ms the 12 processes
+    // of the three-namespace test spend two cores on them and their application heartbeats
+    // fall silent (a process is "lost"); at 100 ms they run (docs/dds-notes.md, "Security").
+    const std::uint32_t heartbeat = o.network.address.starts_with("127.") || o.security.on()
+                                        ? kLoopbackHeartbeatNs
+                                        : kLossyHeartbeatNs;
     open_topics(
         o, [this, pub, sub, heartbeat]<class M>(std::type_identity<M>, const std::string& name) {
           return std::make_unique<FastTopic<M>>(participant_, pub, sub, inbox_, name, heartbeat);

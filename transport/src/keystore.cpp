@@ -256,7 +256,8 @@ Grants grants_of(const IdentitySpec& id) {
       return {{kConfigTopic, kGroupingTopic, kControlTopic, kVerdictTopic, kPulseTopic},
               {kHelloTopic, kPlanTopic, kHeartbeatTopic, states}};
     case agents::Role::kGroupAgent: {
-      Grants g{{kPlanTopic, kHeartbeatTopic}, {kConfigTopic, kGroupingTopic, kControlTopic, kPulseTopic}};
+      Grants g{{kPlanTopic, kHeartbeatTopic},
+               {kConfigTopic, kGroupingTopic, kControlTopic, kPulseTopic}};
       for (int group : id.groups) {
         g.publish.push_back(command_topic_name(group));
         g.subscribe.push_back(group_states_topic_name(group));
@@ -294,8 +295,8 @@ std::string permissions_xml(const IdentitySpec& id, const std::vector<std::strin
       <default>DENY</default>
     </grant>)",
                           id.name, i, subjects[i], utc(o.not_before, "{:%Y-%m-%dT%H:%M:%S}"),
-                          utc(o.not_after, "{:%Y-%m-%dT%H:%M:%S}"), o.domain,
-                          topics_xml(g.publish), topics_xml(g.subscribe));
+                          utc(o.not_after, "{:%Y-%m-%dT%H:%M:%S}"), o.domain, topics_xml(g.publish),
+                          topics_xml(g.subscribe));
   return fmt::format(R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>{}

@@ -27,8 +27,8 @@ std::string identity_name(agents::Role role, int id);
 
 struct KeystoreOptions {
   int domain = 0;
-  std::chrono::system_clock::time_point not_before = std::chrono::system_clock::now() -
-                                                     std::chrono::hours(24);
+  std::chrono::system_clock::time_point not_before =
+      std::chrono::system_clock::now() - std::chrono::hours(24);
   std::chrono::system_clock::time_point not_after =
       std::chrono::system_clock::now() + std::chrono::hours(24 * 3650);
   bool new_ca = false;  // replace an existing CA (and so invalidate every identity it signed)

@@ -21,7 +21,6 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <regex>
 #include <sstream>
 
 #include "swarmform/error.hpp"
@@ -321,20 +320,41 @@ std::string vendor_cn(const std::string& name, Vendor vendor) {
   }
 }
 
-// Ids and ranges of each <domains> element of a governance or permissions text.
+// The text between <tag> and </tag> from `from` on, within [from, end), or npos.
+std::size_t element(const std::string& xml, const std::string& tag, std::size_t from,
+                    std::size_t end, std::string& inner) {
+  const std::size_t open = xml.find("<" + tag + ">", from);
+  if (open == std::string::npos || open >= end) return std::string::npos;
+  const std::size_t begin = open + tag.size() + 2;
+  const std::size_t close = xml.find("</" + tag + ">", begin);
+  if (close == std::string::npos || close > end) return std::string::npos;
+  inner = xml.substr(begin, close - begin);
+  return close + tag.size() + 3;
+}
+long number(const std::string& text, long fallback) {
+  try {
+    return std::stol(text);
+  } catch (const std::exception&) {
+    return fallback;
+  }
+}
+
+// Whether any <domains> element of a governance or permissions text holds `domain`, as an
+// <id> or within an <id_range> (whose <min> or <max> may be missing).
 bool grants_domain(const std::string& xml, int domain) {
-  static const std::regex block(R"(<domains>([\s\S]*?)</domains>)");
-  static const std::regex id(R"(<id>\s*(\d+)\s*</id>)");
-  static const std::regex range(
-      R"(<id_range>\s*(?:<min>\s*(\d+)\s*</min>)?\s*(?:<max>\s*(\d+)\s*</max>)?\s*</id_range>)");
-  for (std::sregex_iterator b(xml.begin(), xml.end(), block), end; b != end; ++b) {
-    const std::string inner = (*b)[1];
-    for (std::sregex_iterator i(inner.begin(), inner.end(), id); i != end; ++i)
-      if (std::stoi((*i)[1]) == domain) return true;
-    for (std::sregex_iterator r(inner.begin(), inner.end(), range); r != end; ++r) {
-      const int lo = (*r)[1].matched ? std::stoi((*r)[1]) : 0;
-      const int hi = (*r)[2].matched ? std::stoi((*r)[2]) : 1 << 30;
-      if (lo <= domain && domain <= hi) return true;
+  std::string block;
+  for (std::size_t at = 0;
+       (at = element(xml, "domains", at, xml.size(), block)) != std::string::npos;) {
+    std::string inner;
+    for (std::size_t i = 0;
+         (i = element(block, "id", i, block.size(), inner)) != std::string::npos;)
+      if (number(inner, -1) == domain) return true;
+    for (std::size_t r = 0;
+         (r = element(block, "id_range", r, block.size(), inner)) != std::string::npos;) {
+      std::string lo = "0", hi = "2147483647";
+      element(inner, "min", 0, inner.size(), lo);
+      element(inner, "max", 0, inner.size(), hi);
+      if (number(lo, 0) <= domain && domain <= number(hi, 2147483647)) return true;
     }
   }
   return false;

@@ -48,15 +48,18 @@ done
 
 if [ -z "$scenario" ]; then
   scenario=$src/scenarios/zzu.yaml
+  # Secured, every pair of participants handshakes: fewer, fuller processes (as `run --secure`).
+  gpa=1 rpa_b=8 rpa_c=4
+  [ "${SECURE:-0}" = 1 ] && gpa=3 rpa_b=16 rpa_c=16
   cat > "$work/plan.yaml" <<PLAN
 # Written by deploy/test_namespaces.sh: three hosts, each a network namespace.
 scenario: $scenario
 dds: $dds
 domain: $domain
 hosts:
-  - {name: a, address: $net.1, netns: ${ns[0]}, coordinator: true, groups: 0-2}
-  - {name: b, address: $net.2, netns: ${ns[1]}, robots: 0-15, robots_per_agent: 8}
-  - {name: c, address: $net.3, netns: ${ns[2]}, robots: 16-31, robots_per_agent: 4}
+  - {name: a, address: $net.1, netns: ${ns[0]}, coordinator: true, groups: 0-2, groups_per_agent: $gpa}
+  - {name: b, address: $net.2, netns: ${ns[1]}, robots: 0-15, robots_per_agent: $rpa_b}
+  - {name: c, address: $net.3, netns: ${ns[2]}, robots: 16-31, robots_per_agent: $rpa_c}
 PLAN
 else
   "$cli" plan "$scenario" --out "$work/planned" > /dev/null

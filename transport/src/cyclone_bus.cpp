@@ -343,18 +343,20 @@ dds_qos_t* security_qos(const SecuritySpec& s) {
   auto prop = [q](const char* name, const std::string& value) {
     dds_qset_prop(q, name, value.c_str());
   };
-  prop("dds.sec.auth.library.path", "dds_security_auth");
-  prop("dds.sec.auth.library.init", "init_authentication");
-  prop("dds.sec.auth.library.finalize", "finalize_authentication");
+  struct Plugin {
+    const char *kind, *library, *entry;
+  };
+  for (const Plugin& p : {Plugin{"auth", "dds_security_auth", "authentication"},
+                          Plugin{"crypto", "dds_security_crypto", "crypto"},
+                          Plugin{"access", "dds_security_ac", "access_control"}}) {
+    prop(fmt::format("dds.sec.{}.library.path", p.kind).c_str(), p.library);
+    prop(fmt::format("dds.sec.{}.library.init", p.kind).c_str(), fmt::format("init_{}", p.entry));
+    prop(fmt::format("dds.sec.{}.library.finalize", p.kind).c_str(),
+         fmt::format("finalize_{}", p.entry));
+  }
   prop("dds.sec.auth.identity_ca", uri(f.ca));
   prop("dds.sec.auth.identity_certificate", uri(f.cert));
   prop("dds.sec.auth.private_key", uri(f.key));
-  prop("dds.sec.crypto.library.path", "dds_security_crypto");
-  prop("dds.sec.crypto.library.init", "init_crypto");
-  prop("dds.sec.crypto.library.finalize", "finalize_crypto");
-  prop("dds.sec.access.library.path", "dds_security_ac");
-  prop("dds.sec.access.library.init", "init_access_control");
-  prop("dds.sec.access.library.finalize", "finalize_access_control");
   prop("dds.sec.access.permissions_ca", uri(f.ca));
   prop("dds.sec.access.governance", uri(f.governance));
   prop("dds.sec.access.permissions", uri(f.permissions));

@@ -352,7 +352,7 @@ std::vector<transport::IdentitySpec> identities_of(const std::vector<Secured>& s
 void check_key_set(const std::string& security, const std::vector<Secured>& secured, int domain) {
   for (const auto& p : secured)
     transport::check_identity(transport::identity_files(security, p.identity.name, p.vendor),
-                              domain);
+                              domain, transport::topics_published_by(p.identity));
 }
 
 }  // namespace
@@ -370,7 +370,6 @@ int run_distributed(const RunOptions& o) {
                                : o.security.empty() ? ""
                                                     : fs::absolute(o.security).string();
   const RunProcesses r = run_processes_of(o, dir, dir / "logs", security);  // checks first
-  const fs::path logs = fresh_logs(dir);
   if (o.secure) {
     fs::remove_all(keys);  // fresh: never a key set of an earlier run
     transport::KeystoreOptions ko;
@@ -378,6 +377,7 @@ int run_distributed(const RunOptions& o) {
     transport::make_keystore(keys.string(), identities_of(r.secured), ko);
   }
   if (!security.empty()) check_key_set(security, r.secured, o.spec.domain);
+  const fs::path logs = fresh_logs(dir);
   fmt::print(
       "{}: starting {} processes on this host (1 coordinator, {} group agent(s), {} robot "
       "agent(s)), DDS {}, domain {}, clock {}{}\n",
@@ -504,12 +504,12 @@ int run_launch_plan(const LaunchOptions& o) {
   if (!found)
     throw InputError(o.plan, "--host", fmt::format("no host named '{}' in the plan", o.host));
   const fs::path dir = out_dir(o.out, s.name);
-  const fs::path logs = fresh_logs(dir);
   if (!plan.security.empty() && plan.spec.dds == VendorMix::kMixed && !try_secure_mixed())
     throw InputError(o.plan, "dds", kMixedUnsecurable);
-  const PlanProcesses r = plan_processes_of(plan, o, dir, logs);
+  const PlanProcesses r = plan_processes_of(plan, o, dir, dir / "logs");
   // This host's identities only: a host holds the keys of its own processes.
   if (!plan.security.empty()) check_key_set(plan.security, r.secured_here, plan.spec.domain);
+  const fs::path logs = fresh_logs(dir);
   fmt::print("{}: starting {} processes of {} ({}), DDS {}, domain {}{}\n", s.name, r.procs.size(),
              o.plan, o.host.empty() ? "every host" : "host " + o.host, to_string(plan.spec.dds),
              plan.spec.domain,

@@ -1,11 +1,13 @@
 // A participant that should not be there (tests/test_security.cpp): it joins a run's domain
 // with no credentials, or with an identity of its own that has a robot agent's permissions,
-// tries to read every group's states and to stop the run and command its robots, and says in
-// JSON what it read and what DDS refused it.
+// tries to read every group's states and to stop the run and command its robots until SIGTERM,
+// and says in JSON what it read and what DDS refused it.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -15,17 +17,22 @@
 
 using namespace swarmform;
 
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_term(int) { g_stop = true; }
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"swarmform test intruder", "intruder"};
   std::string dds = "cyclonedds", enroll, security, report;
   bool read_only = false;
   int domain = 0, groups = 3, cells = 64;
-  double seconds = 5;
+  double seconds = 120;
   app.add_option("--dds", dds);
   app.add_option("--domain", domain);
   app.add_option("--groups", groups);
   app.add_option("--cells", cells);
-  app.add_option("--seconds", seconds);
+  app.add_option("--seconds", seconds, "at most this long; SIGTERM ends it earlier (and reports)");
   app.add_option("--enroll", enroll,
                  "make itself an identity with a robot agent's permissions in this key set (with "
                  "the set's CA key), and end");
@@ -53,7 +60,8 @@ int main(int argc, char** argv) {
     bus->publish(agents::Interest{all_cells});
     int states = 0, messages = 0, refused = 0;
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    for (int step = 1; std::chrono::steady_clock::now() < end; ++step) {
+    std::signal(SIGTERM, on_term);
+    for (int step = 1; !g_stop && std::chrono::steady_clock::now() < end; ++step) {
       auto attempt = [&](const agents::Message& m) {
         try {
           bus->publish(m);

@@ -181,6 +181,42 @@ TEST(Keystore, BadFilesAreInputErrorsNamingTheFile) {
   EXPECT_NE(problem.find("grants nothing"), std::string::npos) << problem;
 }
 
+TEST(Keystore, PermissionsAreReadPerGrantAndPerTopic) {
+  using transport::check_identity;
+  using transport::identity_files;
+  const fs::path d = key_set("per_grant", 7);
+  const auto group = identity_files(d, "group_agent_0", Vendor::kCycloneDds);
+  std::string problem;
+  // The key set's group agent 0 hosts groups 0 and 1: it may publish their commands only.
+  EXPECT_NO_THROW(check_identity(group, 7, {"swarmform_command_0", "swarmform_command_1"}));
+  EXPECT_EQ(refused_file([&] { check_identity(group, 7, {"swarmform_command_2"}); }, &problem),
+            group.permissions);
+  EXPECT_NE(problem.find("swarmform_command_2"), std::string::npos) << problem;
+  // The robot agent's patterns are matched as patterns.
+  const auto robot = identity_files(d, "robot_agent_0", Vendor::kFastDds);
+  EXPECT_NO_THROW(check_identity(robot, 7, {"swarmform_cell_12", "swarmform_states_3"}));
+  EXPECT_EQ(refused_file([&] { check_identity(robot, 7, {"swarmform_control"}); }),
+            robot.permissions);
+  // A CA certificate without its key is not replaced silently.
+  const fs::path half = key_set("half_ca", 7);
+  fs::remove(half / "private" / "ca.key.pem");
+  transport::KeystoreOptions o;
+  o.domain = 7;
+  EXPECT_EQ(refused_file([&] { transport::make_keystore(half.string(), kIds, o); }),
+            (half / "private" / "ca.key.pem").string());
+  o.new_ca = true;  // unless asked
+  EXPECT_NO_THROW(transport::make_keystore(half.string(), kIds, o));
+  EXPECT_NO_THROW(check_identity(identity_files(half, "coordinator", Vendor::kFastDds), 7));
+}
+
+TEST(Keystore, PrivateKeysAreOwnerOnly) {
+  const fs::path d = key_set("modes", 7);
+  for (const fs::path& key : {d / "private" / "ca.key.pem", d / "robot_agent_0" / "key.pem"}) {
+    const auto perms = fs::status(key).permissions();
+    EXPECT_EQ(perms & (fs::perms::group_all | fs::perms::others_all), fs::perms::none) << key;
+  }
+}
+
 // ------------------------------------------------------------------ runs
 
 namespace {
@@ -192,22 +228,22 @@ std::string sim_zzu() {
   return read(dir / "trajectory.csv");
 }
 
-// An intruder in the background for `seconds`: its JSON report, when it ends, in `out`.
+// An intruder in the background until report(): its JSON report in `out`.
 struct Intruder {
   Intruder(const std::string& args, const fs::path& out) : out_(out) {
     fs::create_directories(out.parent_path());
+    const std::string cmd = "exec " + intruder() + " " + args + " --report " + out.string() +
+                            " > " + out.string() + ".log 2>&1";
     pid_ = fork();
     if (pid_ == 0) {
-      execl("/bin/sh", "sh", "-c",
-            ("exec " + intruder() + " " + args + " --report " + out.string() + " > " +
-             out.string() + ".log 2>&1")
-                .c_str(),
-            nullptr);
+      execl("/bin/sh", "sh", "-c", cmd.c_str(), nullptr);
       _exit(127);
     }
   }
+  // Ends it (it was on the domain the whole run) and reads what it says.
   nlohmann::json report() {
     int status = 0;
+    kill(pid_, SIGTERM);
     waitpid(pid_, &status, 0);
     pid_ = 0;
     const std::string text = read(out_);
@@ -244,7 +280,7 @@ void expect_secure_run_unaffected(const std::string& dds, int domain) {
   const std::string vendor = dds == "mixed" ? "fastdds" : dds;
   k = shell(intruder() + " --enroll " + keys.string() + " --domain " + d);
   ASSERT_EQ(k.code, 0) << k.output;
-  const std::string common = " --dds " + vendor + " --domain " + d + " --seconds 8";
+  const std::string common = " --dds " + vendor + " --domain " + d;
   Intruder anonymous(common, dir / "anonymous.json");
   Intruder insider(common + " --security " + keys.string(), dir / "insider.json");
   const Result r = shell(cli() + " run " + scenario("zzu.yaml") + " --dds " + dds + " --domain " +
@@ -271,10 +307,11 @@ TEST(Security, FastDdsSecureRunIsSimsWithIntrudersAround) {
 
 TEST(Security, MixedVendorsSecuredAreRefusedWithExitCode2) {
   // They authenticate each other (the key set makes Cyclone DDS begin every handshake), but
-  // with 8 or more processes some endpoints never match (bench/probe_secure_mixed.sh).
+  // about one run in four stalls for good (bench/probe_secure_mixed.sh).
   const fs::path dir = temp_dir("secure_mixed");
-  Result r =
-      shell(cli() + " run " + scenario("zzu.yaml") + " --dds mixed --secure --out " + dir.string());
+  const std::string cli_strict = "env -u SWARMFORM_TRY_SECURE_MIXED " + cli();
+  Result r = shell(cli_strict + " run " + scenario("zzu.yaml") + " --dds mixed --secure --out " +
+                   dir.string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("--dds: mixed vendors cannot run secured"), std::string::npos)
       << r.output;
@@ -283,19 +320,19 @@ TEST(Security, MixedVendorsSecuredAreRefusedWithExitCode2) {
       << "scenario: " << scenario("zzu.yaml") << "\ndds: mixed\nsecurity: " << dir.string()
       << "\nhosts:\n  - {name: a, address: 127.0.0.1, "
          "coordinator: true, groups: 0-2, robots: 0-31}\n";
-  r = shell(cli() + " launch " + (dir / "plan.yaml").string() + " --out " + dir.string());
+  r = shell(cli_strict + " launch " + (dir / "plan.yaml").string() + " --out " + dir.string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("plan.yaml: dds: mixed vendors cannot run secured"), std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(dir / "keys")) << "nothing is made before the refusal";
+  EXPECT_FALSE(fs::exists(dir / "logs")) << "nothing is made before the refusal";
 }
 
 TEST(Security, TheIntruderReadsAnUnsecuredRun) {
   // The control of the tests above: without DDS-Security the same intruder reads the states.
   const std::string d = std::to_string(td::kSecurePlainControl);
   const fs::path dir = temp_dir("plain_control");
-  Intruder anonymous(" --dds cyclonedds --domain " + d + " --seconds 10 --read-only",
-                     dir / "anonymous.json");
+  Intruder anonymous(" --dds cyclonedds --domain " + d + " --read-only", dir / "anonymous.json");
   const Result r = shell(cli() + " run " + scenario("zzu.yaml") + " --dds cyclonedds --domain " +
                          d + " --out " + dir.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -341,11 +378,12 @@ TEST(Security, NoScenarioTextOnTheWireOfASecureRun) {
     fs::create_directories(dir);
     const int base = 7400 + 250 * domain;
     const fs::path pcap = dir / "lo.pcap";
-    const std::string tcpdump = "tcpdump -i lo -n -U -w " + pcap.string() + " udp portrange " +
-                                std::to_string(base) + "-" + std::to_string(base + 249);
+    const std::string tcpdump = "exec tcpdump -i lo -n -U -w " + pcap.string() + " udp portrange " +
+                                std::to_string(base) + "-" + std::to_string(base + 249) +
+                                " >/dev/null 2>&1";
     const pid_t pid = fork();
     if (pid == 0) {
-      execl("/bin/sh", "sh", "-c", ("exec " + tcpdump + " >/dev/null 2>&1").c_str(), nullptr);
+      execl("/bin/sh", "sh", "-c", tcpdump.c_str(), nullptr);
       _exit(127);
     }
     std::this_thread::sleep_for(1500ms);

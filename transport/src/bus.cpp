@@ -16,7 +16,12 @@ void validate(const BusOptions& o) {
   if (o.security.on()) {
     if (o.security.identity.empty())
       throw InputError("command line", "--identity", "a secured process needs an identity");
-    check_identity(identity_files(o.security.dir, o.security.identity, o.vendor), o.domain);
+    // What its role publishes must be granted (a group agent: its own groups' commands).
+    const std::vector<std::string> publishes =
+        o.role ? topics_published_by({o.security.identity, *o.role, o.hosted})
+               : std::vector<std::string>{};
+    check_identity(identity_files(o.security.dir, o.security.identity, o.vendor), o.domain,
+                   publishes);
   }
 }
 

@@ -393,8 +393,11 @@ class CycloneBus : public TopicBus<CycloneTopic> {
       check(dds_get_guid(participant_, &guid), "get the participant's GUID");
       const auto want = guid_prefix_of(
           identity_files(o.security.dir, o.security.identity, Vendor::kCycloneDds).cert);
-      if (!std::equal(want.begin(), want.end(), guid.v))
+      if (!std::equal(want.begin(), want.end(), guid.v)) {
+        dds_delete(participant_);
+        release_domain();
         throw std::runtime_error("Cyclone DDS: the participant runs without DDS-Security");
+      }
     }
     open_topics(o, [this]<class M>(std::type_identity<M>, const std::string& name) {
       return std::make_unique<CycloneTopic<M>>(participant_, inbox_, name);

@@ -379,8 +379,10 @@ class FastBus : public TopicBus<FastTopic> {
       const auto& prefix = participant_->guid().guidPrefix.value;
       const auto want = guid_prefix_of(
           identity_files(o.security.dir, o.security.identity, Vendor::kFastDds).cert);
-      if (!std::equal(want.begin(), want.end(), prefix))
+      if (!std::equal(want.begin(), want.end(), prefix)) {
+        dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
         throw std::runtime_error("Fast DDS: the participant runs without DDS-Security");
+      }
     }
     auto* pub = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     auto* sub = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

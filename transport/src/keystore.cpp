@@ -4,8 +4,10 @@
 // one CN) is the one both Debian builds accept: docs/security-research.md.
 #include "swarmform/transport/keystore.hpp"
 
+#include <fcntl.h>
 #include <fmt/chrono.h>
 #include <fmt/format.h>
+#include <fnmatch.h>
 #include <openssl/bio.h>
 #include <openssl/err.h>
 #include <openssl/evp.h>
@@ -16,6 +18,7 @@
 #include <openssl/x509.h>
 #include <openssl/x509v3.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <ctime>
 #include <filesystem>
@@ -66,12 +69,18 @@ std::string read_text(const std::string& path) {
     throw InputError(path, "", "cannot read the file (a key set is made by `swarmform keys`)");
   return s.str();
 }
+// A secret (a private key) is made 0600 before a byte of it is written.
 void write_text(const fs::path& path, const std::string& text, bool secret = false) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw InputError(path.string(), "", "cannot write the file");
-  if (secret) ::chmod(path.c_str(), 0600);
+  const int fd =
+      ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, secret ? 0600 : 0644);
+  bool ok = fd >= 0 && (!secret || ::fchmod(fd, 0600) == 0);
+  for (std::size_t done = 0; ok && done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    ok = n > 0;
+    done += ok ? static_cast<std::size_t>(n) : 0;
+  }
+  if (fd >= 0) ok = ::close(fd) == 0 && ok;
+  if (!ok) throw InputError(path.string(), "", "cannot write the file");
 }
 Bio memory_bio(const std::string& text) {
   return Bio(BIO_new_mem_buf(text.data(), static_cast<int>(text.size())));
@@ -90,7 +99,9 @@ Cert read_cert(const std::string& path) {
 }
 Key read_key(const std::string& path) {
   const std::string text = read_text(path);
-  Key k(PEM_read_bio_PrivateKey(memory_bio(text).get(), nullptr, nullptr, nullptr));
+  // No passphrase prompt: an encrypted key is refused, never asked for on a terminal.
+  pem_password_cb* no_passphrase = [](char*, int, int, void*) { return -1; };
+  Key k(PEM_read_bio_PrivateKey(memory_bio(text).get(), nullptr, no_passphrase, nullptr));
   if (!k) throw InputError(path, "", "is not an unencrypted PEM private key: " + openssl_error());
   return k;
 }
@@ -117,6 +128,7 @@ std::string subject_text(const X509* c) {  // RFC 2253, as both vendors compare 
 std::vector<unsigned char> prefix_of_name(const X509_NAME* name) {
   unsigned char* der = nullptr;
   const int n = i2d_X509_NAME(name, &der);
+  if (n <= 0) throw std::runtime_error("OpenSSL: cannot encode a subject: " + openssl_error());
   unsigned char md[SHA256_DIGEST_LENGTH];
   SHA256(der, static_cast<std::size_t>(n), md);
   OPENSSL_free(der);
@@ -151,7 +163,8 @@ Cert new_cert(const std::string& cn, EVP_PKEY* key, X509* issuer, EVP_PKEY* issu
   Cert c(X509_new());
   X509_set_version(c.get(), 2);
   unsigned char serial[16];
-  RAND_bytes(serial, sizeof serial);
+  if (RAND_bytes(serial, sizeof serial) != 1)
+    throw std::runtime_error("OpenSSL: no random serial: " + openssl_error());
   serial[0] &= 0x7f;  // positive
   BIGNUM* bn = BN_bin2bn(serial, sizeof serial, nullptr);
   BN_to_ASN1_INTEGER(bn, X509_get_serialNumber(c.get()));
@@ -320,16 +333,28 @@ std::string vendor_cn(const std::string& name, Vendor vendor) {
   }
 }
 
-// The text between <tag> and </tag> from `from` on, within [from, end), or npos.
-std::size_t element(const std::string& xml, const std::string& tag, std::size_t from,
-                    std::size_t end, std::string& inner) {
-  const std::size_t open = xml.find("<" + tag + ">", from);
-  if (open == std::string::npos || open >= end) return std::string::npos;
-  const std::size_t begin = open + tag.size() + 2;
-  const std::size_t close = xml.find("</" + tag + ">", begin);
-  if (close == std::string::npos || close > end) return std::string::npos;
-  inner = xml.substr(begin, close - begin);
-  return close + tag.size() + 3;
+// The inner text of every <tag> or <tag attributes...> element of `xml`, in order.
+std::vector<std::string> elements(const std::string& xml, const std::string& tag) {
+  std::vector<std::string> out;
+  for (std::size_t at = 0;;) {
+    const std::size_t open = xml.find("<" + tag, at);
+    if (open == std::string::npos) break;
+    const std::size_t after = open + tag.size() + 1;
+    if (after >= xml.size() || (xml[after] != '>' && xml[after] != ' ')) {  // <id_range> vs <id>
+      at = after;
+      continue;
+    }
+    const std::size_t begin = xml.find('>', open);
+    const std::size_t close = xml.find("</" + tag + ">", begin);
+    if (begin == std::string::npos || close == std::string::npos) break;
+    out.push_back(xml.substr(begin + 1, close - begin - 1));
+    at = close + tag.size() + 3;
+  }
+  return out;
+}
+std::string trimmed(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t\r\n"), b = s.find_last_not_of(" \t\r\n");
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
 }
 long number(const std::string& text, long fallback) {
   try {
@@ -339,22 +364,17 @@ long number(const std::string& text, long fallback) {
   }
 }
 
-// Whether any <domains> element of a governance or permissions text holds `domain`, as an
+// Whether any <domains> element of a governance text or an allow rule holds `domain`, as an
 // <id> or within an <id_range> (whose <min> or <max> may be missing).
 bool grants_domain(const std::string& xml, int domain) {
-  std::string block;
-  for (std::size_t at = 0;
-       (at = element(xml, "domains", at, xml.size(), block)) != std::string::npos;) {
-    std::string inner;
-    for (std::size_t i = 0;
-         (i = element(block, "id", i, block.size(), inner)) != std::string::npos;)
-      if (number(inner, -1) == domain) return true;
-    for (std::size_t r = 0;
-         (r = element(block, "id_range", r, block.size(), inner)) != std::string::npos;) {
-      std::string lo = "0", hi = "2147483647";
-      element(inner, "min", 0, inner.size(), lo);
-      element(inner, "max", 0, inner.size(), hi);
-      if (number(lo, 0) <= domain && domain <= number(hi, 2147483647)) return true;
+  for (const auto& block : elements(xml, "domains")) {
+    for (const auto& id : elements(block, "id"))
+      if (number(trimmed(id), -1) == domain) return true;
+    for (const auto& range : elements(block, "id_range")) {
+      const auto lo = elements(range, "min"), hi = elements(range, "max");
+      if (number(lo.empty() ? "0" : trimmed(lo[0]), 0) <= domain &&
+          domain <= number(hi.empty() ? "2147483647" : trimmed(hi[0]), 2147483647))
+        return true;
     }
   }
   return false;
@@ -384,9 +404,17 @@ void make_keystore(const std::string& dir_name, const std::vector<IdentitySpec>&
   const fs::path ca_cert = dir / "ca.cert.pem", ca_key = dir / "private" / "ca.key.pem";
   Key key;
   Cert ca;
-  if (!o.new_ca && fs::exists(ca_cert) && fs::exists(ca_key)) {
+  if (!o.new_ca && fs::exists(ca_cert) != fs::exists(ca_key))
+    throw InputError(fs::exists(ca_cert) ? ca_key.string() : ca_cert.string(), "",
+                     "the key set's CA is half there: keys are made where the CA key is "
+                     "(--new-ca replaces the CA, and with it every identity)");
+  if (!o.new_ca && fs::exists(ca_cert)) {
     ca = read_cert(ca_cert.string());
     key = read_key(ca_key.string());
+    if (X509_check_private_key(ca.get(), key.get()) != 1) {
+      ERR_clear_error();
+      throw InputError(ca_key.string(), "", "is not the key of " + ca_cert.string());
+    }
   } else {
     key = new_key();
     KeystoreOptions ca_validity = o;  // the CA outlives the identities it signs
@@ -423,7 +451,7 @@ IdentityFiles identity_files(const std::string& dir, const std::string& name, Ve
           (d / name / "key.pem").string(), (d / name / "permissions.p7s").string()};
 }
 
-void check_identity(const IdentityFiles& f, int domain) {
+void check_identity(const IdentityFiles& f, int domain, const std::vector<std::string>& publishes) {
   Cert ca = read_cert(f.ca);
   Cert cert = read_cert(f.cert);
   Store store(X509_STORE_new());
@@ -446,16 +474,45 @@ void check_identity(const IdentityFiles& f, int domain) {
   const std::string governance = smime_verified_text(f.governance, ca.get());
   if (!grants_domain(governance, domain))
     throw InputError(f.governance, "domains", fmt::format("has no rule for domain {}", domain));
+  // The grant of this certificate's subject, and only its allow rules.
   const std::string permissions = smime_verified_text(f.permissions, ca.get());
   const std::string subject = subject_text(cert.get());
-  if (permissions.find("<subject_name>" + subject + "</subject_name>") == std::string::npos)
+  std::vector<std::string> rules;
+  bool named = false;
+  for (const auto& grant : elements(permissions, "grant")) {
+    const auto names = elements(grant, "subject_name");
+    if (names.empty() || trimmed(names[0]) != subject) continue;
+    named = true;
+    rules = elements(grant, "allow_rule");
+    break;
+  }
+  if (!named)
     throw InputError(f.permissions, "subject_name",
                      fmt::format("grants nothing to {} ({})", subject, f.cert));
-  if (!grants_domain(permissions, domain))
+  std::vector<std::string> on_domain;
+  for (const auto& rule : rules)
+    if (grants_domain(rule, domain)) on_domain.push_back(rule);
+  if (on_domain.empty())
     throw InputError(f.permissions, "domains",
                      fmt::format("grants nothing on domain {} (a key set is for one domain: "
                                  "`swarmform keys --domain {}`)",
                                  domain, domain));
+  for (const auto& topic : publishes) {
+    bool granted = false;
+    for (const auto& rule : on_domain)
+      for (const auto& publish : elements(rule, "publish"))
+        for (const auto& pattern : elements(publish, "topic"))
+          granted = granted || ::fnmatch(trimmed(pattern).c_str(), topic.c_str(), 0) == 0;
+    if (!granted)
+      throw InputError(f.permissions, "publish",
+                       fmt::format("does not let {} publish {} (its key set was made for "
+                                   "another layout: `swarmform keys` again)",
+                                   subject, topic));
+  }
+}
+
+std::vector<std::string> topics_published_by(const IdentitySpec& id) {
+  return grants_of(id).publish;
 }
 
 std::vector<unsigned char> guid_prefix_of(const std::string& cert_file) {

@@ -50,9 +50,15 @@ IdentityFiles identity_files(const std::string& dir, const std::string& name, Ve
 
 // What the vendors check late, silently or with a generic error, checked first: every file
 // there and readable, the certificate signed by the CA and valid now, the key its own, the
-// governance and permissions signed by the CA, the permissions naming this certificate and
-// granting `domain`. Throws InputError naming the file and the problem.
-void check_identity(const IdentityFiles& files, int domain);
+// governance and permissions signed by the CA, the permissions' grant for this certificate
+// allowing `domain` and publishing each of `publishes` (topic names). Throws InputError
+// naming the file and the problem.
+void check_identity(const IdentityFiles& files, int domain,
+                    const std::vector<std::string>& publishes = {});
+
+// The topics (or patterns) a process's permissions let it publish: its role's, and a group
+// agent's own groups' commands.
+std::vector<std::string> topics_published_by(const IdentitySpec& id);
 
 // The 6 GUID-prefix bytes PKI-DH derives from a certificate's subject (DDS-Security 9.3.3):
 // a participant whose GUID starts with them runs with this identity. Throws InputError.

@@ -227,12 +227,12 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
 namespace {
 
 // Fast DDS 2.9 and Cyclone DDS 0.10 authenticate each other (keystore.hpp orders the
-// handshakes), but with 8 or more processes secured together a reader made after the
-// handshake (a robot agent's command reader, made once it knows its groups) can stay
-// unmatched, and the run stalls (docs/dds-notes.md 9b, bench/probe_secure_mixed.sh).
+// handshakes), but secured together an endpoint made after the handshakes (a robot agent's
+// command reader, made once it knows its groups) sometimes stays unmatched, and about one run
+// in four stalls for good (docs/dds-notes.md 9b, bench/probe_secure_mixed.sh).
 constexpr const char* kMixedUnsecurable =
     "mixed vendors cannot run secured: Fast DDS 2.9 and Cyclone DDS 0.10 with DDS-Security "
-    "lose endpoint matches between them (a run of 8 or more processes can stall for good); "
+    "lose endpoint matches between them (about one run in four stalls for good); "
     "use one vendor (cyclonedds or fastdds) for a secure run";
 
 // SWARMFORM_TRY_SECURE_MIXED=1 lets the mix run secured anyway, to measure the problem

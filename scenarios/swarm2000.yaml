@@ -31,3 +31,7 @@ patterns:
   - {glyph: S, robots: 100}
   - {glyph: T, robots: 100}
 controller: {dt: 0.05, goal_tolerance: 0.05, max_steps: 20000}
+# The exact layout search of these 20 letters takes about 5 s here, and gets half the time
+# limit: with the default 10 s it sits at the edge, and a limit that binds makes the layout
+# depend on how loaded the machine is (a run's coordinator then plans other goals than sim).
+solver: {time_limit: 120}

@@ -232,8 +232,10 @@ std::string sim_zzu() {
 struct Intruder {
   Intruder(const std::string& args, const fs::path& out) : out_(out) {
     fs::create_directories(out.parent_path());
-    const std::string cmd = "exec " + intruder() + " " + args + " --report " + out.string() +
-                            " > " + out.string() + ".log 2>&1";
+    // Under ASan: Fast DDS 2.9.1 frees a writer that security refused with the wrong size
+    // (RTPSParticipantImpl::create_writer), a bug of the library, not of this code.
+    const std::string cmd = "ASAN_OPTIONS=new_delete_type_mismatch=0 exec " + intruder() + " " +
+                            args + " --report " + out.string() + " > " + out.string() + ".log 2>&1";
     pid_ = fork();
     if (pid_ == 0) {
       execl("/bin/sh", "sh", "-c", cmd.c_str(), nullptr);

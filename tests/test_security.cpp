@@ -20,6 +20,8 @@ using namespace swarmform;
 using namespace swarmform::test;
 namespace td = swarmform::test_domain;
 using agents::Role;
+using transport::check_identity;
+using transport::identity_files;
 using transport::IdentitySpec;
 
 namespace {
@@ -74,8 +76,7 @@ TEST(Keystore, IdentitiesAndDocumentsPassTheOpensslCommand) {
     EXPECT_NE(r.output.find("Verification successful"), std::string::npos) << r.output;
   }
   for (Vendor v : {Vendor::kCycloneDds, Vendor::kFastDds})
-    for (const auto& id : kIds)
-      EXPECT_NO_THROW(transport::check_identity(transport::identity_files(d, id.name, v), 7));
+    for (const auto& id : kIds) EXPECT_NO_THROW(check_identity(identity_files(d, id.name, v), 7));
 }
 
 TEST(Keystore, PermissionsGrantOnlyTheRolesTopics) {
@@ -118,8 +119,6 @@ TEST(Keystore, CycloneCertificatesHaveTheSmallerGuidPrefix) {
 }
 
 TEST(Keystore, BadFilesAreInputErrorsNamingTheFile) {
-  using transport::check_identity;
-  using transport::identity_files;
   const fs::path d = key_set("bad", 7);
   const auto files = identity_files(d, "robot_agent_0", Vendor::kFastDds);
   std::string problem;
@@ -160,11 +159,11 @@ TEST(Keystore, BadFilesAreInputErrorsNamingTheFile) {
   // A certificate of another CA, a key of another identity, a signature of another CA.
   const fs::path rogue = key_set("bad_rogue", 7);
   const auto rogue_files = identity_files(rogue, "robot_agent_0", Vendor::kFastDds);
-  auto with = [&](std::string IdentityFilesField, const std::string& from) {
+  auto with = [&](const std::string& field, const std::string& from) {
     auto f = files;
-    if (IdentityFilesField == "cert") f.cert = from;
-    if (IdentityFilesField == "key") f.key = from;
-    if (IdentityFilesField == "permissions") f.permissions = from;
+    if (field == "cert") f.cert = from;
+    if (field == "key") f.key = from;
+    if (field == "permissions") f.permissions = from;
     return f;
   };
   EXPECT_EQ(refused_file([&] { check_identity(with("cert", rogue_files.cert), 7); }),
@@ -182,8 +181,6 @@ TEST(Keystore, BadFilesAreInputErrorsNamingTheFile) {
 }
 
 TEST(Keystore, PermissionsAreReadPerGrantAndPerTopic) {
-  using transport::check_identity;
-  using transport::identity_files;
   const fs::path d = key_set("per_grant", 7);
   const auto group = identity_files(d, "group_agent_0", Vendor::kCycloneDds);
   std::string problem;

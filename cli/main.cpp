@@ -231,6 +231,10 @@ int main(int argc, char** argv) {
   auto* keys = app.add_subcommand(
       "keys", "a DDS-Security key set (CA, governance, an identity per process) for a plan or run");
   cli::add_keys_options(keys, keys_opts);
+  node::WatchArgs watch_opts;
+  auto* watch = app.add_subcommand(
+      "watch", "a live view of a run in the browser: reads the run's domain, serves 127.0.0.1");
+  node::add_watch_options(*watch, watch_opts);
   std::string render_dir;
   bool render_png = false;
   auto* render =
@@ -245,6 +249,7 @@ int main(int argc, char** argv) {
     if (*launch) return cli::run_launch_plan(launch_opts);
     if (*render) return run_render(render_dir, render_png);
     if (*keys) return cli::make_keys(keys_opts);
+    if (*watch) return cli::exec_watcher(watch_opts);
     return kExitBadInput;
   });
 }

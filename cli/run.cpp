@@ -3,7 +3,12 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -221,7 +226,23 @@ void add_run_options(CLI::App* cmd, RunOptions& o) {
                 "in <out>/keys");
   cmd->add_option("--security", o.security,
                   "DDS-Security with this key set (made by `swarmform keys DIR --scenario ...`)");
+  cmd->add_flag("--watch", o.watch,
+                "serve the live view beside the run (docs/watch.md); its address is printed first");
+  cmd->add_option("--watch-port", o.watch_port,
+                  "the live view's port on 127.0.0.1 (default: 8480 if free, else any)");
+  cmd->add_option("--watch-linger", o.watch_linger_s,
+                  "seconds the live view shows the end before `run` returns (default 10)");
   add_trajectory_option(cmd, o.trajectory_every);
+}
+
+int exec_watcher(const node::WatchArgs& args) {
+  const std::vector<std::string> argv = node::to_argv(launch::own_folder() + "/watcher", args);
+  std::vector<char*> c;
+  for (const auto& a : argv) c.push_back(const_cast<char*>(a.c_str()));
+  c.push_back(nullptr);
+  std::fflush(nullptr);
+  execv(c[0], c.data());
+  throw std::runtime_error(fmt::format("cannot start {}: {}", argv[0], std::strerror(errno)));
 }
 
 namespace {
@@ -292,7 +313,7 @@ RunProcesses run_processes_of(const RunOptions& o, const fs::path& dir, const fs
       launch::robot_agent_layout(starts, group_of, per_agent);
   r.robot_agents = static_cast<int>(layout.size());
   r.group_agents = static_cast<int>(group_agents.size());
-  check_participants("command line", "", 1 + group_agents.size() + layout.size(),
+  check_participants("command line", "", 1 + group_agents.size() + layout.size() + (o.watch ? 1 : 0),
                      group_agents.size(), layout.size(), "--robots-per-agent",
                      "--groups-per-agent");
   node::ProcessArgs common = common_args(o.scenario, seed, o.spec);
@@ -341,10 +362,56 @@ RunProcesses run_processes_of(const RunOptions& o, const fs::path& dir, const fs
 }
 
 // The identities of `secured`, each once.
+// and a watcher's (read-only, docs/watch.md).
 std::vector<transport::IdentitySpec> identities_of(const std::vector<Secured>& secured) {
   std::vector<transport::IdentitySpec> ids;
   for (const auto& p : secured) ids.push_back(p.identity);
+  ids.push_back({transport::identity_name(Role::kWatcher, 0), Role::kWatcher, {}});
   return ids;
+}
+
+// The watcher's DDS: the run's, or Cyclone DDS for a mixed run (either reads both).
+Vendor watcher_vendor(VendorMix dds) {
+  return dds == VendorMix::kMixed ? Vendor::kCycloneDds : vendor_of(dds, 0);
+}
+
+// The live view beside a run: started before the run's processes, so that it sees them come
+// up, and waited for after them, so that the page can show the end. Returns its pid (0 if it
+// could not start: the run goes on without it).
+int start_watcher(const RunOptions& o, const std::string& security, const fs::path& logs) {
+  node::WatchArgs w;
+  w.dds = watcher_vendor(o.spec.dds);
+  w.domain = o.spec.domain;
+  w.port = o.watch_port;
+  w.wait_s = 120;  // the run's processes start meanwhile (secure ones take long)
+  w.linger_s = o.watch_linger_s;
+  w.security = security;
+  w.ready_file = (logs / "watcher.url").string();
+  w.report = (logs / "watcher.report.json").string();
+  fs::remove(w.ready_file);
+  const std::string log = (logs / "watcher.log").string();
+  const int pid = launch::start_beside(
+      {.name = "watcher", .argv = node::to_argv(launch::own_folder() + "/watcher", w), .log = log});
+  for (int waited = 0; waited < 300; ++waited) {  // 15 s
+    std::ifstream ready(w.ready_file);
+    std::string url;
+    if (ready >> url) {
+      fmt::print("live view: {}\n", url);
+      return pid;
+    }
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      std::ifstream text(log);
+      const std::string why((std::istreambuf_iterator<char>(text)), {});
+      if (WIFEXITED(status) && WEXITSTATUS(status) == kExitBadInput)
+        throw InputError("command line", "--watch", "the live view cannot start: " + why);
+      fmt::print(stderr, "run: the live view did not start (see {}); running without it\n", log);
+      return 0;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  fmt::print(stderr, "run: the live view did not start within 15 s (see {})\n", log);
+  return pid;
 }
 
 // Every process's files in the key set, checked before any process starts (exit 2 naming the
@@ -377,7 +444,11 @@ int run_distributed(const RunOptions& o) {
     transport::make_keystore(keys.string(), identities_of(r.secured), ko);
   }
   if (!security.empty()) check_key_set(security, r.secured, o.spec.domain);
+  if (!security.empty() && o.watch)
+    transport::check_identity(
+        transport::identity_files(security, "watcher", watcher_vendor(o.spec.dds)), o.spec.domain);
   const fs::path logs = fresh_logs(dir);
+  const int watcher = o.watch ? start_watcher(o, security, logs) : 0;
   fmt::print(
       "{}: starting {} processes on this host (1 coordinator, {} group agent(s), {} robot "
       "agent(s)), DDS {}, domain {}, clock {}{}\n",
@@ -386,6 +457,12 @@ int run_distributed(const RunOptions& o) {
       security.empty() ? "" : ", DDS-Security (" + security + ")");
   const int code = launch_and_report(r.procs, logs, o.verbose);
   report_wire(dir, r.scenario.robots.count);
+  if (watcher > 0) {
+    fmt::print("  live view: shows the end for {:.0f} s more (Ctrl-C ends it)\n",
+               o.watch_linger_s);
+    std::fflush(stdout);
+    launch::wait_beside(watcher);
+  }
   return code;
 }
 
@@ -445,6 +522,7 @@ PlanProcesses plan_processes_of(const launch::LaunchPlan& plan, const LaunchOpti
     common.threads = h.threads;
     common.peers = peers;
     common.security = plan.security;
+    common.host_name = h.name;
     if (h.coordinator) {
       node::ProcessArgs a = common;
       a.out = dir.string();

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "swarmform/launch/plan.hpp"
+#include "swarmform/node/options.hpp"
 #include "swarmform/run_spec.hpp"
 #include "swarmform/transport/keystore.hpp"
 
@@ -24,8 +25,16 @@ struct RunOptions {
   bool verbose = false;
   bool secure = false;   // DDS-Security with a fresh key set in <out>/keys
   std::string security;  // DDS-Security with this key set (`swarmform keys`)
+  // The live view beside the run (docs/watch.md): its port (0: 8480 if free, else any) and
+  // how long it shows the end before `run` returns.
+  bool watch = false;
+  int watch_port = 0;
+  double watch_linger_s = 10;
 };
 void add_run_options(CLI::App* cmd, RunOptions& o);
+
+// `swarmform watch`: the watcher program (watcher/) with these options, in this process's place.
+int exec_watcher(const node::WatchArgs& args);
 
 // --trajectory-every K (sim and run): keep every K-th step in trajectory.csv; default by size.
 void add_trajectory_option(CLI::App* cmd, int& every);

@@ -13,6 +13,7 @@ set(SWARMFORM_TEST_LIBS_test_cli nlohmann_json::nlohmann_json)
 set(SWARMFORM_TEST_LIBS_test_distributed nlohmann_json::nlohmann_json)
 set(SWARMFORM_TEST_LIBS_test_realtime nlohmann_json::nlohmann_json)
 set(SWARMFORM_TEST_LIBS_test_security swarmform_keystore nlohmann_json::nlohmann_json)
+set(SWARMFORM_TEST_LIBS_test_watch swarmform_watch PkgConfig::HTTPLIB)
 file(GLOB SWARMFORM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${SWARMFORM_TESTS})
   get_filename_component(name ${src} NAME_WE)
@@ -27,7 +28,8 @@ foreach(src ${SWARMFORM_TESTS})
     SWARMFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SWARMFORM_CLI="$<TARGET_FILE:swarmform>")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  if(name STREQUAL "test_distributed" OR name STREQUAL "test_realtime" OR name STREQUAL "test_security")  # dozens of processes
+  if(name STREQUAL "test_distributed" OR name STREQUAL "test_realtime" OR name STREQUAL "test_security"
+     OR name STREQUAL "test_watch")  # dozens of processes
                                                                             # each: one at a time
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
   else()
@@ -38,6 +40,7 @@ endforeach()
 add_dependencies(test_cli swarmform)
 add_dependencies(test_distributed swarmform)
 add_dependencies(test_realtime swarmform)
+add_dependencies(test_watch swarmform)
 
 # The HTML player in headless Chromium (installed by scripts/setup).
 add_test(NAME Browser.PlayerDrawsAndSlides

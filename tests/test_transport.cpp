@@ -38,7 +38,8 @@ std::vector<a::Message> samples() {
           a::States{13, 3, {6}, {MovingDisk{{-1, -2}, {1e-300, 0.1}}}, {{9, 10}}, -1, 3},
           a::Verdict{
               14, true, StepMode{true, 5}, {0, 7, 1}, {2}, {MovingDisk{{5, 6}, {7, 8}}}, {{1, 2}}},
-          a::Heartbeat{a::Role::kGroupAgent, 2, 17, 123456789012ull, a::Liveness::kReleased}};
+          a::Heartbeat{a::Role::kGroupAgent, 2, 17, 123456789012ull, a::Liveness::kReleased,
+                      "host-b"}};
 }
 
 bool same(const a::Message& x, const a::Message& y) {
@@ -83,7 +84,7 @@ bool same(const a::Message& x, const a::Message& y) {
           return false;  // never sent
         else
           return l.role == r.role && l.id == r.id && l.step == r.step && l.beat == r.beat &&
-                 l.state == r.state;
+                 l.state == r.state && l.host == r.host;
       },
       x);
 }

@@ -12,6 +12,8 @@ std::string role_name(Role role) {
       return "group agent";
     case Role::kRobotAgent:
       return "robot agent";
+    case Role::kWatcher:
+      return "watcher";
   }
   return "unknown role";
 }
@@ -57,7 +59,7 @@ std::size_t payload_bytes(const Message& m) {
         else if constexpr (std::is_same_v<T, States>)
           return 4 * kInt + 8 + ints(x.robots) + motions(x.states) + points(x.goals);
         else if constexpr (std::is_same_v<T, Heartbeat>)
-          return 4 * kInt + 8;
+          return 4 * kInt + 8 + text(x.host);
         else if constexpr (std::is_same_v<T, Verdict>)
           return 3 * kInt + 2 + ints(x.cell_counts) + ints(x.robots) + motions(x.states) +
                  points(x.goals);

@@ -52,6 +52,30 @@ pid_t spawn(const ProcessSpec& p, pid_t group) {
 
 }  // namespace
 
+int start_beside(const ProcessSpec& process) { return spawn(process, 0); }
+
+int wait_beside(int pid) {
+  struct sigaction sa {};
+  sa.sa_handler = launcher_on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  g_signal = 0;
+  bool told = false;
+  int status = 0;
+  pid_t ended = 0;
+  while ((ended = waitpid(pid, &status, WNOHANG)) == 0) {
+    if (g_signal.load() && !told) {
+      told = true;
+      kill(pid, SIGTERM);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+  if (ended < 0) return kExitNotFormed;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
 std::string own_folder() {
   return std::filesystem::canonical("/proc/self/exe").parent_path().string();
 }
@@ -84,7 +108,7 @@ LaunchResult run_processes(const std::vector<ProcessSpec>& processes, const Laun
   };
   while (!running.empty()) {
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    const pid_t pid = waitpid(-group, &status, WNOHANG);  // not a process beside the run
     const auto now = Clock::now();
     if (pid > 0 && running.count(pid)) {
       const ProcessSpec& p = processes[running[pid]];

@@ -66,7 +66,7 @@ class Beater {
   }
   void beat_now() {
     bus_.publish(agents::Heartbeat{o_.role, o_.id, last_step_.load(), ++beats_,
-                                   static_cast<agents::Liveness>(state_.load())});
+                                   static_cast<agents::Liveness>(state_.load()), o_.host});
   }
   ~Beater() {
     {

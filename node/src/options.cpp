@@ -43,6 +43,8 @@ void add_process_options(CLI::App& app, ProcessArgs& a, Role role) {
                  "group_agent_<first group>, robot_agent_<agent id>)");
   app.add_option("--stats", a.stats,
                  "write this process's samples and payload bytes sent and received (JSON) here");
+  app.add_option("--host-name", a.host_name,
+                 "the host's name in heartbeats, for the live view (default: the host name)");
   switch (role) {
     case Role::kCoordinator:
       app.add_option("--out", a.out, "output folder (default ./out/<scenario name>)");
@@ -63,6 +65,8 @@ void add_process_options(CLI::App& app, ProcessArgs& a, Role role) {
                      "its id among the robot agents (default: its first robot)");
       app.add_option("--threads", a.threads,
                      "threads stepping its robots in parallel (default 1; the same result)");
+      break;
+    case Role::kWatcher:  // watcher/main.cpp has options of its own
       break;
   }
 }
@@ -92,6 +96,7 @@ std::vector<std::string> to_argv(const std::string& program, const ProcessArgs& 
   if (!a.stats.empty()) v.insert(v.end(), {"--stats", a.stats});
   if (!a.security.empty()) v.insert(v.end(), {"--security", a.security});
   if (!a.identity.empty()) v.insert(v.end(), {"--identity", a.identity});
+  if (!a.host_name.empty()) v.insert(v.end(), {"--host-name", a.host_name});
   switch (role) {
     case Role::kCoordinator:
       if (!a.out.empty()) v.insert(v.end(), {"--out", a.out});
@@ -107,7 +112,70 @@ std::vector<std::string> to_argv(const std::string& program, const ProcessArgs& 
       if (a.agent) v.insert(v.end(), {"--agent", std::to_string(*a.agent)});
       if (a.threads != 1) v.insert(v.end(), {"--threads", std::to_string(a.threads)});
       break;
+    case Role::kWatcher:
+      break;
   }
+  return v;
+}
+
+void add_watch_options(CLI::App& app, WatchArgs& a) {
+  add_enum_option(app, "--dds", a.dds, "the watcher's DDS (either watches a mixed run)");
+  app.add_option("--domain", a.domain, fmt::format("the run's DDS domain id, 0..{}", kMaxDomain));
+  app.add_option("--address", a.address,
+                 "this host's address on the swarm network (default 127.0.0.1)");
+  app.add_option("--peers", a.peers, "addresses of the hosts to discover (default: --address)")
+      ->delimiter(',');
+  app.add_option("--max-participants", a.max_participants,
+                 fmt::format("DDS participants per host to probe, 1..{} (default 100)",
+                             kMaxParticipantsPerHost));
+  app.add_option("--plan", a.plan,
+                 "a launch plan: its domain, DDS, hosts and key set (with --host)");
+  app.add_option("--host", a.host, "the plan's host this watcher runs on");
+  app.add_option("--security", a.security,
+                 "DDS-Security key set (`swarmform keys`); default: unsecured, or the plan's");
+  app.add_option("--identity", a.identity, "the identity in the key set (default: watcher)");
+  app.add_option("--port", a.port, "the page's port on 127.0.0.1 (default: 8480 if free, else any)");
+  app.add_option("--fps", a.fps, "frames per second at most (1..120, default 30)");
+  app.add_option("--wait", a.wait_s, "seconds to wait for a run before giving up (default 10)");
+  app.add_option("--linger", a.linger_s,
+                 "seconds to keep serving after the run ended (default: until Ctrl-C)");
+  app.add_option("--lost-after", a.lost_after_s,
+                 "seconds of silence after which a process is shown stale (default 2)");
+  app.add_option("--ready-file", a.ready_file, "write the page's address here once it listens");
+  app.add_option("--report", a.report,
+                 "write the run's end and what the page measured of itself (JSON) here at exit");
+}
+
+std::vector<std::string> to_argv(const std::string& program, const WatchArgs& a) {
+  std::vector<std::string> v{program,
+                             "--dds",
+                             std::string(to_string(a.dds)),
+                             "--domain",
+                             std::to_string(a.domain),
+                             "--address",
+                             a.address,
+                             "--max-participants",
+                             std::to_string(a.max_participants),
+                             "--port",
+                             std::to_string(a.port),
+                             "--fps",
+                             std::to_string(a.fps),
+                             "--wait",
+                             fmt::format("{}", a.wait_s),
+                             "--linger",
+                             fmt::format("{}", a.linger_s),
+                             "--lost-after",
+                             fmt::format("{}", a.lost_after_s)};
+  auto add = [&](const char* option, const std::string& value) {
+    if (!value.empty()) v.insert(v.end(), {option, value});
+  };
+  add("--peers", join(a.peers));
+  add("--plan", a.plan);
+  add("--host", a.host);
+  add("--security", a.security);
+  add("--identity", a.identity);
+  add("--ready-file", a.ready_file);
+  add("--report", a.report);
   return v;
 }
 

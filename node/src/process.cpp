@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "swarmform/error.hpp"
 #include "swarmform/sim.hpp"
 
@@ -27,6 +29,12 @@ std::string read_text(const std::string& path) {
 }
 
 }  // namespace
+
+std::string host_name() {
+  char name[256] = {};
+  if (gethostname(name, sizeof name - 1) != 0) return "localhost";
+  return name;
+}
 
 agents::Config Process::config() const {
   return {scenario.name, scenario_text, seed, method, clock, ""};
@@ -65,6 +73,7 @@ NodeOptions node_options(const ProcessArgs& a, const Process& p, agents::Role ro
   NodeOptions n;
   n.role = role;
   n.id = id;
+  n.host = a.host_name.empty() ? host_name() : a.host_name;
   n.lost_after = std::chrono::milliseconds(static_cast<int>(a.lost_after_s * 1000));
   n.start_timeout = std::chrono::milliseconds(static_cast<int>(a.start_timeout_s * 1000));
   n.interrupted = &g_interrupted;

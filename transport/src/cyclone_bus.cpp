@@ -185,9 +185,11 @@ void to_wire(const a::Heartbeat& m, swarmform_wire_Heartbeat& o, Scratch&) {
   o.step = m.step;
   o.beat = m.beat;
   o.state = static_cast<int32_t>(m.state);
+  o.host = lend(m.host);
 }
 a::Heartbeat from_wire(const swarmform_wire_Heartbeat& o) {
-  return {static_cast<a::Role>(o.role), o.id, o.step, o.beat, static_cast<a::Liveness>(o.state)};
+  return {static_cast<a::Role>(o.role), o.id, o.step, o.beat, static_cast<a::Liveness>(o.state),
+          text(o.host)};
 }
 
 // ------------------------------------------------------------------ topics
@@ -244,13 +246,18 @@ class CycloneTopic {
     topic_ = dds_create_topic(participant, Traits<Msg>::desc(), name_.c_str(), nullptr, nullptr);
     check(topic_, fmt::format("create topic {}", name_));
   }
-  // Adds the endpoints asked for that are not there yet.
-  void open(bool read, bool write) {
+  // Adds the endpoints asked for that are not there yet. A lossy reader is best effort and
+  // volatile: its writers never wait for it or repeat a sample to it.
+  void open(bool read, bool write, bool lossy = false) {
     dds_qos_t* qos = make_qos(TopicOf<Msg>::qos);
     if (write && writer_ <= 0) writer_ = dds_create_writer(participant_, topic_, qos, nullptr);
     if (read && reader_ <= 0) {
       dds_listener_t* listener = dds_create_listener(this);
       dds_lset_data_available(listener, &CycloneTopic::on_data_available);
+      if (lossy) {
+        dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+        dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+      }
       reader_ = dds_create_reader(participant_, topic_, qos, listener);  // copies the listener
       dds_delete_listener(listener);
     }

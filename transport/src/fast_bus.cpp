@@ -180,10 +180,11 @@ void to_wire(const a::Heartbeat& m, w::Heartbeat& o) {
   o.step(m.step);
   o.beat(m.beat);
   o.state(static_cast<int>(m.state));
+  o.host(m.host);
 }
 a::Heartbeat from_wire(const w::Heartbeat& o) {
   return {static_cast<a::Role>(o.role()), o.id(), o.step(), o.beat(),
-          static_cast<a::Liveness>(o.state())};
+          static_cast<a::Liveness>(o.state()), o.host()};
 }
 
 // ------------------------------------------------------------------ topics
@@ -242,8 +243,9 @@ class FastTopic : public dds::DataReaderListener {
     topic_ = p->create_topic(name_, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     if (!topic_) throw std::runtime_error(fmt::format("Fast DDS: cannot create topic {}", name_));
   }
-  // Adds the endpoints asked for that are not there yet.
-  void open(bool read, bool write) {
+  // Adds the endpoints asked for that are not there yet. A lossy reader is best effort and
+  // volatile: its writers never wait for it or repeat a sample to it.
+  void open(bool read, bool write, bool lossy = false) {
     if (write && !writer_) {
       dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
       common_qos(wq, TopicOf<Msg>::qos);
@@ -262,6 +264,10 @@ class FastTopic : public dds::DataReaderListener {
       dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
       common_qos(rq, TopicOf<Msg>::qos);
       rq.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 0);
+      if (lossy) {
+        rq.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
+        rq.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+      }
       reader_ = sub_->create_datareader(topic_, rq, this, dds::StatusMask::data_available());
       if (!reader_)
         throw std::runtime_error(fmt::format("Fast DDS: cannot create a reader on {}", name_));

@@ -280,6 +280,10 @@ Grants grants_of(const IdentitySpec& id) {
       return {{kHelloTopic, kHeartbeatTopic, states, cells},
               {kConfigTopic, kGroupingTopic, kControlTopic, kVerdictTopic, kPulseTopic,
                std::string(kCommandTopic) + "_*", cells}};
+    case agents::Role::kWatcher:  // reads, never writes (docs/watch.md)
+      return {{},
+              {kConfigTopic, kHelloTopic, kGroupingTopic, kControlTopic, kHeartbeatTopic,
+               kPulseTopic, states}};
   }
   return {};
 }
@@ -390,6 +394,8 @@ std::string identity_name(agents::Role role, int id) {
       return fmt::format("group_agent_{}", id);
     case agents::Role::kRobotAgent:
       return fmt::format("robot_agent_{}", id);
+    case agents::Role::kWatcher:
+      return "watcher";
   }
   return "";
 }

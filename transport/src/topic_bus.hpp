@@ -85,6 +85,10 @@ class TopicBus : public DdsBus {
   }
   bool wait(std::chrono::milliseconds timeout) override { return inbox_.wait(timeout); }
   void follow_group(int group) override {
+    if (role_ == agents::Role::kWatcher)  // best effort: a slow watcher drops, never delays
+      return attempt([&] {
+        topic(group_states_, group, group_states_topic_name(group)).open(true, false, true);
+      });
     attempt([&] { topic(commands_, group, command_topic_name(group)).open(true, false); });
     if (!role_)
       attempt(

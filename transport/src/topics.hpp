@@ -89,6 +89,9 @@ inline bool reads(const std::optional<agents::Role>& role, Topic t) {
     case Role::kRobotAgent:  // and its groups' commands and the cells near its robots
       return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kControl ||
              t == Topic::kVerdict || t == Topic::kPulse;
+    case Role::kWatcher:  // and every group's states, best effort (follow_group)
+      return t == Topic::kConfig || t == Topic::kHello || t == Topic::kGrouping ||
+             t == Topic::kControl || t == Topic::kHeartbeat || t == Topic::kPulse;
   }
   return true;
 }
@@ -103,6 +106,8 @@ inline bool writes(const std::optional<agents::Role>& role, Topic t) {
       return t == Topic::kPlan || t == Topic::kHeartbeat;  // and its group's commands
     case Role::kRobotAgent:  // and its groups' states and the cells of its robots
       return t == Topic::kHello || t == Topic::kHeartbeat;
+    case Role::kWatcher:
+      return false;
   }
   return true;
 }

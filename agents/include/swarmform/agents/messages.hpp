@@ -114,8 +114,9 @@ struct Interest {
   std::vector<int> cells;
 };
 
-// Every process -> all, several times a second: it is alive. See node/loop.hpp.
-enum class Role { kCoordinator = 0, kGroupAgent = 1, kRobotAgent = 2 };
+// Every process -> all, several times a second: it is alive. See node/loop.hpp. A watcher
+// (`swarmform watch`, docs/watch.md) only reads: it never sends a heartbeat or anything else.
+enum class Role { kCoordinator = 0, kGroupAgent = 1, kRobotAgent = 2, kWatcher = 3 };
 std::string role_name(Role role);  // "group agent"
 
 // The end of a run is a handshake (docs/distributed.md, "Failure"): an agent that has seen
@@ -128,6 +129,7 @@ struct Heartbeat {
   int step = 0;  // the last step it finished
   std::uint64_t beat = 0;
   Liveness state = Liveness::kRunning;
+  std::string host;  // the host it runs on (a launch plan's name, else the host name)
 };
 
 using Message = std::variant<Config, Hello, GroupingMsg, PlanMsg, Control, Command, States,

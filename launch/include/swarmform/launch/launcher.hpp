@@ -32,6 +32,12 @@ struct LaunchResult {
 // Runs every process and returns when none is left.
 LaunchResult run_processes(const std::vector<ProcessSpec>& processes, const LaunchOptions& options);
 
+// A process beside a run (the live view's watcher), in a process group of its own: the run's
+// end does not end it. start_beside returns its pid; wait_beside waits for it to end by
+// itself, passes Ctrl-C on to it (SIGTERM), and returns its exit code.
+int start_beside(const ProcessSpec& process);
+int wait_beside(int pid);
+
 // The folder holding this program (where coordinator, group_agent and robot_agent are).
 std::string own_folder();
 

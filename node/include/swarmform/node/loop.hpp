@@ -16,6 +16,7 @@ namespace swarmform::node {
 struct NodeOptions {
   agents::Role role = agents::Role::kCoordinator;
   int id = 0;
+  std::string host;  // said in every heartbeat (the live view's process table)
   std::chrono::milliseconds heartbeat_period{500};
   // A peer heard before and silent this long is lost: killed, stopped or cut off.
   std::chrono::milliseconds lost_after{2000};

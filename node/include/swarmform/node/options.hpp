@@ -46,6 +46,8 @@ struct ProcessArgs {
   std::string identity;
   // Where to write this process's wire counts (JSON) when it ends; "" for nowhere.
   std::string stats;
+  // This host's name in heartbeats ("": the host name; launch plans: the plan's name).
+  std::string host_name;
   // The coordinator's output folder ("": ./out/<scenario name>), and which steps its
   // trajectory keeps (0: by size; core/sim.hpp).
   std::string out;
@@ -59,6 +61,27 @@ struct ProcessArgs {
   std::string robots;
   std::optional<int> agent;
 };
+
+// The live view's watcher (watcher/, docs/watch.md): what `swarmform watch` and
+// `swarmform run --watch` give it.
+struct WatchArgs {
+  Vendor dds = Vendor::kCycloneDds;
+  int domain = 0;
+  std::string address = "127.0.0.1";
+  std::vector<std::string> peers;  // empty: the address itself
+  int max_participants = 100;
+  std::string plan, host;  // a launch plan's network and domain, as its host NAME
+  std::string security, identity;  // DDS-Security; the identity defaults to "watcher"
+  int port = 0;                    // 0: 8480 if free, else any free port
+  int fps = 30;
+  double wait_s = 10;              // no run heard this long: exit 1
+  double linger_s = -1;            // after the end, serve this long (-1: until Ctrl-C)
+  double lost_after_s = 2;
+  std::string ready_file;  // written with the page's address once it listens
+  std::string report;      // the page's own measurements and the end, as JSON, at exit
+};
+void add_watch_options(CLI::App& app, WatchArgs& args);
+std::vector<std::string> to_argv(const std::string& program, const WatchArgs& args);
 
 // The options of `role` on `app`, bound to `args`. A bad choice (--dds rti) is an InputError
 // naming the option, thrown while parsing.

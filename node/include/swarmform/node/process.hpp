@@ -37,6 +37,9 @@ NodeOptions node_options(const ProcessArgs& args, const Process& p, agents::Role
 // message: bad input 2, anything else 1.
 int guarded_main(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
+// This machine's host name ("localhost" if it has none).
+std::string host_name();
+
 // Ends the process at once, without tearing DDS down: Fast DDS 2.9.1 (Debian's build keeps
 // its assertions) can abort in PDP.cpp:1140 when many participants leave together. The
 // peers see this participant's lease run out instead, and none of them needs it any more.

@@ -75,7 +75,8 @@ class DdsBus : public agents::Bus {
  public:
   explicit DdsBus(const BusOptions& o)
       : role_(o.role), skip_denied_(o.skip_denied), robots_(o.robots) {}
-  // Deliver the commands of this group too (and, with no role, its states copies).
+  // Deliver the commands of this group too (and, with no role, its states copies). A watcher:
+  // the group's states copies only, on a best-effort reader (docs/watch.md).
   virtual void follow_group(int group) = 0;
   // What DDS refused (skip_denied only).
   const std::vector<std::string>& denied() const { return denied_; }

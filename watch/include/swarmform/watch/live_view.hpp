@@ -1,0 +1,99 @@
+// What a watcher knows of a run, built from the messages it reads (docs/watch.md), and the
+// texts of the page's events made from it. No DDS and no HTTP here: watcher/main.cpp feeds it
+// from a bus, server.hpp serves it. Thread-safe: one thread takes messages, others read.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarmform/agents/messages.hpp"
+#include "swarmform/scenario.hpp"
+
+namespace swarmform::watch {
+
+using Clock = std::chrono::steady_clock;
+
+struct ViewOptions {
+  std::string dds;  // shown on the page
+  int domain = 0;
+  std::chrono::milliseconds lost_after{2000};  // a process silent this long is not fresh
+};
+
+// One frame of the page: every robot's latest position (and goal), encoded once for every
+// connection. `goals_version` changes when a goal does.
+struct Frame {
+  std::uint64_t seq = 0;
+  std::string body;   // the frame's JSON without its closing brace (goals are added per client)
+  std::string goals;  // base64 float32 goals of this version
+  std::uint64_t goals_version = 0;
+};
+
+enum class RunState { kWaiting, kRunning, kEnded };
+
+class LiveView {
+ public:
+  explicit LiveView(ViewOptions options);
+  // Takes what the bus delivered. `now` is the steady clock; states carry the wall clock.
+  void take(const std::vector<agents::Message>& messages, Clock::time_point now);
+  // Judges what silence says (the coordinator gone before the end) at `now`.
+  void tick(Clock::time_point now);
+
+  // The groups whose states topics to read, once the run's config is known (else empty).
+  std::vector<int> groups() const;
+  RunState state() const;
+  bool heard_run() const;  // a coordinator or its config was heard
+
+  // The page's events (docs/watch.md), as JSON.
+  nlohmann::json setup() const;
+  nlohmann::json procs(Clock::time_point now) const;
+  nlohmann::json status() const;
+  // The status with the latest step, the robots heard and the processes (GET /api/status).
+  nlohmann::json summary() const;
+  // A new frame if a state arrived since the last one made, else the last (or none).
+  std::shared_ptr<const Frame> make_frame(Clock::time_point now);
+  std::shared_ptr<const Frame> last_frame() const;
+  std::uint64_t setup_version() const;  // changes when setup() does
+
+ private:
+  void take_config(const agents::Config& c);
+  void take_states(const agents::States& s, Clock::time_point now);
+
+  ViewOptions o_;
+  mutable std::mutex mutex_;
+  std::optional<Scenario> scenario_;
+  std::string scenario_name_, scenario_problem_, clock_;
+  std::vector<int> group_of_;
+  std::vector<float> xy_, goals_;  // 2 per robot; NaN until heard
+  std::uint64_t goals_version_ = 0, setup_version_ = 0;
+  bool goals_changed_ = false;
+  int step_ = 0, seen_ = 0;
+  std::vector<int> robot_step_;  // the step of each robot's latest state (-1: none)
+  std::int64_t oldest_new_ns_ = 0;  // the oldest state since the last frame (wall ns)
+  bool fresh_states_ = false;
+  std::optional<Clock::time_point> first_state_, coordinator_heard_;
+  RunState state_ = RunState::kWaiting;
+  bool formed_ = false, config_heard_ = false;
+  int end_step_ = 0;
+  std::string reason_;
+  struct Process {
+    std::string host;
+    int step = 0;
+    agents::Liveness state = agents::Liveness::kRunning;
+    Clock::time_point heard;
+  };
+  std::map<std::pair<int, int>, Process> procs_;  // by (role, id)
+  std::uint64_t seq_ = 0;
+  std::shared_ptr<const Frame> frame_;
+};
+
+// Base64 of raw bytes (for float arrays in JSON).
+std::string base64(const void* data, std::size_t bytes);
+
+}  // namespace swarmform::watch

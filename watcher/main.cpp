@@ -1,0 +1,139 @@
+// The watcher of a distributed run: a read-only DDS participant that serves the live view
+// on 127.0.0.1 (docs/watch.md). It writes nothing to DDS, reads the robots' states best
+// effort, and runs at a lower CPU priority than the run: a watcher that falls behind loses
+// frames, never steps. Exit codes: 0 (the run seen to its end, or Ctrl-C), 1 (no run heard
+// within --wait), 2 (bad options: a port in use, a bad key set).
+#include <fmt/format.h>
+#include <sys/resource.h>
+
+#include <csignal>
+#include <fstream>
+#include <thread>
+
+#include "swarmform/error.hpp"
+#include "swarmform/launch/plan.hpp"
+#include "swarmform/node/options.hpp"
+#include "swarmform/node/process.hpp"
+#include "swarmform/transport/dds_bus.hpp"
+#include "swarmform/watch/live_view.hpp"
+#include "swarmform/watch/server.hpp"
+
+using namespace swarmform;
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void watcher_on_signal(int) { g_interrupted.store(true); }
+
+// The bus options: the command line's, or a launch plan's network as one of its hosts.
+transport::BusOptions bus_options(node::WatchArgs& a) {
+  NetworkSpec network;
+  network.address = a.address;
+  network.peers = a.peers;
+  network.max_participants_per_host = a.max_participants;
+  if (!a.plan.empty()) {
+    const launch::LaunchPlan plan = launch::load_plan(a.plan);
+    const launch::HostPlan* host = nullptr;
+    for (const auto& h : plan.hosts)
+      if (h.name == a.host) host = &h;
+    if (!host)
+      throw InputError(a.plan, "--host",
+                       a.host.empty() ? "a plan needs the host this watcher runs on"
+                                      : fmt::format("no host named '{}' in the plan", a.host));
+    a.domain = plan.spec.domain;
+    if (plan.spec.dds != VendorMix::kMixed) a.dds = vendor_of(plan.spec.dds, 0);
+    network.address = host->address;
+    network.peers.clear();
+    for (const auto& h : plan.hosts) network.peers.push_back(h.address);
+    if (a.security.empty()) a.security = plan.security;
+  } else if (!a.host.empty()) {
+    throw InputError("command line", "--host", "names a host of a launch plan: give --plan too");
+  }
+  if (network.peers.empty()) network.peers = {network.address};
+  if (auto why = domain_problem(a.domain); !why.empty())
+    throw InputError("command line", "--domain", why);
+  if (auto why = network_problem(network); !why.empty())
+    throw InputError("command line", "--address, --peers or --max-participants", why);
+  if (!(a.wait_s >= 1 && a.wait_s <= 3600))
+    throw InputError("command line", "--wait", "must be 1..3600 seconds");
+  if (!(a.lost_after_s >= 0.5 && a.lost_after_s <= 600))
+    throw InputError("command line", "--lost-after", "must be 0.5..600 seconds");
+  auto o = transport::BusOptions::for_role(agents::Role::kWatcher, "watcher", a.dds, a.domain,
+                                           network);
+  if (!a.security.empty())
+    o.security = {a.security, a.identity.empty() ? std::string("watcher") : a.identity};
+  return o;
+}
+
+void write_report(const std::string& path, const watch::LiveView& view,
+                  const watch::LiveServer& server) {
+  const nlohmann::json j{{"status", view.summary()},
+                         {"frames_sent", server.frames_sent()},
+                         {"page", server.page_report()}};
+  std::ofstream f(path);
+  f << j.dump(1) << "\n";
+  if (!f) throw InputError(path, "--report", "cannot write the file");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"swarmform watcher: a live view of a run in the browser (reads, never writes)",
+               "watcher"};
+  node::WatchArgs args;
+  node::add_watch_options(app, args);
+  node::exit_now(node::guarded_main(app, argc, argv, [&]() -> int {
+    transport::BusOptions options = bus_options(args);
+    transport::validate(options);  // the key set, before the port is taken
+    watch::LiveView view({std::string(to_string(args.dds)), args.domain,
+                          std::chrono::milliseconds(static_cast<int>(args.lost_after_s * 1000))});
+    watch::LiveServer server(view, {args.port, args.fps});
+    std::signal(SIGINT, watcher_on_signal);
+    std::signal(SIGTERM, watcher_on_signal);
+    setpriority(PRIO_PROCESS, 0, 10);  // the run's processes go first on a busy host
+    auto bus = transport::open_bus(options);
+    fmt::print("live view: {} (domain {}, {})\n", server.url(), args.domain, to_string(args.dds));
+    std::fflush(stdout);
+    if (!args.ready_file.empty()) std::ofstream(args.ready_file) << server.url() << "\n";
+
+    const auto start = watch::Clock::now();
+    std::optional<watch::Clock::time_point> ended;
+    bool following = false;
+    while (!g_interrupted.load()) {
+      bus->wait(std::chrono::milliseconds(10));
+      const auto now = watch::Clock::now();
+      view.take(bus->receive(), now);
+      if (!following)
+        if (const auto groups = view.groups(); !groups.empty()) {
+          for (int g : groups) bus->follow_group(g);
+          following = true;
+        }
+      view.tick(now);
+      server.pump(now);
+      if (!view.heard_run() && now - start > std::chrono::duration<double>(args.wait_s)) {
+        fmt::print(stderr,
+                   "watcher: no run on domain {} ({}): nothing heard from a coordinator for "
+                   "{:.0f} s; is a run on this domain, DDS vendor, network and key set?\n",
+                   args.domain, to_string(args.dds), args.wait_s);
+        node::exit_now(kExitNotFormed);
+      }
+      if (!ended && view.state() == watch::RunState::kEnded) {
+        ended = now;
+        const auto s = view.status();
+        fmt::print("watcher: the run ended at step {}: {}\n", s["end_step"].get<int>(),
+                   s["formed"].get<bool>() ? "formed" : s["reason"].get<std::string>());
+        std::fflush(stdout);
+      }
+      if (ended && args.linger_s >= 0 &&
+          now - *ended >= std::chrono::duration<double>(args.linger_s))
+        break;
+    }
+    server.pump(watch::Clock::now() + std::chrono::hours(1));  // the last states, as a frame
+    if (const auto page = server.page_report(); !page.is_null())
+      fmt::print("watcher: the page drew {} fps ({} ms a frame), latency p95 {} ms\n",
+                 page.value("fps", 0.0), page.value("draw_ms", 0.0),
+                 page.contains("latency_ms") ? page["latency_ms"].value("p95", 0.0) : 0.0);
+    if (!args.report.empty()) write_report(args.report, view, server);
+    return kExitDone;
+  }));
+}

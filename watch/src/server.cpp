@@ -97,7 +97,10 @@ LiveServer::LiveServer(LiveView& view, ServerOptions options)
             out += event("status", status);
           }
           if (!out.empty() && !sink.write(out.data(), out.size())) return false;
-          if (closing_) return false;
+          if (closing_) {  // the watcher ends: the stream ends properly, the page says so
+            sink.done();
+            return true;
+          }
           auto& signal = frame_signal();
           std::unique_lock lock(signal.mutex);
           const auto seen = signal.seq;
@@ -125,6 +128,8 @@ LiveServer::LiveServer(LiveView& view, ServerOptions options)
 LiveServer::~LiveServer() {
   closing_ = true;
   frame_signal().cv.notify_all();
+  for (int i = 0; i < 50 && clients_.load() > 0; ++i)  // the streams' last events
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   http_->stop();
   if (thread_.joinable()) thread_.join();
 }

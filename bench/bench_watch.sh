@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# What the live view costs and does (docs/watch.md, docs/results.md "Live view"):
+#  1. a lock-step ZZU run's rate (36 processes, Cyclone DDS) without a watcher and with one,
+#     alternating, medians of RUNS runs, and their ratio; every watched trajectory is sim's;
+#  2. the page in headless Chromium at 10,000 robots (scenarios/swarm10000.yaml cut to STEPS
+#     steps, lock step): its frame rate by its own timer, its draw time, and the latency from a
+#     state's publication to its drawing (p50/p95/max);
+#  3. the same latency on a realtime ZZU run (8 processes: 4 robot agents of 8 robots).
+# Needs root (the browser runs in a network namespace of its own, tests/browser_live_test.sh).
+# Usage: bench/bench_watch.sh [RUNS] [STEPS]   (default 5, 150)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+runs=${1:-5} steps=${2:-150}
+work=$(mktemp -d /tmp/swarmform_bench_watch.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+bin=build/bin/swarmform
+$bin sim scenarios/zzu.yaml --out "$work/sim" > /dev/null
+plain="" watched=""
+for ((r = 0; r < runs; r++)); do
+  for mode in plain watched; do
+    flags=$([ "$mode" = watched ] && echo "--watch --watch-linger 0" || true)
+    out=$($bin run scenarios/zzu.yaml --domain 204 --out "$work/$mode" $flags 2>&1) ||
+      { echo "$out" | tail -5; echo "FAIL: $mode"; exit 1; }
+    rate=$(echo "$out" | grep -oE '[0-9]+ steps/s' | grep -oE '[0-9]+')
+    if [ "$mode" = plain ]; then plain+="$rate "; else watched+="$rate "; fi
+    cmp -s "$work/$mode/trajectory.csv" "$work/sim/trajectory.csv" ||
+      { echo "FAIL: the $mode trajectory differs from sim's"; exit 1; }
+  done
+done
+median() { tr ' ' '\n' | grep . | sort -n | awk '{a[NR]=$1} END {print (NR ? a[int((NR + 1) / 2)] : 0)}'; }
+p=$(echo "$plain" | median) w=$(echo "$watched" | median)
+echo "ZZU lock step, 36 processes, cyclonedds, $runs runs each (steps/s): without a watcher $plain-> $p; with one $watched-> $w"
+echo "  ratio $(python3 -c "print(f'{$w / $p:.3f}')") x (target >= 0.95); every trajectory identical to sim"
+
+page() {  # NAME SCENARIO ROBOTS PROCS RUN-OPTIONS...: the page's own figures in one line
+  local name=$1 scenario=$2 robots=$3 procs=$4
+  shift 4
+  EXPECT_EXIT=${EXPECT_EXIT:-0} tests/browser_live_test.sh "$bin" "$PWD" "$work/$name" 205 "$scenario" "$robots" "$procs" 0 "$@" \
+    > "$work/$name.log" 2>&1 || { tail -5 "$work/$name.log"; echo "FAIL: $name"; exit 1; }
+  grep -m1 "^LIVE " "$work/$name.log" | cut -c6- | python3 -c "
+import json, sys
+v = json.load(sys.stdin); l = v['latency']
+print(f\"  $name: {v['robotsDrawn']} robots, {v['fps']} fps by the page's timer, {v['drawMs']:.2f} ms a draw, \"
+      f\"{v['frames']} frames; latency p50 {l['p50']:.0f} / p95 {l['p95']:.0f} / max {l['max']:.0f} ms ({l['count']} frames)\")"
+}
+sed -E "s/max_steps: [0-9]+/max_steps: $steps/" scenarios/swarm10000.yaml > "$work/swarm10000.yaml"
+echo "the page in headless Chromium:"
+EXPECT_EXIT=1 page swarm10000 "$work/swarm10000.yaml" 10000 4 --clock lockstep
+page zzu_realtime scenarios/zzu.yaml 32 8 --clock realtime --robots-per-agent 8

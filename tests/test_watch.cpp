@@ -285,27 +285,57 @@ TEST(Watcher, BadOptionsAreExit2NamingTheOption) {
   }
 }
 
-TEST(Watcher, BesideARunItSeesTheEndAndChangesNothing) {
-  const test::fs::path dir = test::temp_dir("watch_run"), sim_dir = test::temp_dir("watch_sim");
+// `swarmform run --watch` with DDS `dds` (and more options): the watcher's report, after
+// checking that the run was the simulator's, step for step (a watcher only reads).
+nlohmann::json watched_run(const std::string& name, const std::string& options, int domain) {
+  const test::fs::path dir = test::temp_dir("watch_" + name), sim_dir = test::temp_dir("watch_sim");
   const auto r = test::shell(test::cli() + " run " + test::scenario("zzu.yaml") +
-                             " --watch --watch-linger 1 --domain " +
-                             std::to_string(test_domain::kWatchRun) + " --out " + dir.string());
-  ASSERT_EQ(r.code, 0) << r.output;
+                             " --watch --watch-linger 1 --domain " + std::to_string(domain) +
+                             " --out " + dir.string() + " " + options);
+  EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(r.output.rfind("live view: http://127.0.0.1:", 0), 0u) << "the address first:\n"
                                                                   << r.output;
-  const auto report = nlohmann::json::parse(test::read(dir / "logs/watcher.report.json"));
-  const auto run = nlohmann::json::parse(test::read(dir / "report.json"));
-  EXPECT_EQ(report["status"]["state"], "ended");
-  EXPECT_TRUE(report["status"]["formed"]);
-  EXPECT_EQ(report["status"]["end_step"], run["steps"]);
-  EXPECT_EQ(report["status"]["seen"], 32);
-  EXPECT_EQ(report["status"]["processes"], 36) << "every process in the table";
-  // A watcher only reads: the run is still the simulator's, step for step.
-  ASSERT_EQ(test::shell(test::cli() + " sim " + test::scenario("zzu.yaml") + " --out " +
+  EXPECT_EQ(test::shell(test::cli() + " sim " + test::scenario("zzu.yaml") + " --out " +
                         sim_dir.string())
                 .code,
             0);
   EXPECT_EQ(test::read(dir / "trajectory.csv"), test::read(sim_dir / "trajectory.csv"));
+  auto report = nlohmann::json::parse(test::read(dir / "logs/watcher.report.json"), nullptr, false);
+  report["run"] = nlohmann::json::parse(test::read(dir / "report.json"), nullptr, false);
+  report["dir"] = dir.string();
+  const auto at = r.output.find("starting ");  // "zzu: starting 13 processes on this host"
+  report["started"] = at == std::string::npos ? -1 : std::stoi(r.output.substr(at + 9));
+  return report;
+}
+
+void expect_whole_run_seen(const nlohmann::json& report) {
+  EXPECT_EQ(report["status"]["state"], "ended");
+  EXPECT_TRUE(report["status"]["formed"]);
+  EXPECT_EQ(report["status"]["end_step"], report["run"]["steps"]);
+  EXPECT_EQ(report["status"]["seen"], 32);
+  EXPECT_EQ(report["status"]["processes"], report["started"]) << "every process in the table";
+  EXPECT_GT(report["status"]["lag_ms"]["frames"], 0) << "frames made for the page";
+}
+
+TEST(Watcher, BesideARunOfEachVendorItSeesTheEndAndChangesNothing) {
+  const auto cyclone = watched_run("cyclonedds", "--dds cyclonedds", test_domain::kWatchRun);
+  expect_whole_run_seen(cyclone);
+  EXPECT_EQ(cyclone["started"], 36);
+  expect_whole_run_seen(
+      watched_run("fastdds", "--dds fastdds --robots-per-agent 4", test_domain::kWatchRun));
+  expect_whole_run_seen(
+      watched_run("mixed", "--dds mixed --robots-per-agent 4", test_domain::kWatchRun));
+}
+
+TEST(Watcher, JoinsASecuredRunWithItsOwnReadOnlyIdentity) {
+  const auto report = watched_run("secure", "--secure", test_domain::kWatchSecure);
+  expect_whole_run_seen(report);
+  // Its grant lets it subscribe and publish nothing.
+  const std::string permissions =
+      test::read(test::fs::path(report["dir"].get<std::string>()) / "keys/watcher/permissions.xml");
+  EXPECT_NE(permissions.find("<publish><topics></topics></publish>"), std::string::npos)
+      << permissions;
+  EXPECT_NE(permissions.find("<topic>swarmform_states_*</topic>"), std::string::npos);
 }
 
 }  // namespace

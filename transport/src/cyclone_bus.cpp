@@ -247,16 +247,18 @@ class CycloneTopic {
     check(topic_, fmt::format("create topic {}", name_));
   }
   // Adds the endpoints asked for that are not there yet. A lossy reader is best effort and
-  // volatile: its writers never wait for it or repeat a sample to it.
+  // volatile (its writers never wait for it or repeat a sample to it) and keeps one sample
+  // per key.
   void open(bool read, bool write, bool lossy = false) {
     dds_qos_t* qos = make_qos(TopicOf<Msg>::qos);
     if (write && writer_ <= 0) writer_ = dds_create_writer(participant_, topic_, qos, nullptr);
     if (read && reader_ <= 0) {
       dds_listener_t* listener = dds_create_listener(this);
       dds_lset_data_available(listener, &CycloneTopic::on_data_available);
-      if (lossy) {
+      if (lossy) {  // and only the latest sample per key waits: behind, it skips, not lags
         dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
         dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+        dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
       }
       reader_ = dds_create_reader(participant_, topic_, qos, listener);  // copies the listener
       dds_delete_listener(listener);

@@ -244,7 +244,8 @@ class FastTopic : public dds::DataReaderListener {
     if (!topic_) throw std::runtime_error(fmt::format("Fast DDS: cannot create topic {}", name_));
   }
   // Adds the endpoints asked for that are not there yet. A lossy reader is best effort and
-  // volatile: its writers never wait for it or repeat a sample to it.
+  // volatile (its writers never wait for it or repeat a sample to it) and keeps one sample
+  // per key.
   void open(bool read, bool write, bool lossy = false) {
     if (write && !writer_) {
       dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
@@ -264,9 +265,10 @@ class FastTopic : public dds::DataReaderListener {
       dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
       common_qos(rq, TopicOf<Msg>::qos);
       rq.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 0);
-      if (lossy) {
+      if (lossy) {  // and only the latest sample per key waits: behind, it skips, not lags
         rq.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
         rq.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+        rq.history().depth = 1;
       }
       reader_ = sub_->create_datareader(topic_, rq, this, dds::StatusMask::data_available());
       if (!reader_)

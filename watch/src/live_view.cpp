@@ -234,6 +234,10 @@ nlohmann::json LiveView::summary() const {
   j["step"] = step_;
   j["seen"] = seen_;
   j["processes"] = procs_.size();
+  j["lag_ms"] = {{"p50", lag_ms_.quantile(0.5)},
+                 {"p95", lag_ms_.quantile(0.95)},
+                 {"max", lag_ms_.max()},
+                 {"frames", lag_ms_.total()}};
   return j;
 }
 
@@ -262,6 +266,8 @@ std::shared_ptr<const Frame> LiveView::make_frame(Clock::time_point now) {
     if (g >= 0 && static_cast<std::size_t>(g) < errors.size())
       errors[static_cast<std::size_t>(g)] += e;
   }
+  const std::int64_t made_ns = agents::wall_ns();
+  lag_ms_.add((made_ns - oldest_new_ns_) / 1'000'000);
   const double dt = scenario_ ? scenario_->controller.dt : 0.0;
   const nlohmann::json head{
       {"seq", f->seq},
@@ -272,7 +278,7 @@ std::shared_ptr<const Frame> LiveView::make_frame(Clock::time_point now) {
       {"seen", seen_},
       {"errors", errors},
       {"published_ms", static_cast<double>(oldest_new_ns_) / 1e6},
-      {"sent_ms", static_cast<double>(agents::wall_ns()) / 1e6}};
+      {"sent_ms", static_cast<double>(made_ns) / 1e6}};
   std::string body = head.dump();
   body.pop_back();  // the closing brace: positions (and, per client, goals) follow
   body += ",\"positions\":\"" + base64(xy_.data(), xy_.size() * sizeof(float)) + "\"";

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "swarmform/agents/data_age.hpp"
 #include "swarmform/agents/messages.hpp"
 #include "swarmform/scenario.hpp"
 
@@ -54,7 +55,8 @@ class LiveView {
   nlohmann::json setup() const;
   nlohmann::json procs(Clock::time_point now) const;
   nlohmann::json status() const;
-  // The status with the latest step, the robots heard and the processes (GET /api/status).
+  // The status with the latest step, the robots heard, the processes, and the watcher's own
+  // part of the latency: publication to frame, p50/p95/max in ms (GET /api/status).
   nlohmann::json summary() const;
   // A new frame if a state arrived since the last one made, else the last (or none).
   std::shared_ptr<const Frame> make_frame(Clock::time_point now);
@@ -91,6 +93,7 @@ class LiveView {
   std::map<std::pair<int, int>, Process> procs_;  // by (role, id)
   std::uint64_t seq_ = 0;
   std::shared_ptr<const Frame> frame_;
+  agents::Tally lag_ms_;  // per frame: from its oldest state's publication to the frame (ms)
 };
 
 // Base64 of raw bytes (for float arrays in JSON).

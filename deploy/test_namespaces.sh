@@ -9,7 +9,9 @@
 #   off (all its UDP dropped both ways) for S seconds, then healed; with LOST=1 the run must
 #   then end with exit 1 naming a lost process, and nothing may be left running. SECURE=1:
 #   DDS-Security with a key set made for the plan (`swarmform keys --plan`), and no scenario
-#   text in a capture of the traffic between the hosts.
+#   text in a capture of the traffic between the hosts. WATCH=1: a watcher on host a
+#   (`swarmform watch --plan PLAN --host a`) must see the run to its end, every process of
+#   every host in its table.
 #   default: ZZU on 3 namespaces; with a scenario, its groups are dealt out to ROBOT_HOSTS
 #   robot hosts in turn (from `swarmform plan`), so each host holds whole groups, and each host
 #   runs one process per role: one group agent hosts every group, one robot agent per host
@@ -126,7 +128,29 @@ if [ -n "$partition" ]; then
     cat "$work/launch.log"; echo "FAIL: exit $code, $left processes left; expected exit 1 naming a lost process"; exit 1
   fi
 else
+  if [ "${WATCH:-0}" = 1 ]; then  # the live view's watcher on host a, from the plan
+    ip netns exec "${ns[0]}" "$cli" watch --plan "$work/plan.yaml" --host a --port 8480 --wait 120 \
+      --linger 0 --report "$work/watch.json" > "$work/watch.log" 2>&1 &
+    watcher=$!
+  fi
   "$cli" launch "$work/plan.yaml" --out "$work/run" > "$work/launch.log" 2>&1 || code=$?
+  if [ "${WATCH:-0}" = 1 ]; then
+    wait "$watcher" || { cat "$work/watch.log"; echo "FAIL: the watcher exited with $?"; exit 1; }
+    python3 - "$work/watch.json" "$work/run/report.json" "$work/launch.log" "$work/plan.yaml" <<'PY' || exit 1
+import json, re, sys
+watch, report = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+started = int(re.search(r"starting (\d+) processes", open(sys.argv[3]).read()).group(1))
+hosts = set(re.findall(r"name: (\w+),", open(sys.argv[4]).read()))
+s, seen_hosts = watch["status"], {p["host"] for p in watch["procs"]}
+fail = [f for f, bad in [
+    (f"the watcher's run ended at {s['end_step']}, the run at {report['steps']}", s["end_step"] != report["steps"]),
+    (f"the watcher says {s['state']}", s["state"] != "ended"),
+    (f"{s['processes']} processes in the watcher's table, {started} started", s["processes"] != started),
+    (f"hosts {sorted(seen_hosts)} in the table, {sorted(hosts)} in the plan", seen_hosts != hosts)] if bad]
+print("watch: " + ("; ".join(fail) if fail else f"the watcher on host a saw all {started} processes on {len(hosts)} hosts and the end at step {s['end_step']}"))
+sys.exit(1 if fail else 0)
+PY
+  fi
 fi
 # A scenario cut short for a benchmark ends at its step limit: exit 1 with that reason.
 if [ "$code" -ne 0 ] && ! { [ "$code" -eq 1 ] && grep -q "step limit" "$work/launch.log"; }; then

@@ -65,7 +65,7 @@ set_tests_properties(Network.NothingLeavesLoopback PROPERTIES TIMEOUT 120 SKIP_R
 
 # The multi-host test: three network namespaces on a private /24 (needs root and iproute2).
 add_test(NAME Deploy.ThreeNamespacesMatchSim
-         COMMAND ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
+         COMMAND ${CMAKE_COMMAND} -E env WATCH=1 ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/namespaces_test 121 mixed)
 set_tests_properties(Deploy.ThreeNamespacesMatchSim PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 
@@ -103,7 +103,7 @@ add_test(NAME Deploy.SecureThreeNamespacesMatchSim_cyclonedds
                  ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/namespaces_secure_cyc 138 cyclonedds)
 add_test(NAME Deploy.SecureThreeNamespacesMatchSim_fastdds
-         COMMAND ${CMAKE_COMMAND} -E env SECURE=1
+         COMMAND ${CMAKE_COMMAND} -E env SECURE=1 WATCH=1
                  ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/namespaces_secure_fast 139 fastdds)
 set_tests_properties(Deploy.SecureThreeNamespacesMatchSim_cyclonedds Deploy.SecureThreeNamespacesMatchSim_fastdds
@@ -115,7 +115,7 @@ set_tests_properties(Deploy.SecureThreeNamespacesMatchSim_cyclonedds Deploy.Secu
 # 100 s here; not in the sanitizer build, whose ManyCells test runs the same protocol at 600.
 if(NOT SWARMFORM_SANITIZE)
   add_test(NAME Deploy.FourNamespaces2000RobotsMatchSim
-           COMMAND ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
+           COMMAND ${CMAKE_COMMAND} -E env WATCH=1 ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/namespaces4_test 123 cyclonedds
                    ${PROJECT_SOURCE_DIR}/scenarios/swarm2000.yaml 3)
   set_tests_properties(Deploy.FourNamespaces2000RobotsMatchSim PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE

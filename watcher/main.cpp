@@ -68,6 +68,7 @@ transport::BusOptions bus_options(node::WatchArgs& a) {
 void write_report(const std::string& path, const watch::LiveView& view,
                   const watch::LiveServer& server) {
   const nlohmann::json j{{"status", view.summary()},
+                         {"procs", view.procs(watch::Clock::now())["procs"]},
                          {"frames_sent", server.frames_sent()},
                          {"page", server.page_report()}};
   std::ofstream f(path);

@@ -135,7 +135,8 @@ else
   fi
   "$cli" launch "$work/plan.yaml" --out "$work/run" > "$work/launch.log" 2>&1 || code=$?
   if [ "${WATCH:-0}" = 1 ]; then
-    wait "$watcher" || { cat "$work/watch.log"; echo "FAIL: the watcher exited with $?"; exit 1; }
+    watched=0; wait "$watcher" || watched=$?
+    [ "$watched" -eq 0 ] || { cat "$work/watch.log"; echo "FAIL: the watcher exited with $watched"; exit 1; }
     python3 - "$work/watch.json" "$work/run/report.json" "$work/launch.log" "$work/plan.yaml" <<'PY' || exit 1
 import json, re, sys
 watch, report = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))

@@ -333,8 +333,7 @@ TEST(Watcher, JoinsASecuredRunWithItsOwnReadOnlyIdentity) {
   // Its grant lets it subscribe and publish nothing.
   const std::string permissions =
       test::read(test::fs::path(report["dir"].get<std::string>()) / "keys/watcher/permissions.xml");
-  EXPECT_NE(permissions.find("<publish><topics></topics></publish>"), std::string::npos)
-      << permissions;
+  EXPECT_EQ(permissions.find("<publish>"), std::string::npos) << permissions;
   EXPECT_NE(permissions.find("<topic>swarmform_states_*</topic>"), std::string::npos);
 }
 

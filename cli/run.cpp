@@ -382,6 +382,7 @@ int start_watcher(const RunOptions& o, const std::string& security, const fs::pa
   node::WatchArgs w;
   w.dds = watcher_vendor(o.spec.dds);
   w.domain = o.spec.domain;
+  w.groups = group_count(load_scenario(o.scenario), o.spec.method);
   w.port = o.watch_port;
   w.wait_s = 120;  // the run's processes start meanwhile (secure ones take long)
   w.linger_s = o.watch_linger_s;

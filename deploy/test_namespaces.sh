@@ -132,6 +132,7 @@ else
     ip netns exec "${ns[0]}" "$cli" watch --plan "$work/plan.yaml" --host a --port 8480 --wait 120 \
       --linger 0 --report "$work/watch.json" > "$work/watch.log" 2>&1 &
     watcher=$!
+    sleep 1  # a user starts the live view first: it sees the run from its start
   fi
   "$cli" launch "$work/plan.yaml" --out "$work/run" > "$work/launch.log" 2>&1 || code=$?
   if [ "${WATCH:-0}" = 1 ]; then

@@ -97,13 +97,15 @@ add_test(NAME Deploy.PartitionLongerThanLostAfterIsExit1
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/partition_lost 137 cyclonedds
                  ${PROJECT_SOURCE_DIR}/scenarios/tests/uncc600_short.yaml 2)
 # DDS-Security across hosts, for each vendor: a key set for the plan, sim's trajectory, the
-# wire between the hosts without scenario text.
+# wire between the hosts without scenario text; with Cyclone DDS a secured watcher on host a
+# (a secured Fast DDS watcher misses about one ZZU run in three across hosts: the run is over
+# in about a second, before its handshakes are; docs/watch.md).
 add_test(NAME Deploy.SecureThreeNamespacesMatchSim_cyclonedds
-         COMMAND ${CMAKE_COMMAND} -E env SECURE=1
+         COMMAND ${CMAKE_COMMAND} -E env SECURE=1 WATCH=1
                  ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/namespaces_secure_cyc 138 cyclonedds)
 add_test(NAME Deploy.SecureThreeNamespacesMatchSim_fastdds
-         COMMAND ${CMAKE_COMMAND} -E env SECURE=1 WATCH=1
+         COMMAND ${CMAKE_COMMAND} -E env SECURE=1
                  ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/namespaces_secure_fast 139 fastdds)
 set_tests_properties(Deploy.SecureThreeNamespacesMatchSim_cyclonedds Deploy.SecureThreeNamespacesMatchSim_fastdds

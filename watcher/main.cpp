@@ -8,6 +8,7 @@
 
 #include <csignal>
 #include <fstream>
+#include <map>
 #include <thread>
 
 #include "swarmform/error.hpp"
@@ -23,10 +24,12 @@ using namespace swarmform;
 namespace {
 
 std::atomic<bool> g_interrupted{false};
+constexpr auto kRejoinAfter = std::chrono::seconds(5);
 extern "C" void watcher_on_signal(int) { g_interrupted.store(true); }
 
 // The bus options: the command line's, or a launch plan's network as one of its hosts.
 transport::BusOptions bus_options(node::WatchArgs& a) {
+  int groups = a.groups;
   NetworkSpec network;
   network.address = a.address;
   network.peers = a.peers;
@@ -41,6 +44,7 @@ transport::BusOptions bus_options(node::WatchArgs& a) {
                        a.host.empty() ? "a plan needs the host this watcher runs on"
                                       : fmt::format("no host named '{}' in the plan", a.host));
     a.domain = plan.spec.domain;
+    groups = group_count(plan.scenario, plan.spec.method);
     if (plan.spec.dds != VendorMix::kMixed) a.dds = vendor_of(plan.spec.dds, 0);
     network.address = host->address;
     network.peers.clear();
@@ -49,6 +53,9 @@ transport::BusOptions bus_options(node::WatchArgs& a) {
   } else if (!a.host.empty()) {
     throw InputError("command line", "--host", "names a host of a launch plan: give --plan too");
   }
+  if (a.groups < 0 || a.groups > transport::kMaxWatchedGroups)
+    throw InputError("command line", "--groups",
+                     fmt::format("{}: must be 0..{}", a.groups, transport::kMaxWatchedGroups));
   if (network.peers.empty()) network.peers = {network.address};
   if (auto why = domain_problem(a.domain); !why.empty())
     throw InputError("command line", "--domain", why);
@@ -60,6 +67,9 @@ transport::BusOptions bus_options(node::WatchArgs& a) {
     throw InputError("command line", "--lost-after", "must be 0.5..600 seconds");
   auto o = transport::BusOptions::for_role(agents::Role::kWatcher, "watcher", a.dds, a.domain,
                                            network);
+  // Its states readers made with the participant, before it matches anyone: secured Fast
+  // DDS 2.9 across hosts never matched them when made later, once the config had come.
+  o.groups = groups;
   if (!a.security.empty())
     o.security = {a.security, a.identity.empty() ? std::string("watcher") : a.identity};
   return o;
@@ -91,19 +101,24 @@ int main(int argc, char** argv) {
     watch::LiveServer server(view, {args.port, args.fps});
     std::signal(SIGINT, watcher_on_signal);
     std::signal(SIGTERM, watcher_on_signal);
-    setpriority(PRIO_PROCESS, 0, 10);  // the run's processes go first on a busy host
     auto bus = transport::open_bus(options);
     fmt::print("live view: {} (domain {}, {})\n", server.url(), args.domain, to_string(args.dds));
     std::fflush(stdout);
     if (!args.ready_file.empty()) std::ofstream(args.ready_file) << server.url() << "\n";
 
     const auto start = watch::Clock::now();
-    std::optional<watch::Clock::time_point> ended;
+    auto joined = start;
+    std::optional<watch::Clock::time_point> ended, stepping;
+    bool reniced = false;
+    int rejoins = 0;
+    std::map<std::size_t, watch::Clock::duration> first_heard;  // by message kind
     bool following = false;
     while (!g_interrupted.load()) {
       bus->wait(std::chrono::milliseconds(10));
       const auto now = watch::Clock::now();
-      view.take(bus->receive(), now);
+      const auto messages = bus->receive();
+      for (const auto& m : messages) first_heard.try_emplace(m.index(), now - start);
+      view.take(messages, now);
       if (!following)
         if (const auto groups = view.groups(); !groups.empty()) {
           for (int g : groups) bus->follow_group(g);
@@ -111,6 +126,24 @@ int main(int argc, char** argv) {
         }
       view.tick(now);
       server.pump(now);
+      // Once the run steps, the run's processes go first on a busy host: a watcher behind
+      // loses frames. Not before: secured, its handshakes (CPU-bound crypto) would come last
+      // and it would miss the run's start.
+      if (!stepping && view.last_frame()) stepping = now;
+      if (stepping && !reniced && now - *stepping > std::chrono::seconds(2)) {
+        setpriority(PRIO_PROCESS, 0, 10);
+        reniced = true;
+      }
+      // Secured, a participant that came before the run's may never complete its handshakes
+      // with them (Fast DDS 2.9 across hosts: bench and deploy/test_namespaces.sh): it joins
+      // again, as a new participant, until it hears the run.
+      if (options.security.on() && !view.heard_run() && now - joined > kRejoinAfter) {
+        bus.reset();
+        bus = transport::open_bus(options);
+        following = false;
+        joined = now;
+        ++rejoins;
+      }
       if (!view.heard_run() && now - start > std::chrono::duration<double>(args.wait_s)) {
         fmt::print(stderr,
                    "watcher: no run on domain {} ({}): nothing heard from a coordinator for "
@@ -130,6 +163,15 @@ int main(int argc, char** argv) {
         break;
     }
     server.pump(watch::Clock::now() + std::chrono::hours(1));  // the last states, as a frame
+    // When each kind of message first came: a watcher that joins late says so here.
+    const char* kinds[] = {"config", "hello",  "grouping", "plan",    "control",
+                           "command", "states", "heartbeat", "verdict", "interest"};
+    std::string heard;
+    for (const auto& [kind, after] : first_heard)
+      heard += fmt::format("{}{} {:.2f} s", heard.empty() ? "" : ", ", kinds[kind],
+                           std::chrono::duration<double>(after).count());
+    fmt::print("watcher: first heard (after its start): {}{}\n", heard.empty() ? "nothing" : heard,
+               rejoins ? fmt::format("; joined again {} time(s)", rejoins) : "");
     if (const auto page = server.page_report(); !page.is_null())
       fmt::print("watcher: the page drew {} fps ({} ms a frame), latency p95 {} ms\n",
                  page.value("fps", 0.0), page.value("draw_ms", 0.0),

@@ -131,6 +131,9 @@ void add_watch_options(CLI::App& app, WatchArgs& a) {
   app.add_option("--plan", a.plan,
                  "a launch plan: its domain, DDS, hosts and key set (with --host)");
   app.add_option("--host", a.host, "the plan's host this watcher runs on");
+  app.add_option("--groups", a.groups,
+                 "the run's number of groups, if known (a plan gives it): their states are read "
+                 "from the start rather than once the run's config has come");
   app.add_option("--security", a.security,
                  "DDS-Security key set (`swarmform keys`); default: unsecured, or the plan's");
   app.add_option("--identity", a.identity, "the identity in the key set (default: watcher)");
@@ -165,7 +168,9 @@ std::vector<std::string> to_argv(const std::string& program, const WatchArgs& a)
                              "--linger",
                              fmt::format("{}", a.linger_s),
                              "--lost-after",
-                             fmt::format("{}", a.lost_after_s)};
+                             fmt::format("{}", a.lost_after_s),
+                             "--groups",
+                             std::to_string(a.groups)};
   auto add = [&](const char* option, const std::string& value) {
     if (!value.empty()) v.insert(v.end(), {option, value});
   };

@@ -128,9 +128,12 @@ class TopicBus : public DdsBus {
     make_states_ = [make](const std::string& name) {
       return make(std::type_identity<agents::States>{}, name);
     };
-    if (o.role == agents::Role::kCoordinator)
+    if (o.role == agents::Role::kCoordinator || o.role == agents::Role::kWatcher)
       for (int g = 0; g < o.groups; ++g)
-        topic(group_states_, g, group_states_topic_name(g)).open(true, false);
+        attempt([&] {
+          topic(group_states_, g, group_states_topic_name(g))
+              .open(true, false, o.role == agents::Role::kWatcher);
+        });
     if (o.role == agents::Role::kGroupAgent)
       for (int g : o.hosted) {
         topic(commands_, g, command_topic_name(g)).open(false, true);

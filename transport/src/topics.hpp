@@ -48,16 +48,18 @@ inline constexpr const char* kVerdictTopic = "swarmform_verdict";
 inline constexpr const char* kHeartbeatTopic = "swarmform_heartbeat";
 inline constexpr const char* kPulseTopic = "swarmform_pulse";  // the coordinator's heartbeat
 
-// Every topic is reliable. All but the heartbeat are transient-local, so a reader matched
-// after a write (discovery is not instant) still gets it; a lock-step writer is never more
-// than a step or two ahead, so `depth` samples per key is plenty.
+// Every topic is reliable and transient-local, so a reader matched after a write (discovery
+// is not instant) still gets it; a lock-step writer is never more than a step or two ahead, so
+// `depth` samples per key is plenty. The heartbeats keep their last beat per process: a
+// process that joins late (a watcher) learns at once who is there, even in a run shorter than
+// a heartbeat period.
 struct TopicQos {
   bool transient_local = true;
   int depth = 1;
 };
 inline constexpr TopicQos kOnceQos{true, 1};   // config, hello, grouping, plan
 inline constexpr TopicQos kStepQos{true, 64};  // control, command, states, cells, verdict
-inline constexpr TopicQos kBeatQos{false, 1};  // heartbeat
+inline constexpr TopicQos kBeatQos{true, 1};   // heartbeat, pulse
 inline constexpr int kMaxInstances = 4096;     // Fast DDS's default of 10 drops the 11th key
 // Socket buffers: a step's samples arrive in bursts that overflow the OS default of 208 KiB
 // at scale (loopback drops are retransmitted, late). The kernel caps it at rmem_max/wmem_max.

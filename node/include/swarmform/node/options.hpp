@@ -71,6 +71,7 @@ struct WatchArgs {
   std::vector<std::string> peers;  // empty: the address itself
   int max_participants = 100;
   std::string plan, host;  // a launch plan's network and domain, as its host NAME
+  int groups = 0;          // the run's groups, if known (a plan gives them): read from the start
   std::string security, identity;  // DDS-Security; the identity defaults to "watcher"
   int port = 0;                    // 0: 8480 if free, else any free port
   int fps = 30;

@@ -30,6 +30,8 @@ struct SecuritySpec {
   }
 };
 
+inline constexpr int kMaxWatchedGroups = 4096;  // a reader each: kMaxInstances (topics.hpp)
+
 struct BusOptions {
   Vendor vendor = Vendor::kCycloneDds;
   int domain = 0;  // 0..kMaxDomain (core/run_spec.hpp)
@@ -39,7 +41,9 @@ struct BusOptions {
   // None: every topic (tests, tools).
   std::optional<agents::Role> role;
   std::vector<int> hosted;  // a group agent's groups: it writes their commands
-  int groups = 0;           // the coordinator's: it reads the states of each of the groups
+  // The coordinator's (and a watcher's, if it knows them): it reads the states of each of the
+  // groups from the start.
+  int groups = 0;
   std::vector<int> robots;  // a robot agent's robots: it reads their groups' commands
   SecuritySpec security;
   // Tools that probe a secured domain (tests/intruder.cpp): an endpoint or topic DDS refuses

@@ -35,7 +35,7 @@ echo "  ratio $(python3 -c "print(f'{$w / $p:.3f}')") x (target >= 0.95); every 
 page() {  # NAME SCENARIO ROBOTS PROCS RUN-OPTIONS...: the page's own figures in one line
   local name=$1 scenario=$2 robots=$3 procs=$4
   shift 4
-  EXPECT_EXIT=${EXPECT_EXIT:-0} tests/browser_live_test.sh "$bin" "$PWD" "$work/$name" 205 "$scenario" "$robots" "$procs" 0 "$@" \
+  tests/browser_live_test.sh "$bin" "$PWD" "$work/$name" 205 "$scenario" "$robots" "$procs" 0 "$@" \
     > "$work/$name.log" 2>&1 || { tail -5 "$work/$name.log"; echo "FAIL: $name"; exit 1; }
   grep -m1 "^LIVE " "$work/$name.log" | cut -c6- | python3 -c "
 import json, sys
@@ -43,7 +43,6 @@ v = json.load(sys.stdin); l = v['latency']
 print(f\"  $name: {v['robotsDrawn']} robots, {v['fps']} fps by the page's timer, {v['drawMs']:.2f} ms a draw, \"
       f\"{v['frames']} frames; latency p50 {l['p50']:.0f} / p95 {l['p95']:.0f} / max {l['max']:.0f} ms ({l['count']} frames)\")"
 }
-sed -E "s/max_steps: [0-9]+/max_steps: $steps/" scenarios/swarm10000.yaml > "$work/swarm10000.yaml"
 echo "the page in headless Chromium:"
-EXPECT_EXIT=1 page swarm10000 "$work/swarm10000.yaml" 10000 4 --clock lockstep
-page zzu_realtime scenarios/zzu.yaml 32 8 --clock realtime --robots-per-agent 8
+MAX_STEPS=$steps page swarm10000 scenarios/swarm10000.yaml 10000 auto --clock lockstep
+page zzu_realtime scenarios/zzu.yaml 32 auto --clock realtime --robots-per-agent 8

@@ -2,14 +2,13 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -313,9 +312,9 @@ RunProcesses run_processes_of(const RunOptions& o, const fs::path& dir, const fs
       launch::robot_agent_layout(starts, group_of, per_agent);
   r.robot_agents = static_cast<int>(layout.size());
   r.group_agents = static_cast<int>(group_agents.size());
-  check_participants("command line", "", 1 + group_agents.size() + layout.size() + (o.watch ? 1 : 0),
-                     group_agents.size(), layout.size(), "--robots-per-agent",
-                     "--groups-per-agent");
+  check_participants(
+      "command line", "", 1 + group_agents.size() + layout.size() + (o.watch ? 1 : 0),
+      group_agents.size(), layout.size(), "--robots-per-agent", "--groups-per-agent");
   node::ProcessArgs common = common_args(o.scenario, seed, o.spec);
   common.security = security;
   // Probing fewer participant indices than the default is less discovery traffic, and faster.
@@ -459,8 +458,7 @@ int run_distributed(const RunOptions& o) {
   const int code = launch_and_report(r.procs, logs, o.verbose);
   report_wire(dir, r.scenario.robots.count);
   if (watcher > 0) {
-    fmt::print("  live view: shows the end for {:.0f} s more (Ctrl-C ends it)\n",
-               o.watch_linger_s);
+    fmt::print("  live view: shows the end for {:.0f} s more (Ctrl-C ends it)\n", o.watch_linger_s);
     std::fflush(stdout);
     launch::wait_beside(watcher);
   }

@@ -57,6 +57,24 @@ if(NOT SWARMFORM_SANITIZE)
 endif()
 set_tests_properties(Browser.PlayerDrawsAndSlides PROPERTIES TIMEOUT 300)
 
+# The live view in headless Chromium during a realtime ZZU run (swarmform run --watch, in a
+# network namespace of its own; chromedriver): the step rises, 32 robots and 36 processes are
+# shown, two screenshots differ, the end is said. At 10,000 robots (swarm10000.yaml stopped
+# after 150 steps, lock step) the page must draw at 30 frames a second or more by its own timer.
+add_test(NAME Browser.LiveViewDuringARealtimeRun
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/browser_live_test.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/browser_live_test 152)
+set_tests_properties(Browser.LiveViewDuringARealtimeRun PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+if(NOT SWARMFORM_SANITIZE)
+  add_test(NAME Browser.LiveView10000RobotsAt30Fps
+           COMMAND ${CMAKE_COMMAND} -E env MAX_STEPS=150
+                   ${CMAKE_CURRENT_SOURCE_DIR}/browser_live_test.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/browser_live_test_10000 154
+                   ${PROJECT_SOURCE_DIR}/scenarios/swarm10000.yaml 10000 auto 30 --clock lockstep)
+  set_tests_properties(Browser.LiveView10000RobotsAt30Fps PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+                       SKIP_RETURN_CODE 77)
+endif()
+
 # No DDS packet leaves loopback during a mixed-vendor run (needs root and tcpdump).
 add_test(NAME Network.NothingLeavesLoopback
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_leak_test.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}

@@ -33,5 +33,6 @@ inline constexpr int kWatchNoRun = 150;    // no run: the watcher gives up
 inline constexpr int kWatchRun = 151;      // run --watch
 inline constexpr int kWatchBrowser = 152;  // tests/browser_live_test.sh
 inline constexpr int kWatchSecure = 153;
+// 154: tests/browser_live_test.sh at 10,000 robots (tests/CMakeLists.txt)
 // 130 .. 137: deploy/test_namespaces.sh with loss and partitions (tests/CMakeLists.txt)
 }  // namespace swarmform::test_domain

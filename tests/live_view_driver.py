@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Headless Chromium on the live view, through chromedriver (W3C WebDriver: plain HTTP JSON).
 
-live_view_driver.py URL_FILE WORK [--robots N] [--procs P] [--min-fps F] [--seconds S]
+live_view_driver.py URL_FILE WORK [--robots N] [--min-fps F] [--seconds S]
   Starts the browser, then writes WORK/browser.ready and waits for URL_FILE (Chromium takes
-  seconds to start: the run begins once it is up), opens the URL it holds, waits until the page has drawn N robots, shows P processes and its step counter has
+  seconds to start: the run begins once it is up), which holds "URL PROCESSES", opens the URL,
+  waits until the page has drawn N robots, shows the run's processes and its step counter has
   risen, takes two screenshots a second apart (they must differ), then waits for the run's end
   and checks that the page says it ended and why. Prints what the page measured of itself
   (fps, draw ms, latency from publication to drawing) as one JSON line "LIVE {...}".
@@ -34,7 +35,6 @@ def main():
     p.add_argument("url_file")
     p.add_argument("work")
     p.add_argument("--robots", type=int, required=True)
-    p.add_argument("--procs", type=int, required=True)
     p.add_argument("--min-fps", type=float, default=0)
     p.add_argument("--seconds", type=float, default=120)
     a = p.parse_args()
@@ -53,7 +53,8 @@ def main():
         url = ""
         while not url and time.time() < deadline:
             try:
-                url = open(a.url_file).read().strip()
+                url, procs = open(a.url_file).read().split()
+                a.procs = int(procs)
             except FileNotFoundError:
                 time.sleep(0.05)
         call("POST", f"/session/{sid}/url", {"url": url})

@@ -20,26 +20,26 @@ std::vector<a::Message> samples() {
   c.step = 7;
   c.stop = true;
   c.failure = "robot agent 2 lost";
-  return {a::Config{"zzu", "name: zzu\n", 42ull << 33, Method::kWhole, Clock::kRealtime, ""},
-          a::Hello{3, {5, 6}, {{1.5, -2}, {3, 4.25}}},
-          a::GroupingMsg{
-              {0, 1, 1}, {{0, 0}, {1, 1}, {2, 2}}, {{3, 3}, {4, 4}, {5, 5}}, 1765800000123456789},
-          a::PlanMsg{1, {1, 2}, {{7, 8}, {9, 10}}}, c, a::Command{9, 2, {4, 0, 2}, 1},
-          // The three copies of a robot agent's states: the coordinator's, group 2's, cell 3's.
-          a::States{11,
-                    3,
-                    {5, 6},
-                    {MovingDisk{{1, 2}, {3, 4}}, MovingDisk{{-1, -2}, {1e-300, 0.1}}},
-                    {{7, 8}, {9, 10}},
-                    -1,
-                    -1,
-                    1765800000987654321},
-          a::States{12, 3, {5}, {MovingDisk{{1, 2}, {3, 4}}}, {{7, 8}}, 2, -1},
-          a::States{13, 3, {6}, {MovingDisk{{-1, -2}, {1e-300, 0.1}}}, {{9, 10}}, -1, 3},
-          a::Verdict{
-              14, true, StepMode{true, 5}, {0, 7, 1}, {2}, {MovingDisk{{5, 6}, {7, 8}}}, {{1, 2}}},
-          a::Heartbeat{a::Role::kGroupAgent, 2, 17, 123456789012ull, a::Liveness::kReleased,
-                      "host-b"}};
+  return {
+      a::Config{"zzu", "name: zzu\n", 42ull << 33, Method::kWhole, Clock::kRealtime, ""},
+      a::Hello{3, {5, 6}, {{1.5, -2}, {3, 4.25}}},
+      a::GroupingMsg{
+          {0, 1, 1}, {{0, 0}, {1, 1}, {2, 2}}, {{3, 3}, {4, 4}, {5, 5}}, 1765800000123456789},
+      a::PlanMsg{1, {1, 2}, {{7, 8}, {9, 10}}}, c, a::Command{9, 2, {4, 0, 2}, 1},
+      // The three copies of a robot agent's states: the coordinator's, group 2's, cell 3's.
+      a::States{11,
+                3,
+                {5, 6},
+                {MovingDisk{{1, 2}, {3, 4}}, MovingDisk{{-1, -2}, {1e-300, 0.1}}},
+                {{7, 8}, {9, 10}},
+                -1,
+                -1,
+                1765800000987654321},
+      a::States{12, 3, {5}, {MovingDisk{{1, 2}, {3, 4}}}, {{7, 8}}, 2, -1},
+      a::States{13, 3, {6}, {MovingDisk{{-1, -2}, {1e-300, 0.1}}}, {{9, 10}}, -1, 3},
+      a::Verdict{
+          14, true, StepMode{true, 5}, {0, 7, 1}, {2}, {MovingDisk{{5, 6}, {7, 8}}}, {{1, 2}}},
+      a::Heartbeat{a::Role::kGroupAgent, 2, 17, 123456789012ull, a::Liveness::kReleased, "host-b"}};
 }
 
 bool same(const a::Message& x, const a::Message& y) {

@@ -294,11 +294,11 @@ nlohmann::json watched_run(const std::string& name, const std::string& options, 
                              " --out " + dir.string() + " " + options);
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(r.output.rfind("live view: http://127.0.0.1:", 0), 0u) << "the address first:\n"
-                                                                  << r.output;
-  EXPECT_EQ(test::shell(test::cli() + " sim " + test::scenario("zzu.yaml") + " --out " +
-                        sim_dir.string())
-                .code,
-            0);
+                                                                   << r.output;
+  EXPECT_EQ(
+      test::shell(test::cli() + " sim " + test::scenario("zzu.yaml") + " --out " + sim_dir.string())
+          .code,
+      0);
   EXPECT_EQ(test::read(dir / "trajectory.csv"), test::read(sim_dir / "trajectory.csv"));
   auto report = nlohmann::json::parse(test::read(dir / "logs/watcher.report.json"), nullptr, false);
   report["run"] = nlohmann::json::parse(test::read(dir / "report.json"), nullptr, false);

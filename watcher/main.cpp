@@ -65,8 +65,8 @@ transport::BusOptions bus_options(node::WatchArgs& a) {
     throw InputError("command line", "--wait", "must be 1..3600 seconds");
   if (!(a.lost_after_s >= 0.5 && a.lost_after_s <= 600))
     throw InputError("command line", "--lost-after", "must be 0.5..600 seconds");
-  auto o = transport::BusOptions::for_role(agents::Role::kWatcher, "watcher", a.dds, a.domain,
-                                           network);
+  auto o =
+      transport::BusOptions::for_role(agents::Role::kWatcher, "watcher", a.dds, a.domain, network);
   // Its states readers made with the participant, before it matches anyone: secured Fast
   // DDS 2.9 across hosts never matched them when made later, once the config had come.
   o.groups = groups;
@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
     }
     server.pump(watch::Clock::now() + std::chrono::hours(1));  // the last states, as a frame
     // When each kind of message first came: a watcher that joins late says so here.
-    const char* kinds[] = {"config", "hello",  "grouping", "plan",    "control",
+    const char* kinds[] = {"config",  "hello",  "grouping",  "plan",    "control",
                            "command", "states", "heartbeat", "verdict", "interest"};
     std::string heard;
     for (const auto& [kind, after] : first_heard)

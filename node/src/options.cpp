@@ -137,7 +137,8 @@ void add_watch_options(CLI::App& app, WatchArgs& a) {
   app.add_option("--security", a.security,
                  "DDS-Security key set (`swarmform keys`); default: unsecured, or the plan's");
   app.add_option("--identity", a.identity, "the identity in the key set (default: watcher)");
-  app.add_option("--port", a.port, "the page's port on 127.0.0.1 (default: 8480 if free, else any)");
+  app.add_option("--port", a.port,
+                 "the page's port on 127.0.0.1 (default: 8480 if free, else any)");
   app.add_option("--fps", a.fps, "frames per second at most (1..120, default 30)");
   app.add_option("--wait", a.wait_s, "seconds to wait for a run before giving up (default 10)");
   app.add_option("--linger", a.linger_s,

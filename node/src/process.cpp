@@ -1,14 +1,13 @@
 #include "swarmform/node/process.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
-
-#include <unistd.h>
 
 #include "swarmform/error.hpp"
 #include "swarmform/sim.hpp"

@@ -188,8 +188,8 @@ void to_wire(const a::Heartbeat& m, swarmform_wire_Heartbeat& o, Scratch&) {
   o.host = lend(m.host);
 }
 a::Heartbeat from_wire(const swarmform_wire_Heartbeat& o) {
-  return {static_cast<a::Role>(o.role), o.id, o.step, o.beat, static_cast<a::Liveness>(o.state),
-          text(o.host)};
+  return {static_cast<a::Role>(o.role),      o.id,        o.step, o.beat,
+          static_cast<a::Liveness>(o.state), text(o.host)};
 }
 
 // ------------------------------------------------------------------ topics

@@ -183,7 +183,7 @@ void to_wire(const a::Heartbeat& m, w::Heartbeat& o) {
   o.host(m.host);
 }
 a::Heartbeat from_wire(const w::Heartbeat& o) {
-  return {static_cast<a::Role>(o.role()), o.id(), o.step(), o.beat(),
+  return {static_cast<a::Role>(o.role()),      o.id(),  o.step(), o.beat(),
           static_cast<a::Liveness>(o.state()), o.host()};
 }
 

@@ -299,7 +299,8 @@ std::string permissions_xml(const IdentitySpec& id, const std::vector<std::strin
   const Grants g = grants_of(id);
   std::string grants;
   for (std::size_t i = 0; i < subjects.size(); ++i)
-    grants += fmt::format(R"(
+    grants += fmt::format(
+        R"(
     <grant name="{}_{}">
       <subject_name>{}</subject_name>
       <validity><not_before>{}</not_before><not_after>{}</not_after></validity>
@@ -309,12 +310,12 @@ std::string permissions_xml(const IdentitySpec& id, const std::vector<std::strin
       </allow_rule>
       <default>DENY</default>
     </grant>)",
-                          id.name, i, subjects[i], utc(o.not_before, "{:%Y-%m-%dT%H:%M:%S}"),
-                          utc(o.not_after, "{:%Y-%m-%dT%H:%M:%S}"), o.domain,
-                          // A watcher publishes nothing: no element (Fast DDS 2.9 refuses an
-                          // empty <topics>).
-                          g.publish.empty() ? "" : "\n        <publish>" + topics_xml(g.publish) + "</publish>",
-                          topics_xml(g.subscribe));
+        id.name, i, subjects[i], utc(o.not_before, "{:%Y-%m-%dT%H:%M:%S}"),
+        utc(o.not_after, "{:%Y-%m-%dT%H:%M:%S}"), o.domain,
+        // A watcher publishes nothing: no element (Fast DDS 2.9 refuses an
+        // empty <topics>).
+        g.publish.empty() ? "" : "\n        <publish>" + topics_xml(g.publish) + "</publish>",
+        topics_xml(g.subscribe));
   return fmt::format(R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>{}

@@ -87,7 +87,7 @@ void LiveView::take(const std::vector<agents::Message>& messages, Clock::time_po
       end_step_ = c->step > 0 ? c->step - 1 : step_;
       reason_ = !c->failure.empty() ? c->failure
                 : c->formed         ? ""
-                                    : "the step limit was reached before every robot was at its goal";
+                            : "the step limit was reached before every robot was at its goal";
     }
   }
 }
@@ -178,9 +178,12 @@ std::uint64_t LiveView::setup_version() const {
 
 nlohmann::json LiveView::setup() const {
   std::lock_guard lock(mutex_);
-  nlohmann::json j{{"scenario", scenario_name_},  {"clock", clock_},
-                   {"dds", o_.dds},               {"domain", o_.domain},
-                   {"robots", robot_step_.size()}, {"problem", scenario_problem_}};
+  nlohmann::json j{{"scenario", scenario_name_},
+                   {"clock", clock_},
+                   {"dds", o_.dds},
+                   {"domain", o_.domain},
+                   {"robots", robot_step_.size()},
+                   {"problem", scenario_problem_}};
   j["group_of"] = group_of_.empty() ? nlohmann::json(nullptr) : nlohmann::json(group_of_);
   if (!scenario_) {
     j["groups"] = 0;
@@ -269,16 +272,15 @@ std::shared_ptr<const Frame> LiveView::make_frame(Clock::time_point now) {
   const std::int64_t made_ns = agents::wall_ns();
   lag_ms_.add((made_ns - oldest_new_ns_) / 1'000'000);
   const double dt = scenario_ ? scenario_->controller.dt : 0.0;
-  const nlohmann::json head{
-      {"seq", f->seq},
-      {"step", step_},
-      {"sim_time", step_ * dt},
-      {"wall_time", first_state_ ? ms(now - *first_state_) / 1000 : 0.0},
-      {"at_goal", at_goal},
-      {"seen", seen_},
-      {"errors", errors},
-      {"published_ms", static_cast<double>(oldest_new_ns_) / 1e6},
-      {"sent_ms", static_cast<double>(made_ns) / 1e6}};
+  const nlohmann::json head{{"seq", f->seq},
+                            {"step", step_},
+                            {"sim_time", step_ * dt},
+                            {"wall_time", first_state_ ? ms(now - *first_state_) / 1000 : 0.0},
+                            {"at_goal", at_goal},
+                            {"seen", seen_},
+                            {"errors", errors},
+                            {"published_ms", static_cast<double>(oldest_new_ns_) / 1e6},
+                            {"sent_ms", static_cast<double>(made_ns) / 1e6}};
   std::string body = head.dump();
   body.pop_back();  // the closing brace: positions (and, per client, goals) follow
   body += ",\"positions\":\"" + base64(xy_.data(), xy_.size() * sizeof(float)) + "\"";

@@ -112,13 +112,13 @@ LiveServer::LiveServer(LiveView& view, ServerOptions options)
   });
   if (o_.port != 0) {
     if (!s.bind_to_port("127.0.0.1", o_.port))
-      throw InputError("command line", "--port",
-                       fmt::format("cannot listen on 127.0.0.1:{} (in use, or not allowed)",
-                                   o_.port));
+      throw InputError(
+          "command line", "--port",
+          fmt::format("cannot listen on 127.0.0.1:{} (in use, or not allowed)", o_.port));
     port_ = o_.port;
   } else {
-    port_ = s.bind_to_port("127.0.0.1", kDefaultPort) ? kDefaultPort
-                                                      : s.bind_to_any_port("127.0.0.1");
+    port_ =
+        s.bind_to_port("127.0.0.1", kDefaultPort) ? kDefaultPort : s.bind_to_any_port("127.0.0.1");
     if (port_ <= 0)
       throw InputError("command line", "--port", "cannot listen on any port of 127.0.0.1");
   }

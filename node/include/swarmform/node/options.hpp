@@ -75,8 +75,8 @@ struct WatchArgs {
   std::string security, identity;  // DDS-Security; the identity defaults to "watcher"
   int port = 0;                    // 0: 8480 if free, else any free port
   int fps = 30;
-  double wait_s = 10;              // no run heard this long: exit 1
-  double linger_s = -1;            // after the end, serve this long (-1: until Ctrl-C)
+  double wait_s = 10;    // no run heard this long: exit 1
+  double linger_s = -1;  // after the end, serve this long (-1: until Ctrl-C)
   double lost_after_s = 2;
   std::string ready_file;  // written with the page's address once it listens
   std::string report;      // the page's own measurements and the end, as JSON, at exit

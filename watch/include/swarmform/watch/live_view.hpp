@@ -76,7 +76,7 @@ class LiveView {
   std::uint64_t goals_version_ = 0, setup_version_ = 0;
   bool goals_changed_ = false;
   int step_ = 0, seen_ = 0;
-  std::vector<int> robot_step_;  // the step of each robot's latest state (-1: none)
+  std::vector<int> robot_step_;     // the step of each robot's latest state (-1: none)
   std::int64_t oldest_new_ns_ = 0;  // the oldest state since the last frame (wall ns)
   bool fresh_states_ = false;
   std::optional<Clock::time_point> first_state_, coordinator_heard_;

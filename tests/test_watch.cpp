@@ -321,10 +321,10 @@ TEST(Watcher, BesideARunOfEachVendorItSeesTheEndAndChangesNothing) {
   const auto cyclone = watched_run("cyclonedds", "--dds cyclonedds", test_domain::kWatchRun);
   expect_whole_run_seen(cyclone);
   EXPECT_EQ(cyclone["started"], 36);
-  expect_whole_run_seen(
-      watched_run("fastdds", "--dds fastdds --robots-per-agent 4", test_domain::kWatchRun));
-  expect_whole_run_seen(
-      watched_run("mixed", "--dds mixed --robots-per-agent 4", test_domain::kWatchRun));
+  // 36 processes each: a run of fewer, faster ones is over in half a second, before a watcher
+  // has matched every process (docs/watch.md, "Limits").
+  expect_whole_run_seen(watched_run("fastdds", "--dds fastdds", test_domain::kWatchRun));
+  expect_whole_run_seen(watched_run("mixed", "--dds mixed", test_domain::kWatchRun));
 }
 
 TEST(Watcher, JoinsASecuredRunWithItsOwnReadOnlyIdentity) {

@@ -123,6 +123,10 @@ LiveServer::LiveServer(LiveView& view, ServerOptions options)
       throw InputError("command line", "--port", "cannot listen on any port of 127.0.0.1");
   }
   thread_ = std::thread([this] { http_->listen_after_bind(); });
+  // Listening before anything can stop it: httplib 0.11's stop() before listen_after_bind()
+  // has begun is lost, and the join in the destructor would wait for ever.
+  for (int i = 0; i < 2000 && !http_->is_running(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 LiveServer::~LiveServer() {

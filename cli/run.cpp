@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "swarmform/agents/data_age.hpp"
+#include "swarmform/cells.hpp"
 #include "swarmform/error.hpp"
 #include "swarmform/launch/launcher.hpp"
 #include "swarmform/launch/layout.hpp"
@@ -381,7 +382,11 @@ int start_watcher(const RunOptions& o, const std::string& security, const fs::pa
   node::WatchArgs w;
   w.dds = watcher_vendor(o.spec.dds);
   w.domain = o.spec.domain;
-  w.groups = group_count(load_scenario(o.scenario), o.spec.method);
+  const Scenario s = load_scenario(o.scenario);
+  // The states topics from the start, unless a lock step's verdicts carry the states.
+  w.groups = o.spec.clock == Clock::kLockstep && verdict_carries_states(s)
+                 ? 0
+                 : group_count(s, o.spec.method);
   w.port = o.watch_port;
   w.wait_s = 120;  // the run's processes start meanwhile (secure ones take long)
   w.linger_s = o.watch_linger_s;

@@ -37,8 +37,14 @@ std::vector<a::Message> samples() {
                 1765800000987654321},
       a::States{12, 3, {5}, {MovingDisk{{1, 2}, {3, 4}}}, {{7, 8}}, 2, -1},
       a::States{13, 3, {6}, {MovingDisk{{-1, -2}, {1e-300, 0.1}}}, {{9, 10}}, -1, 3},
-      a::Verdict{
-          14, true, StepMode{true, 5}, {0, 7, 1}, {2}, {MovingDisk{{5, 6}, {7, 8}}}, {{1, 2}}},
+      a::Verdict{14,
+                 true,
+                 StepMode{true, 5},
+                 {0, 7, 1},
+                 {2},
+                 {MovingDisk{{5, 6}, {7, 8}}},
+                 {{1, 2}},
+                 1765800000123456789},
       a::Heartbeat{a::Role::kGroupAgent, 2, 17, 123456789012ull, a::Liveness::kReleased, "host-b"}};
 }
 
@@ -67,8 +73,9 @@ bool same(const a::Message& x, const a::Message& y) {
         else if constexpr (std::is_same_v<T, a::Verdict>)
           return l.step == r.step && l.last == r.last && l.next.breaking == r.next.breaking &&
                  l.next.stalls == r.next.stalls && l.cell_counts == r.cell_counts &&
-                 l.robots == r.robots && l.goals == r.goals && l.states.size() == 1 &&
-                 r.states.size() == 1 && l.states[0].position == r.states[0].position &&
+                 l.robots == r.robots && l.goals == r.goals && l.time_ns == r.time_ns &&
+                 l.states.size() == 1 && r.states.size() == 1 &&
+                 l.states[0].position == r.states[0].position &&
                  l.states[0].velocity == r.states[0].velocity;
         else if constexpr (std::is_same_v<T, a::States>) {
           if (l.step != r.step || l.agent != r.agent || l.robots != r.robots ||

@@ -91,7 +91,8 @@ std::vector<int> range(int from, int to) {
 }
 
 TEST(LiveView, AFrameHoldsEveryRobotsLatestStateAndTheErrorOfEachGroup) {
-  const RunMessages run = zzu();
+  RunMessages run = zzu();
+  run.config.clock = swarmform::Clock::kRealtime;  // the states come from the groups' copies
   LiveView view({"cyclonedds", 0, 2000ms});
   const auto t = Clock::now();
   view.take({run.config, run.grouping}, t);
@@ -130,6 +131,32 @@ TEST(LiveView, AFrameHoldsEveryRobotsLatestStateAndTheErrorOfEachGroup) {
   const nlohmann::json k = frame_json(*view.make_frame(t + 3s));
   EXPECT_EQ(k["at_goal"], run.robots - 1);
   EXPECT_NEAR(k["errors"][4 % run.groups].get<double>(), 0.2, 1e-4);
+}
+
+TEST(LiveView, ASingleCellLockStepIsWatchedFromTheVerdicts) {
+  RunMessages run = zzu();
+  LiveView view({"cyclonedds", 0, 2000ms});
+  const auto t = Clock::now();
+  view.take({run.config}, t);
+  EXPECT_TRUE(view.groups().empty()) << "zzu has one cell: the verdicts carry every state";
+  a::Verdict v;
+  v.step = 4;
+  v.time_ns = 3'000'000'000;
+  const a::States s = states(4, range(0, run.robots), 0.25, 0, 0);
+  v.robots = s.robots;
+  v.states = s.states;
+  v.goals = s.goals;
+  view.take({run.grouping, v}, t);
+  const nlohmann::json j = frame_json(*view.make_frame(t));
+  EXPECT_EQ(j["step"], 4);
+  EXPECT_EQ(j["seen"], run.robots);
+  EXPECT_DOUBLE_EQ(j["published_ms"].get<double>(), 3000.0);
+  EXPECT_FLOAT_EQ(decode_floats(j["positions"])[2 * 5], 5.25f);
+  run.config.clock =
+      swarmform::Clock::kRealtime;  // realtime verdicts carry no states: read the groups'
+  LiveView realtime({"cyclonedds", 0, 2000ms});
+  realtime.take({run.config}, t);
+  EXPECT_EQ(realtime.groups().size(), 3u);
 }
 
 TEST(LiveView, GoalsChangeTheirVersionOnlyWhenAGoalMoves) {

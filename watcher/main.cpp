@@ -7,10 +7,12 @@
 #include <sys/resource.h>
 
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <thread>
 
+#include "swarmform/cells.hpp"
 #include "swarmform/error.hpp"
 #include "swarmform/launch/plan.hpp"
 #include "swarmform/node/options.hpp"
@@ -25,6 +27,7 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 constexpr auto kRejoinAfter = std::chrono::seconds(5);
+constexpr auto kBeat = std::chrono::milliseconds(5);
 extern "C" void watcher_on_signal(int) { g_interrupted.store(true); }
 
 // The bus options: the command line's, or a launch plan's network as one of its hosts.
@@ -44,7 +47,9 @@ transport::BusOptions bus_options(node::WatchArgs& a) {
                        a.host.empty() ? "a plan needs the host this watcher runs on"
                                       : fmt::format("no host named '{}' in the plan", a.host));
     a.domain = plan.spec.domain;
-    groups = group_count(plan.scenario, plan.spec.method);
+    groups = plan.spec.clock == Clock::kLockstep && verdict_carries_states(plan.scenario)
+                 ? 0  // the verdicts carry the states
+                 : group_count(plan.scenario, plan.spec.method);
     if (plan.spec.dds != VendorMix::kMixed) a.dds = vendor_of(plan.spec.dds, 0);
     network.address = host->address;
     network.peers.clear();
@@ -73,6 +78,14 @@ transport::BusOptions bus_options(node::WatchArgs& a) {
   if (!a.security.empty())
     o.security = {a.security, a.identity.empty() ? std::string("watcher") : a.identity};
   return o;
+}
+
+// Nice 10 for every thread of this process, the DDS stack's receive threads among them (on
+// Linux a nice value is a thread's own, and they were made before). SCHED_IDLE cost the run
+// no less (docs/results.md) and made the page's latency at 10,000 robots worse.
+void lower_priority() {
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task"))
+    setpriority(PRIO_PROCESS, static_cast<id_t>(std::stoi(task.path().filename().string())), 10);
 }
 
 void write_report(const std::string& path, const watch::LiveView& view,
@@ -108,13 +121,15 @@ int main(int argc, char** argv) {
 
     const auto start = watch::Clock::now();
     auto joined = start;
-    std::optional<watch::Clock::time_point> ended, stepping;
+    std::optional<watch::Clock::time_point> ended;
     bool reniced = false;
     int rejoins = 0;
     std::map<std::size_t, watch::Clock::duration> first_heard;  // by message kind
     bool following = false;
     while (!g_interrupted.load()) {
-      bus->wait(std::chrono::milliseconds(10));
+      // A fixed beat, not a wake-up per sample: a lock step delivers thousands of states a
+      // second, and waking for each cost the run a tenth of its rate on two cores.
+      std::this_thread::sleep_for(kBeat);
       const auto now = watch::Clock::now();
       const auto messages = bus->receive();
       for (const auto& m : messages) first_heard.try_emplace(m.index(), now - start);
@@ -129,9 +144,8 @@ int main(int argc, char** argv) {
       // Once the run steps, the run's processes go first on a busy host: a watcher behind
       // loses frames. Not before: secured, its handshakes (CPU-bound crypto) would come last
       // and it would miss the run's start.
-      if (!stepping && view.last_frame()) stepping = now;
-      if (stepping && !reniced && now - *stepping > std::chrono::seconds(2)) {
-        setpriority(PRIO_PROCESS, 0, 10);
+      if (!reniced && view.last_frame()) {
+        lower_priority();
         reniced = true;
       }
       // Secured, a participant that came before the run's may never complete its handshakes

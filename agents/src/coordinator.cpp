@@ -146,6 +146,7 @@ Verdict Coordinator::verdict_message(const std::vector<MovingDisk>& after,
                                      const Points& goals) const {
   Verdict v;
   v.step = step_;
+  v.time_ns = wall_ns();
   v.last = verdict_.formed || verdict_.limit;
   v.next = verdict_.next;
   if (cells_.count() == 1) {

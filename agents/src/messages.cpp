@@ -62,7 +62,7 @@ std::size_t payload_bytes(const Message& m) {
           return 4 * kInt + 8 + text(x.host);
         else if constexpr (std::is_same_v<T, Verdict>)
           return 3 * kInt + 2 + ints(x.cell_counts) + ints(x.robots) + motions(x.states) +
-                 points(x.goals);
+                 points(x.goals) + 8;
         else
           return 0;  // Interest: never sent
       },

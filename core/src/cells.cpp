@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "swarmform/scenario.hpp"
+#include "swarmform/step.hpp"
 
 namespace swarmform {
 
@@ -28,6 +29,10 @@ int CellGrid::clamp_x(double x) const {
 }
 int CellGrid::clamp_y(double y) const {
   return std::clamp(static_cast<int>(std::floor((y - origin_.y()) / height_)), 0, ny_ - 1);
+}
+
+bool verdict_carries_states(const Scenario& scenario) {
+  return CellGrid(scenario, step_reach(ControllerParams::from(scenario))).count() == 1;
 }
 
 int CellGrid::cell_of(const Vec2& p) const { return clamp_x(p.x()) * ny_ + clamp_y(p.y()); }

@@ -168,6 +168,7 @@ void to_wire(const a::Verdict& m, swarmform_wire_Verdict& o, Scratch& s) {
   lend(o.robots, m.robots, s);
   lend(o.states, m.states, s);
   lend(o.goals, m.goals, s);
+  o.time_ns = m.time_ns;
 }
 a::Verdict from_wire(const swarmform_wire_Verdict& o) {
   return {o.step,
@@ -176,7 +177,8 @@ a::Verdict from_wire(const swarmform_wire_Verdict& o) {
           ints(o.cell_counts),
           ints(o.robots),
           motions(o.states),
-          points(o.goals)};
+          points(o.goals),
+          o.time_ns};
 }
 
 void to_wire(const a::Heartbeat& m, swarmform_wire_Heartbeat& o, Scratch&) {

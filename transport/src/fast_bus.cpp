@@ -167,11 +167,12 @@ void to_wire(const a::Verdict& m, w::Verdict& o) {
   o.robots(m.robots);
   o.states(wire(m.states));
   o.goals(wire(m.goals));
+  o.time_ns(m.time_ns);
 }
 a::Verdict from_wire(const w::Verdict& o) {
-  return {o.step(),        o.last(),   StepMode{o.breaking(), o.stalls()},
-          o.cell_counts(), o.robots(), plain(o.states()),
-          plain(o.goals())};
+  return {o.step(),         o.last(),   StepMode{o.breaking(), o.stalls()},
+          o.cell_counts(),  o.robots(), plain(o.states()),
+          plain(o.goals()), o.time_ns()};
 }
 
 void to_wire(const a::Heartbeat& m, w::Heartbeat& o) {

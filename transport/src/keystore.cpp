@@ -282,8 +282,8 @@ Grants grants_of(const IdentitySpec& id) {
                std::string(kCommandTopic) + "_*", cells}};
     case agents::Role::kWatcher:  // reads, never writes (docs/watch.md)
       return {{},
-              {kConfigTopic, kHelloTopic, kGroupingTopic, kControlTopic, kHeartbeatTopic,
-               kPulseTopic, states}};
+              {kConfigTopic, kHelloTopic, kGroupingTopic, kControlTopic, kVerdictTopic,
+               kHeartbeatTopic, kPulseTopic, states}};
   }
   return {};
 }

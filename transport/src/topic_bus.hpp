@@ -112,7 +112,9 @@ class TopicBus : public DdsBus {
             attempt([&] {
               auto made = make(std::type_identity<M>{}, TopicOf<M>::name);
               topic = std::move(made);
-              topic->open(read, write);
+              // A watcher's verdict reader is best effort, as its states readers.
+              topic->open(read, write,
+                          o.role == agents::Role::kWatcher && TopicOf<M>::topic == Topic::kVerdict);
             });
           };
           (one(t), ...);

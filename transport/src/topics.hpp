@@ -91,9 +91,10 @@ inline bool reads(const std::optional<agents::Role>& role, Topic t) {
     case Role::kRobotAgent:  // and its groups' commands and the cells near its robots
       return t == Topic::kConfig || t == Topic::kGrouping || t == Topic::kControl ||
              t == Topic::kVerdict || t == Topic::kPulse;
-    case Role::kWatcher:  // and every group's states, best effort (follow_group)
+    case Role::kWatcher:  // and every group's states; these and the verdict best effort
       return t == Topic::kConfig || t == Topic::kHello || t == Topic::kGrouping ||
-             t == Topic::kControl || t == Topic::kHeartbeat || t == Topic::kPulse;
+             t == Topic::kControl || t == Topic::kVerdict || t == Topic::kHeartbeat ||
+             t == Topic::kPulse;
   }
   return true;
 }

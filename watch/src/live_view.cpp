@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "swarmform/agents/data_age.hpp"
+#include "swarmform/cells.hpp"
 
 namespace swarmform::watch {
 
@@ -73,7 +74,9 @@ void LiveView::take(const std::vector<agents::Message>& messages, Clock::time_po
       ++setup_version_;
       if (state_ == RunState::kWaiting) state_ = RunState::kRunning;
     } else if (const auto* s = std::get_if<agents::States>(&m)) {
-      take_states(*s, now);
+      take_states(s->step, s->robots, s->states, s->goals, s->time_ns, now);
+    } else if (const auto* v = std::get_if<agents::Verdict>(&m)) {
+      take_states(v->step, v->robots, v->states, v->goals, v->time_ns, now);
     } else if (const auto* b = std::get_if<agents::Heartbeat>(&m)) {
       procs_[{static_cast<int>(b->role), b->id}] = {b->host, b->step, b->state, now};
       if (b->role == agents::Role::kCoordinator) {
@@ -99,6 +102,7 @@ void LiveView::take_config(const agents::Config& c) {
   clock_ = to_string(c.clock);
   try {
     scenario_ = parse_scenario(c.scenario_yaml, c.scenario_name + " (the run's config)");
+    verdict_states_ = c.clock == swarmform::Clock::kLockstep && verdict_carries_states(*scenario_);
   } catch (const std::exception& e) {
     // A pattern from a file this host lacks: the robots are still drawn, without the room.
     scenario_problem_ = e.what();
@@ -107,25 +111,27 @@ void LiveView::take_config(const agents::Config& c) {
   if (state_ == RunState::kWaiting) state_ = RunState::kRunning;
 }
 
-void LiveView::take_states(const agents::States& s, Clock::time_point now) {
-  if (s.robots.empty()) return;
-  const auto top = static_cast<std::size_t>(*std::max_element(s.robots.begin(), s.robots.end()));
+void LiveView::take_states(int step, const std::vector<int>& robots,
+                           const std::vector<MovingDisk>& states, const Points& goals,
+                           std::int64_t time_ns, Clock::time_point now) {
+  if (robots.empty()) return;
+  const auto top = static_cast<std::size_t>(*std::max_element(robots.begin(), robots.end()));
   if (top >= robot_step_.size()) {
     xy_.resize(2 * (top + 1), kNotHeard);
     goals_.resize(2 * (top + 1), kNotHeard);
     robot_step_.resize(top + 1, -1);
   }
   bool applied = false;
-  for (std::size_t k = 0; k < s.robots.size() && k < s.states.size(); ++k) {
-    const auto id = static_cast<std::size_t>(s.robots[k]);
-    if (s.step < robot_step_[id]) continue;  // best effort: an old sample after a new one
+  for (std::size_t k = 0; k < robots.size() && k < states.size(); ++k) {
+    const auto id = static_cast<std::size_t>(robots[k]);
+    if (step < robot_step_[id]) continue;  // best effort: an old sample after a new one
     applied = true;
     if (robot_step_[id] < 0) ++seen_;
-    robot_step_[id] = s.step;
-    xy_[2 * id] = static_cast<float>(s.states[k].position.x());
-    xy_[2 * id + 1] = static_cast<float>(s.states[k].position.y());
-    if (k < s.goals.size()) {
-      const auto gx = static_cast<float>(s.goals[k].x()), gy = static_cast<float>(s.goals[k].y());
+    robot_step_[id] = step;
+    xy_[2 * id] = static_cast<float>(states[k].position.x());
+    xy_[2 * id + 1] = static_cast<float>(states[k].position.y());
+    if (k < goals.size()) {
+      const auto gx = static_cast<float>(goals[k].x()), gy = static_cast<float>(goals[k].y());
       if (gx != goals_[2 * id] || gy != goals_[2 * id + 1]) {
         goals_[2 * id] = gx;
         goals_[2 * id + 1] = gy;
@@ -134,8 +140,8 @@ void LiveView::take_states(const agents::States& s, Clock::time_point now) {
     }
   }
   if (!applied) return;
-  step_ = std::max(step_, s.step);
-  if (!fresh_states_ || s.time_ns < oldest_new_ns_) oldest_new_ns_ = s.time_ns;
+  step_ = std::max(step_, step);
+  if (!fresh_states_ || time_ns < oldest_new_ns_) oldest_new_ns_ = time_ns;
   fresh_states_ = true;
   if (!first_state_) first_state_ = now;
   if (state_ == RunState::kWaiting) state_ = RunState::kRunning;
@@ -155,7 +161,7 @@ void LiveView::tick(Clock::time_point now) {
 
 std::vector<int> LiveView::groups() const {
   std::lock_guard lock(mutex_);
-  if (!scenario_) return {};
+  if (!scenario_ || verdict_states_) return {};
   std::vector<int> g(scenario_->patterns.size());
   for (std::size_t k = 0; k < g.size(); ++k) g[k] = static_cast<int>(k);
   return g;

@@ -12,6 +12,11 @@ namespace swarmform {
 
 struct Scenario;
 
+// Whether a lock-step run of `scenario` has a single cell, so that the coordinator's verdict
+// carries every robot's state (docs/distributed.md): a watcher then reads that one sample a
+// step instead of every robot agent's.
+bool verdict_carries_states(const Scenario& scenario);
+
 class CellGrid {
  public:
   // Cells at least `reach` wide (so a robot's neighbours are in the cells around it), about

@@ -107,6 +107,7 @@ struct Verdict {
   std::vector<int> robots;  // single cell only: every robot, its state and goal
   std::vector<MovingDisk> states;
   Points goals;
+  std::int64_t time_ns = 0;  // when it was sent (wall_ns()): a watcher's latency
 };
 
 // Robot agent -> its own bus, never sent: the cells whose states it needs from now on.

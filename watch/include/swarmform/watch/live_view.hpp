@@ -46,7 +46,8 @@ class LiveView {
   // Judges what silence says (the coordinator gone before the end) at `now`.
   void tick(Clock::time_point now);
 
-  // The groups whose states topics to read, once the run's config is known (else empty).
+  // The groups whose states topics to read, once the run's config is known (else empty): none
+  // when a lock step's verdicts carry every state (cells.hpp verdict_carries_states).
   std::vector<int> groups() const;
   RunState state() const;
   bool heard_run() const;  // a coordinator or its config was heard
@@ -65,7 +66,8 @@ class LiveView {
 
  private:
   void take_config(const agents::Config& c);
-  void take_states(const agents::States& s, Clock::time_point now);
+  void take_states(int step, const std::vector<int>& robots, const std::vector<MovingDisk>& states,
+                   const Points& goals, std::int64_t time_ns, Clock::time_point now);
 
   ViewOptions o_;
   mutable std::mutex mutex_;
@@ -81,7 +83,7 @@ class LiveView {
   bool fresh_states_ = false;
   std::optional<Clock::time_point> first_state_, coordinator_heard_;
   RunState state_ = RunState::kWaiting;
-  bool formed_ = false, config_heard_ = false;
+  bool formed_ = false, config_heard_ = false, verdict_states_ = false;
   int end_step_ = 0;
   std::string reason_;
   struct Process {

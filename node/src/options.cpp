@@ -14,6 +14,18 @@ std::string join(const std::vector<std::string>& parts) {
   return text;
 }
 
+// The swarm network's options, the same for the processes and the watcher.
+void add_network_options(CLI::App& app, std::string& address, std::vector<std::string>& peers,
+                         int& max_participants) {
+  app.add_option("--address", address,
+                 "this host's address on the swarm network (default 127.0.0.1)");
+  app.add_option("--peers", peers, "addresses of the hosts to discover (default: --address)")
+      ->delimiter(',');
+  app.add_option("--max-participants", max_participants,
+                 fmt::format("DDS participants per host to probe, 1..{} (default 100)",
+                             kMaxParticipantsPerHost));
+}
+
 }  // namespace
 
 void add_process_options(CLI::App& app, ProcessArgs& a, Role role) {
@@ -25,13 +37,7 @@ void add_process_options(CLI::App& app, ProcessArgs& a, Role role) {
   add_enum_option(app, "--clock", a.clock, "the clock; every process of a run the same");
   add_enum_option(app, "--dds", a.dds, "this process's DDS");
   app.add_option("--domain", a.domain, fmt::format("DDS domain id, 0..{}", kMaxDomain));
-  app.add_option("--address", a.address,
-                 "this host's address on the swarm network (default 127.0.0.1)");
-  app.add_option("--peers", a.peers, "addresses of the hosts to discover (default: --address)")
-      ->delimiter(',');
-  app.add_option("--max-participants", a.max_participants,
-                 fmt::format("DDS participants per host to probe, 1..{} (default 100)",
-                             kMaxParticipantsPerHost));
+  add_network_options(app, a.address, a.peers, a.max_participants);
   app.add_option("--lost-after", a.lost_after_s,
                  "seconds of silence after which a peer is lost (default 2)");
   app.add_option("--start-timeout", a.start_timeout_s,
@@ -121,13 +127,7 @@ std::vector<std::string> to_argv(const std::string& program, const ProcessArgs& 
 void add_watch_options(CLI::App& app, WatchArgs& a) {
   add_enum_option(app, "--dds", a.dds, "the watcher's DDS (either watches a mixed run)");
   app.add_option("--domain", a.domain, fmt::format("the run's DDS domain id, 0..{}", kMaxDomain));
-  app.add_option("--address", a.address,
-                 "this host's address on the swarm network (default 127.0.0.1)");
-  app.add_option("--peers", a.peers, "addresses of the hosts to discover (default: --address)")
-      ->delimiter(',');
-  app.add_option("--max-participants", a.max_participants,
-                 fmt::format("DDS participants per host to probe, 1..{} (default 100)",
-                             kMaxParticipantsPerHost));
+  add_network_options(app, a.address, a.peers, a.max_participants);
   app.add_option("--plan", a.plan,
                  "a launch plan: its domain, DDS, hosts and key set (with --host)");
   app.add_option("--host", a.host, "the plan's host this watcher runs on");

@@ -26,7 +26,6 @@ using namespace swarmform;
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-constexpr auto kRejoinAfter = std::chrono::seconds(5);
 constexpr auto kBeat = std::chrono::milliseconds(5);
 extern "C" void watcher_on_signal(int) { g_interrupted.store(true); }
 
@@ -120,10 +119,8 @@ int main(int argc, char** argv) {
     if (!args.ready_file.empty()) std::ofstream(args.ready_file) << server.url() << "\n";
 
     const auto start = watch::Clock::now();
-    auto joined = start;
     std::optional<watch::Clock::time_point> ended;
     bool reniced = false;
-    int rejoins = 0;
     std::map<std::size_t, watch::Clock::duration> first_heard;  // by message kind
     bool following = false;
     while (!g_interrupted.load()) {
@@ -147,16 +144,6 @@ int main(int argc, char** argv) {
       if (!reniced && view.last_frame()) {
         lower_priority();
         reniced = true;
-      }
-      // Secured, a participant that came before the run's may never complete its handshakes
-      // with them (Fast DDS 2.9 across hosts: bench and deploy/test_namespaces.sh): it joins
-      // again, as a new participant, until it hears the run.
-      if (options.security.on() && !view.heard_run() && now - joined > kRejoinAfter) {
-        bus.reset();
-        bus = transport::open_bus(options);
-        following = false;
-        joined = now;
-        ++rejoins;
       }
       if (!view.heard_run() && now - start > std::chrono::duration<double>(args.wait_s)) {
         fmt::print(stderr,
@@ -184,8 +171,7 @@ int main(int argc, char** argv) {
     for (const auto& [kind, after] : first_heard)
       heard += fmt::format("{}{} {:.2f} s", heard.empty() ? "" : ", ", kinds[kind],
                            std::chrono::duration<double>(after).count());
-    fmt::print("watcher: first heard (after its start): {}{}\n", heard.empty() ? "nothing" : heard,
-               rejoins ? fmt::format("; joined again {} time(s)", rejoins) : "");
+    fmt::print("watcher: first heard (after its start): {}\n", heard.empty() ? "nothing" : heard);
     if (const auto page = server.page_report(); !page.is_null())
       fmt::print("watcher: the page drew {} fps ({} ms a frame), latency p95 {} ms\n",
                  page.value("fps", 0.0), page.value("draw_ms", 0.0),

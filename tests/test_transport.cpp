@@ -136,7 +136,9 @@ void expect_carried(Vendor from_vendor, Vendor to_vendor, int domain) {
     EXPECT_TRUE(found) << "message type " << s.index() << " did not arrive intact";
   }
   std::this_thread::sleep_for(200ms);
-  EXPECT_TRUE(from->receive().empty()) << "a bus heard its own messages";
+  const auto heard = from->receive();
+  EXPECT_TRUE(heard.empty()) << "a bus heard its own messages, the first of type "
+                             << (heard.empty() ? -1 : static_cast<int>(heard.front().index()));
 }
 
 TEST(Transport, FastToFast) {

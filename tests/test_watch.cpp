@@ -29,10 +29,11 @@ std::vector<float> decode_floats(const std::string& b64) {
   static const std::string digits =
       "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string bytes;
-  int bits = 0, value = 0;
+  int bits = 0;
+  unsigned value = 0;  // only the low bits not yet taken matter
   for (char c : b64) {
     if (c == '=') break;
-    value = value * 64 + static_cast<int>(digits.find(c));
+    value = ((value << 6) | static_cast<unsigned>(digits.find(c))) & 0xffffu;
     bits += 6;
     if (bits >= 8) {
       bits -= 8;

@@ -378,11 +378,11 @@ Vendor watcher_vendor(VendorMix dds) {
 // The live view beside a run: started before the run's processes, so that it sees them come
 // up, and waited for after them, so that the page can show the end. Returns its pid (0 if it
 // could not start: the run goes on without it).
-int start_watcher(const RunOptions& o, const std::string& security, const fs::path& logs) {
+int start_watcher(const RunOptions& o, const Scenario& s, const std::string& security,
+                  const fs::path& logs) {
   node::WatchArgs w;
   w.dds = watcher_vendor(o.spec.dds);
   w.domain = o.spec.domain;
-  const Scenario s = load_scenario(o.scenario);
   // The states topics from the start, unless a lock step's verdicts carry the states.
   w.groups = o.spec.clock == Clock::kLockstep && verdict_carries_states(s)
                  ? 0
@@ -453,7 +453,7 @@ int run_distributed(const RunOptions& o) {
     transport::check_identity(
         transport::identity_files(security, "watcher", watcher_vendor(o.spec.dds)), o.spec.domain);
   const fs::path logs = fresh_logs(dir);
-  const int watcher = o.watch ? start_watcher(o, security, logs) : 0;
+  const int watcher = o.watch ? start_watcher(o, r.scenario, security, logs) : 0;
   fmt::print(
       "{}: starting {} processes on this host (1 coordinator, {} group agent(s), {} robot "
       "agent(s)), DDS {}, domain {}, clock {}{}\n",

@@ -42,14 +42,15 @@ std::string base64(const void* data, std::size_t bytes) {
 
 LiveView::LiveView(ViewOptions options) : o_(std::move(options)) {}
 
+void LiveView::size_for(std::size_t robots) {
+  if (robots <= robot_step_.size()) return;
+  xy_.resize(2 * robots, kNotHeard);
+  goals_.resize(2 * robots, kNotHeard);
+  robot_step_.resize(robots, -1);
+}
+
 void LiveView::take(const std::vector<agents::Message>& messages, Clock::time_point now) {
   std::lock_guard lock(mutex_);
-  auto size_for = [&](std::size_t robots) {
-    if (robots <= robot_step_.size()) return;
-    xy_.resize(2 * robots, kNotHeard);
-    goals_.resize(2 * robots, kNotHeard);
-    robot_step_.resize(robots, -1);
-  };
   auto place = [&](std::size_t id, const Vec2& p, std::vector<float>& into) {
     into[2 * id] = static_cast<float>(p.x());
     into[2 * id + 1] = static_cast<float>(p.y());
@@ -115,12 +116,7 @@ void LiveView::take_states(int step, const std::vector<int>& robots,
                            const std::vector<MovingDisk>& states, const Points& goals,
                            std::int64_t time_ns, Clock::time_point now) {
   if (robots.empty()) return;
-  const auto top = static_cast<std::size_t>(*std::max_element(robots.begin(), robots.end()));
-  if (top >= robot_step_.size()) {
-    xy_.resize(2 * (top + 1), kNotHeard);
-    goals_.resize(2 * (top + 1), kNotHeard);
-    robot_step_.resize(top + 1, -1);
-  }
+  size_for(static_cast<std::size_t>(*std::max_element(robots.begin(), robots.end())) + 1);
   bool applied = false;
   for (std::size_t k = 0; k < robots.size() && k < states.size(); ++k) {
     const auto id = static_cast<std::size_t>(robots[k]);

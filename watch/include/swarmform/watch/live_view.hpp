@@ -66,6 +66,7 @@ class LiveView {
 
  private:
   void take_config(const agents::Config& c);
+  void size_for(std::size_t robots);  // room for robot ids 0..robots-1
   void take_states(int step, const std::vector<int>& robots, const std::vector<MovingDisk>& states,
                    const Points& goals, std::int64_t time_ns, Clock::time_point now);
 

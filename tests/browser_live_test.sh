@@ -35,7 +35,7 @@ inside() { ip netns exec $ns "$@"; }
 inside chromedriver --port=9515 > "$work/chromedriver.log" 2>&1 &
 for _ in $(seq 50); do inside python3 -c "import urllib.request; urllib.request.urlopen('http://127.0.0.1:9515/status')" 2>/dev/null && break; sleep 0.1; done
 inside python3 "$src/tests/live_view_driver.py" "$work/url" "$work" --robots "$robots" \
-  --min-fps "$min_fps" --seconds 240 > "$work/driver.log" 2>&1 &
+  --min-fps "$min_fps" --seconds 240 ${MEASURE:+--measure} > "$work/driver.log" 2>&1 &
 driver_pid=$!
 for _ in $(seq 600); do [ -e "$work/browser.ready" ] && break; sleep 0.1; done
 [ -e "$work/browser.ready" ] || { echo "FAIL: the browser did not start"; cat "$work/driver.log"; exit 1; }

@@ -37,6 +37,8 @@ def main():
     p.add_argument("--robots", type=int, required=True)
     p.add_argument("--min-fps", type=float, default=0)
     p.add_argument("--seconds", type=float, default=120)
+    p.add_argument("--measure", action="store_true",
+                   help="no screenshots before the end: each stalls the page and would be measured")
     a = p.parse_args()
     flags = ["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
              "--disable-background-networking", "--disable-component-update", "--disable-sync",
@@ -74,7 +76,7 @@ def main():
         else:
             fail.append(f"the page did not show {a.robots} robots, {a.procs} processes and a "
                         f"rising step within {a.seconds} s: {json.dumps(live)[:400]}")
-        if not fail:
+        if not fail and not a.measure:
             one = shot("live_1.png")
             time.sleep(1.0)
             two = shot("live_2.png")
@@ -82,6 +84,7 @@ def main():
             open(f"{a.work}/live_2.png", "wb").write(two)
             if hashlib.sha256(one).digest() == hashlib.sha256(two).digest():
                 fail.append("two screenshots a second apart are the same")
+        if not fail:
             while time.time() < deadline and not state().get("ended"):
                 time.sleep(0.2)
             time.sleep(1.0)  # the last frames and the banner
@@ -101,7 +104,7 @@ def main():
         call("DELETE", f"/session/{sid}")
     print("LIVE " + json.dumps({k: live.get(k) for k in
                                 ("frames", "draws", "step", "robotsDrawn", "procRows", "fps",
-                                 "drawMs", "latency", "banner")}))
+                                 "drawMs", "latency", "transit", "banner")}))
     if fail:
         print("FAIL: " + "; ".join(fail))
         return 1

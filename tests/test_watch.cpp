@@ -176,6 +176,30 @@ TEST(LiveView, GoalsChangeTheirVersionOnlyWhenAGoalMoves) {
   EXPECT_FLOAT_EQ(decode_floats(moved->goals)[11], 11.0f);
 }
 
+TEST(LiveView, AFrameIsDueForAWholeStepAndItsLagCountsOnlyTheStatesItShows) {
+  const RunMessages run = zzu();
+  LiveView view({"cyclonedds", 0, 2000ms});
+  const auto t = Clock::now();
+  const int half = run.robots / 2;
+  view.take({run.config, run.grouping, states(1, range(0, half), 0, 0, 1'000'000'000)}, t);
+  EXPECT_FALSE(view.frame_due(t + 10ms, 33ms)) << "half a step, just come: wait for the rest";
+  EXPECT_TRUE(view.frame_due(t + 40ms, 33ms)) << "half a step that waited: show it";
+  view.take({states(1, range(half, run.robots), 0, 0, 1'100'000'000)}, t + 5ms);
+  EXPECT_TRUE(view.frame_due(t + 5ms, 33ms)) << "the whole step is in";
+  EXPECT_DOUBLE_EQ(frame_json(*view.make_frame(t + 5ms))["published_ms"].get<double>(), 1000.0);
+  EXPECT_FALSE(view.frame_due(t + 1s, 33ms)) << "nothing new";
+
+  // Step 2's first half, then the whole of step 3 before a frame: step 2 is never shown, so
+  // the frame's publication time is step 3's.
+  view.take({states(2, range(0, half), 0, 0, 2'000'000'000)}, t + 10ms);
+  view.take({states(3, range(0, run.robots), 0, 0, 3'000'000'000)}, t + 20ms);
+  EXPECT_DOUBLE_EQ(frame_json(*view.make_frame(t + 20ms))["published_ms"].get<double>(), 3000.0);
+  // Only robot 0 new: the frame's time is its state's, not that of robots shown before.
+  view.take({states(4, {0}, 0, 0, 4'000'000'000)}, t + 30ms);
+  EXPECT_FALSE(view.frame_due(t + 30ms, 33ms)) << "one robot of step 4";
+  EXPECT_DOUBLE_EQ(frame_json(*view.make_frame(t + 70ms))["published_ms"].get<double>(), 4000.0);
+}
+
 TEST(LiveView, TheStatusSaysHowTheRunEnded) {
   const RunMessages run = zzu();
   const auto t = Clock::now();
@@ -271,6 +295,35 @@ TEST(LiveServer, ServesThePageTheStatusAndTheEventStream) {
   EXPECT_EQ(client.Post("/api/page", R"({"fps": 58.5})", "application/json")->status, 204);
   EXPECT_DOUBLE_EQ(server.page_report()["fps"].get<double>(), 58.5);
   EXPECT_EQ(client.Post("/api/page", "not json", "application/json")->status, 400);
+}
+
+TEST(LiveServer, FramesFollowWholeStepsAtMostFpsOnAverage) {
+  const RunMessages run = zzu();
+  LiveView view({"cyclonedds", 0, 2000ms});
+  watch::LiveServer server(view, {0, 30});
+  const auto t = Clock::now();
+  view.take({run.config, run.grouping}, t);
+  // A whole step every 2 ms for a second: at most 30 frames and the 2 saved at the start.
+  int frames = 0;
+  std::uint64_t seq = 0;
+  for (int k = 1; k <= 500; ++k) {
+    const auto now = t + k * 2ms;
+    view.take({states(k, range(0, run.robots), 0, 0, k)}, now);
+    server.pump(now);
+    if (const auto f = view.last_frame(); f && f->seq != seq) {
+      seq = f->seq;
+      ++frames;
+    }
+  }
+  EXPECT_GE(frames, 29);
+  EXPECT_LE(frames, 32);
+  // A step every 50 ms (slower than 30 fps): each gets its frame at once.
+  for (int k = 501; k <= 520; ++k) {
+    const auto now = t + 1s + (k - 500) * 50ms;
+    view.take({states(k, range(0, run.robots), 0, 0, k)}, now);
+    server.pump(now);
+    ASSERT_EQ(frame_json(*view.last_frame())["step"], k) << "a whole step waits for nothing";
+  }
 }
 
 TEST(LiveServer, APortInUseIsBadInputNamingThePort) {

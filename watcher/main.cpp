@@ -172,6 +172,13 @@ int main(int argc, char** argv) {
       heard += fmt::format("{}{} {:.2f} s", heard.empty() ? "" : ", ", kinds[kind],
                            std::chrono::duration<double>(after).count());
     fmt::print("watcher: first heard (after its start): {}\n", heard.empty() ? "nothing" : heard);
+    rusage use{};
+    getrusage(RUSAGE_SELF, &use);
+    fmt::print("watcher: {:.2f} s of CPU ({:.2f} s user) in {:.1f} s\n",
+               use.ru_utime.tv_sec + use.ru_stime.tv_sec +
+                   (use.ru_utime.tv_usec + use.ru_stime.tv_usec) / 1e6,
+               use.ru_utime.tv_sec + use.ru_utime.tv_usec / 1e6,
+               std::chrono::duration<double>(watch::Clock::now() - start).count());
     if (const auto page = server.page_report(); !page.is_null())
       fmt::print("watcher: the page drew {} fps ({} ms a frame), latency p95 {} ms\n",
                  page.value("fps", 0.0), page.value("draw_ms", 0.0),

@@ -47,6 +47,8 @@ void LiveView::size_for(std::size_t robots) {
   xy_.resize(2 * robots, kNotHeard);
   goals_.resize(2 * robots, kNotHeard);
   robot_step_.resize(robots, -1);
+  robot_ns_.resize(robots, 0);
+  robot_take_.resize(robots, 0);
 }
 
 void LiveView::take(const std::vector<agents::Message>& messages, Clock::time_point now) {
@@ -117,13 +119,21 @@ void LiveView::take_states(int step, const std::vector<int>& robots,
                            std::int64_t time_ns, Clock::time_point now) {
   if (robots.empty()) return;
   size_for(static_cast<std::size_t>(*std::max_element(robots.begin(), robots.end())) + 1);
+  if (step > step_) {
+    step_ = step;
+    at_newest_ = 0;
+  }
+  ++takes_;
   bool applied = false;
   for (std::size_t k = 0; k < robots.size() && k < states.size(); ++k) {
     const auto id = static_cast<std::size_t>(robots[k]);
     if (step < robot_step_[id]) continue;  // best effort: an old sample after a new one
     applied = true;
     if (robot_step_[id] < 0) ++seen_;
+    if (step == step_ && robot_step_[id] != step) ++at_newest_;
     robot_step_[id] = step;
+    robot_ns_[id] = time_ns;
+    robot_take_[id] = takes_;
     xy_[2 * id] = static_cast<float>(states[k].position.x());
     xy_[2 * id + 1] = static_cast<float>(states[k].position.y());
     if (k < goals.size()) {
@@ -135,9 +145,9 @@ void LiveView::take_states(int step, const std::vector<int>& robots,
       }
     }
   }
+  heard_ms_.add((agents::wall_ns() - time_ns) / 1'000'000);
   if (!applied) return;
-  step_ = std::max(step_, step);
-  if (!fresh_states_ || time_ns < oldest_new_ns_) oldest_new_ns_ = time_ns;
+  if (!fresh_states_) first_fresh_ = now;
   fresh_states_ = true;
   if (!first_state_) first_state_ = now;
   if (state_ == RunState::kWaiting) state_ = RunState::kRunning;
@@ -243,7 +253,17 @@ nlohmann::json LiveView::summary() const {
                  {"p95", lag_ms_.quantile(0.95)},
                  {"max", lag_ms_.max()},
                  {"frames", lag_ms_.total()}};
+  j["heard_ms"] = {{"p50", heard_ms_.quantile(0.5)},
+                   {"p95", heard_ms_.quantile(0.95)},
+                   {"max", heard_ms_.max()},
+                   {"samples", heard_ms_.total()}};
   return j;
+}
+
+bool LiveView::frame_due(Clock::time_point now, Clock::duration wait) const {
+  std::lock_guard lock(mutex_);
+  const auto robots = static_cast<int>(robot_step_.size());  // the run's, once its config came
+  return fresh_states_ && (at_newest_ >= robots || now - first_fresh_ >= wait);
 }
 
 std::shared_ptr<const Frame> LiveView::make_frame(Clock::time_point now) {
@@ -262,7 +282,9 @@ std::shared_ptr<const Frame> LiveView::make_frame(Clock::time_point now) {
   std::vector<double> errors(std::max<std::size_t>(groups, 1), 0.0);
   const double tolerance = scenario_ ? scenario_->controller.goal_tolerance : 0.05;
   int at_goal = 0;
+  std::int64_t oldest_new_ns = std::numeric_limits<std::int64_t>::max();
   for (std::size_t id = 0; id < robot_step_.size(); ++id) {
+    if (robot_take_[id] > framed_takes_) oldest_new_ns = std::min(oldest_new_ns, robot_ns_[id]);
     if (robot_step_[id] < 0 || std::isnan(goals_[2 * id])) continue;
     const double e = std::hypot(static_cast<double>(xy_[2 * id]) - goals_[2 * id],
                                 static_cast<double>(xy_[2 * id + 1]) - goals_[2 * id + 1]);
@@ -271,8 +293,9 @@ std::shared_ptr<const Frame> LiveView::make_frame(Clock::time_point now) {
     if (g >= 0 && static_cast<std::size_t>(g) < errors.size())
       errors[static_cast<std::size_t>(g)] += e;
   }
+  framed_takes_ = takes_;
   const std::int64_t made_ns = agents::wall_ns();
-  lag_ms_.add((made_ns - oldest_new_ns_) / 1'000'000);
+  lag_ms_.add((made_ns - oldest_new_ns) / 1'000'000);
   const double dt = scenario_ ? scenario_->controller.dt : 0.0;
   const nlohmann::json head{{"seq", f->seq},
                             {"step", step_},
@@ -281,7 +304,7 @@ std::shared_ptr<const Frame> LiveView::make_frame(Clock::time_point now) {
                             {"at_goal", at_goal},
                             {"seen", seen_},
                             {"errors", errors},
-                            {"published_ms", static_cast<double>(oldest_new_ns_) / 1e6},
+                            {"published_ms", static_cast<double>(oldest_new_ns) / 1e6},
                             {"sent_ms", static_cast<double>(made_ns) / 1e6}};
   std::string body = head.dump();
   body.pop_back();  // the closing brace: positions (and, per client, goals) follow

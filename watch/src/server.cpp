@@ -141,11 +141,15 @@ LiveServer::~LiveServer() {
 std::string LiveServer::url() const { return fmt::format("http://127.0.0.1:{}/", port_); }
 
 void LiveServer::pump(Clock::time_point now) {
-  if (now < next_frame_) return;
+  const auto interval = std::chrono::microseconds(1'000'000 / o_.fps);
+  if (filled_ != Clock::time_point{})
+    tokens_ = std::min(2.0, tokens_ + std::chrono::duration<double>(now - filled_).count() * o_.fps);
+  filled_ = now;
+  if (tokens_ < 1 || !view_.frame_due(now, interval)) return;
   const auto before = view_.last_frame();
   const auto f = view_.make_frame(now);
-  if (f == before) return;  // nothing new: the next state makes a frame at once
-  next_frame_ = now + std::chrono::microseconds(1'000'000 / o_.fps);
+  if (f == before) return;
+  tokens_ -= 1;
   auto& signal = frame_signal();
   {
     std::lock_guard lock(signal.mutex);

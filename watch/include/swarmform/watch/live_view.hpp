@@ -57,8 +57,13 @@ class LiveView {
   nlohmann::json procs(Clock::time_point now) const;
   nlohmann::json status() const;
   // The status with the latest step, the robots heard, the processes, and the watcher's own
-  // part of the latency: publication to frame, p50/p95/max in ms (GET /api/status).
+  // part of the latency: publication to frame, p50/p95/max in ms, and of that the part before
+  // a sample was taken from the bus (GET /api/status).
   nlohmann::json summary() const;
+  // Whether a frame is worth making at `now`: a state arrived since the last frame, and either
+  // every robot of the run is at the newest step (a whole step to show), or the first of those
+  // states has waited `wait` (a step that does not complete: loss, a robot gone, realtime).
+  bool frame_due(Clock::time_point now, Clock::duration wait) const;
   // A new frame if a state arrived since the last one made, else the last (or none).
   std::shared_ptr<const Frame> make_frame(Clock::time_point now);
   std::shared_ptr<const Frame> last_frame() const;
@@ -79,9 +84,13 @@ class LiveView {
   std::uint64_t goals_version_ = 0, setup_version_ = 0;
   bool goals_changed_ = false;
   int step_ = 0, seen_ = 0;
-  std::vector<int> robot_step_;     // the step of each robot's latest state (-1: none)
-  std::int64_t oldest_new_ns_ = 0;  // the oldest state since the last frame (wall ns)
+  std::vector<int> robot_step_;        // the step of each robot's latest state (-1: none)
+  std::vector<std::int64_t> robot_ns_;  // its publication (wall ns)
+  std::vector<std::uint64_t> robot_take_;  // the take that brought it (takes_ counts them)
+  std::uint64_t takes_ = 0, framed_takes_ = 0;  // framed: the last take in a frame
+  int at_newest_ = 0;  // robots whose latest state is of step_
   bool fresh_states_ = false;
+  Clock::time_point first_fresh_{};  // when the first state since the last frame came
   std::optional<Clock::time_point> first_state_, coordinator_heard_;
   RunState state_ = RunState::kWaiting;
   bool formed_ = false, config_heard_ = false, verdict_states_ = false;
@@ -96,7 +105,10 @@ class LiveView {
   std::map<std::pair<int, int>, Process> procs_;  // by (role, id)
   std::uint64_t seq_ = 0;
   std::shared_ptr<const Frame> frame_;
-  agents::Tally lag_ms_;  // per frame: from its oldest state's publication to the frame (ms)
+  // Per frame: from the publication of the oldest state it shows for the first time to the
+  // frame (ms). A state overwritten before any frame showed it is a dropped frame, not a lag.
+  agents::Tally lag_ms_;
+  agents::Tally heard_ms_;  // per states sample: from its publication to its taking (ms)
 };
 
 // Base64 of raw bytes (for float arrays in JSON).

@@ -44,7 +44,10 @@ class LiveServer {
   std::unique_ptr<httplib::Server> http_;
   std::thread thread_;
   int port_ = 0;
-  Clock::time_point next_frame_{};
+  // Frames are paced by a token bucket: fps tokens a second, at most 2 saved, so that a frame
+  // can follow a whole step at once and the rate stays at most fps on average.
+  double tokens_ = 2;
+  Clock::time_point filled_{};
   mutable std::mutex report_mutex_;
   nlohmann::json report_;
   std::atomic<std::uint64_t> frames_sent_{0};

@@ -143,7 +143,8 @@ std::string LiveServer::url() const { return fmt::format("http://127.0.0.1:{}/",
 void LiveServer::pump(Clock::time_point now) {
   const auto interval = std::chrono::microseconds(1'000'000 / o_.fps);
   if (filled_ != Clock::time_point{})
-    tokens_ = std::min(2.0, tokens_ + std::chrono::duration<double>(now - filled_).count() * o_.fps);
+    tokens_ =
+        std::min(2.0, tokens_ + std::chrono::duration<double>(now - filled_).count() * o_.fps);
   filled_ = now;
   if (tokens_ < 1 || !view_.frame_due(now, interval)) return;
   const auto before = view_.last_frame();

@@ -8,6 +8,7 @@ live_view_driver.py URL_FILE WORK [--robots N] [--min-fps F] [--seconds S]
   risen, takes two screenshots a second apart (they must differ), then waits for the run's end
   and checks that the page says it ended and why. Prints what the page measured of itself
   (fps, draw ms, latency from publication to drawing) as one JSON line "LIVE {...}".
+  --measure: no screenshots before the end (each stalls the page: bench/bench_watch.sh).
 Exit 0 if every check passed, 1 otherwise (the reason on stdout)."""
 import argparse
 import base64
@@ -100,6 +101,9 @@ def main():
                 fail.append(f"an unformed run's banner does not say why: {banner!r}")
             if a.min_fps and (live.get("fps") or 0) < a.min_fps:
                 fail.append(f"the page drew {live.get('fps')} fps < {a.min_fps}")
+            # It draws only what changed: a page that kept up drew (nearly) every frame it got.
+            if a.min_fps and (live.get("draws") or 0) < 0.8 * (live.get("frames") or 0):
+                fail.append(f"the page drew {live.get('draws')} times for {live.get('frames')} frames")
     finally:
         call("DELETE", f"/session/{sid}")
     print("LIVE " + json.dumps({k: live.get(k) for k in

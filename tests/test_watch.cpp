@@ -368,7 +368,9 @@ TEST(Watcher, BadOptionsAreExit2NamingTheOption) {
 
 // `swarmform run --watch` with DDS `dds` (and more options): the watcher's report, after
 // checking that the run was the simulator's, step for step (a watcher only reads).
-nlohmann::json watched_run(const std::string& name, const std::string& options, int domain) {
+// `run --watch` of ZZU with `options`; a lock step's trajectory must be sim's.
+nlohmann::json watched_run(const std::string& name, const std::string& options, int domain,
+                           bool lockstep = true) {
   const test::fs::path dir = test::temp_dir("watch_" + name), sim_dir = test::temp_dir("watch_sim");
   const auto r = test::shell(test::cli() + " run " + test::scenario("zzu.yaml") +
                              " --watch --watch-linger 1 --domain " + std::to_string(domain) +
@@ -376,11 +378,13 @@ nlohmann::json watched_run(const std::string& name, const std::string& options, 
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(r.output.rfind("live view: http://127.0.0.1:", 0), 0u) << "the address first:\n"
                                                                    << r.output;
-  EXPECT_EQ(
-      test::shell(test::cli() + " sim " + test::scenario("zzu.yaml") + " --out " + sim_dir.string())
-          .code,
-      0);
-  EXPECT_EQ(test::read(dir / "trajectory.csv"), test::read(sim_dir / "trajectory.csv"));
+  if (lockstep) {
+    EXPECT_EQ(test::shell(test::cli() + " sim " + test::scenario("zzu.yaml") + " --out " +
+                          sim_dir.string())
+                  .code,
+              0);
+    EXPECT_EQ(test::read(dir / "trajectory.csv"), test::read(sim_dir / "trajectory.csv"));
+  }
   auto report = nlohmann::json::parse(test::read(dir / "logs/watcher.report.json"), nullptr, false);
   report["run"] = nlohmann::json::parse(test::read(dir / "report.json"), nullptr, false);
   report["dir"] = dir.string();
@@ -416,6 +420,10 @@ TEST(Watcher, JoinsASecuredRunWithItsOwnReadOnlyIdentity) {
       test::read(test::fs::path(report["dir"].get<std::string>()) / "keys/watcher/permissions.xml");
   EXPECT_EQ(permissions.find("<publish>"), std::string::npos) << permissions;
   EXPECT_NE(permissions.find("<topic>swarmform_states_*</topic>"), std::string::npos);
+  // Fast DDS, secured: a realtime run (9 s) is seen whole, process table and all. (A lock step
+  // over in a second can end before its handshakes with every process: docs/watch.md.)
+  expect_whole_run_seen(watched_run("secure_fastdds", "--secure --dds fastdds --clock realtime",
+                                    test_domain::kWatchSecure, false));
 }
 
 }  // namespace

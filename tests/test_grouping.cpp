@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <limits>
 
@@ -167,6 +168,66 @@ TEST(Transport, WarmStartsAgreeWithTheAssignmentOnReplicatedCentroids) {
     expect_sizes(warm, sizes);
     const double expected = replicated_assignment_cost(p, c, sizes);
     EXPECT_NEAR(transport_cost(p, c, warm), expected, 1e-9 * expected) << trial;
+  }
+}
+
+TEST(Transport, LargeGroupsStayExactColdAndWarm) {
+  // 400 robots a group or more: the transport keeps each pair's 8 cheapest moves and a floor
+  // (grouping.cpp). Cold, warm, and on a grid where many moves cost the same, it must cost what
+  // the replicated assignment costs.
+  Rng rng(29);
+  for (int trial = 0; trial < 4; ++trial) {
+    const int k = 2, n = 400 * k + static_cast<int>(rng.below(60));
+    Points p = random_points(rng, n, 100);
+    if (trial >= 2)  // integer points and centroids: ties everywhere
+      for (auto& x : p) x = Vec2(std::round(x.x() / 10), std::round(x.y() / 10));
+    Points c = random_points(rng, k, trial >= 2 ? 10 : 100);
+    if (trial >= 2)
+      for (auto& x : c) x = Vec2(std::round(x.x()), std::round(x.y()));
+    std::vector<int> sizes(k, n / k);
+    sizes[0] += n % k;
+    std::vector<double> prices;
+    const auto cold = transport_assign(p, c, sizes, &prices);
+    expect_sizes(cold, sizes);
+    const double expected_cold = replicated_assignment_cost(p, c, sizes);
+    EXPECT_NEAR(transport_cost(p, c, cold), expected_cold, 1e-9 * expected_cold) << trial;
+    for (auto& x : c) x += Vec2(rng.uniform(-5, 5), rng.uniform(-5, 5));  // centroids move
+    const auto warm = transport_assign(p, c, sizes, &prices, &cold);
+    expect_sizes(warm, sizes);
+    const double expected_warm = replicated_assignment_cost(p, c, sizes);
+    EXPECT_NEAR(transport_cost(p, c, warm), expected_warm, 1e-9 * expected_warm) << trial;
+  }
+}
+
+TEST(Transport, LargeGroupsAreCertifiedByTheirPrices) {
+  // More and larger groups than an assignment check can afford, with robots churning between
+  // them (centroids that move far between a cold and a warm solve): the prices returned must
+  // certify the grouping, each robot in a cheapest group under them, which makes it optimal.
+  Rng rng(30);
+  for (int trial = 0; trial < 10; ++trial) {
+    const int k = 2 + trial % 5, n = 400 * k + static_cast<int>(rng.below(100));
+    Points p = random_points(rng, n, 100);
+    Points c = random_points(rng, k, 100);
+    if (trial % 2) {  // integer points and centroids: ties everywhere
+      for (auto& x : p) x = Vec2(std::round(x.x() / 10), std::round(x.y() / 10));
+      for (auto& x : c) x = Vec2(std::round(x.x() / 10), std::round(x.y() / 10));
+    }
+    const auto sizes = random_sizes(rng, n, k);
+    std::vector<double> prices;
+    auto group = transport_assign(p, c, sizes, &prices);
+    for (int round = 0; round < 3; ++round) {
+      expect_sizes(group, sizes);
+      for (int i = 0; i < n; ++i)
+        for (int h = 0; h < k; ++h)
+          ASSERT_LE((p[i] - c[group[i]]).squaredNorm() + prices[group[i]],
+                    (p[i] - c[h]).squaredNorm() + prices[h] + 1e-7)
+              << "trial " << trial << " round " << round << " robot " << i;
+      for (auto& x : c) x += Vec2(rng.uniform(-30, 30), rng.uniform(-30, 30));
+      if (trial % 2)
+        for (auto& x : c) x = Vec2(std::round(x.x()), std::round(x.y()));
+      const auto previous = group;
+      group = transport_assign(p, c, sizes, &prices, &previous);
+    }
   }
 }
 

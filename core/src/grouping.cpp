@@ -2,12 +2,16 @@
 // library solves min-cost flow for this shape. It is successive shortest paths in which the
 // only nodes are the K groups: a path moves robots group to group, and the cheapest move from
 // group g to group h (over g's robots) is kept per (g, h), computed when a search first needs
-// it and kept up to date as robots move, so one augmentation costs O(K^2) plus a rescan of a
-// group whose cheapest move left. Between K-means steps the previous grouping and prices are
-// kept: only the robots that are no longer in a cheapest group are re-inserted.
+// it and kept up to date as robots move, so one augmentation costs O(K^2) plus, now and then,
+// a rescan of a group: each pair keeps its kTop cheapest moves and a floor under every move it
+// does not keep, so a rescan is needed only once those kept have left (at 16,000 robots in 16
+// groups, rescans after each departure were two thirds of the grouping's time). Between
+// K-means steps the previous grouping and prices are kept: only the robots that are no longer
+// in a cheapest group are re-inserted.
 #include "swarmform/grouping.hpp"
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -34,7 +38,10 @@ class Transport {
         slot_(n_, -1),
         members_(k_),
         best_(static_cast<std::size_t>(k_) * k_),
-        fresh_(static_cast<std::size_t>(k_) * k_, 0) {}
+        fresh_(static_cast<std::size_t>(k_) * k_, 0),
+        lazy_(n_ >= kLazyGroupSize * k_) {
+    if (lazy_) top_.resize(best_.size());
+  }
 
   // No robot placed; the costs to `centroids` (k of them).
   void reset(const Points& centroids) {
@@ -66,10 +73,13 @@ class Transport {
       m[slot_[r]] = last;
       slot_[last] = slot_[r];
       m.pop_back();
-      for (int h = 0; h < k_; ++h) {
-        const std::size_t e = pair(old, h);
-        if (fresh_[e] && best_[e].robot == r) fresh_[e] = 0;  // rescanned when next needed
-      }
+      // Large groups: its kept moves out of `old` are dropped when they come first. Small
+      // ones keep only the cheapest move, rescanned when its robot leaves (cheaper for them).
+      if (!lazy_)
+        for (int h = 0; h < k_; ++h) {
+          const std::size_t e = pair(old, h);
+          if (fresh_[e] && best_[e].robot == r) fresh_[e] = 0;
+        }
     }
     group_[r] = g;
     slot_[r] = static_cast<int>(members_[g].size());
@@ -77,7 +87,12 @@ class Transport {
     box_[g].extend(points_[r]);
     for (int h = 0; h < k_; ++h) {
       const std::size_t e = pair(g, h);
-      if (h != g && fresh_[e]) offer(best_[e], c(r, h) - c(r, g), r);
+      if (h == g || !fresh_[e]) continue;
+      const Move x{c(r, h) - c(r, g), r};
+      if (lazy_)
+        top_[e].offer(x);
+      else if (x.before(best_[e]))
+        best_[e] = x;
     }
   }
 
@@ -86,11 +101,21 @@ class Transport {
   struct Move {
     double key = std::numeric_limits<double>::infinity();
     int robot = -1;
+    bool before(const Move& o) const { return key < o.key || (key == o.key && robot < o.robot); }
   };
-  const Move& best_move(int from, int to) {
+  Move best_move(int from, int to) {
     const std::size_t e = pair(from, to);
-    if (!fresh_[e]) rescan(from, to);
-    return best_[e];
+    if (!lazy_) {
+      if (!fresh_[e]) rescan(from, to);
+      return best_[e];
+    }
+    if (fresh_[e]) {
+      Top& t = top_[e];
+      while (t.size > 0 && group_[t.m[0].robot] != from) t.drop_first();  // it left `from`
+      if (t.size > 0) return t.m[0];  // every move kept comes before the floor, the rest after
+    }
+    rescan(from, to);
+    return top_[e].size > 0 ? top_[e].m[0] : Move{};
   }
   bool known(int from, int to) const { return fresh_[pair(from, to)]; }
 
@@ -109,14 +134,49 @@ class Transport {
 
  private:
   std::size_t pair(int g, int h) const { return static_cast<std::size_t>(g) * k_ + h; }
+  // The kTop cheapest moves of a pair in order, and a floor: every kept move comes before it
+  // and every move of the group's robots not kept does not, so the first kept move of a robot
+  // still in the group is the pair's cheapest. A move is kept only if it comes before the
+  // floor; one pushed out becomes the floor.
+  static constexpr int kTop = 8;
+  static constexpr int kLazyGroupSize = 400;  // robots per group from which moves are kept
+  struct Top {
+    std::array<Move, kTop> m;
+    int size = 0;
+    Move floor;  // infinite: every move is kept
+    void offer(const Move& x) {
+      if (!x.before(floor)) return;
+      int at = size;
+      while (at > 0 && x.before(m[at - 1])) --at;
+      if (size == kTop) {
+        if (at == kTop) {  // after every kept one: it is the floor now
+          floor = x;
+          return;
+        }
+        if (m[kTop - 1].before(floor)) floor = m[kTop - 1];
+        --size;
+      }
+      for (int i = size; i > at; --i) m[i] = m[i - 1];
+      m[at] = x;
+      ++size;
+    }
+    void drop_first() {
+      for (int i = 1; i < size; ++i) m[i - 1] = m[i];
+      --size;
+    }
+  };
   void rescan(int from, int to) {
-    Move m;
-    for (int r : members_[from]) offer(m, c(r, to) - c(r, from), r);
-    best_[pair(from, to)] = m;
     fresh_[pair(from, to)] = 1;
-  }
-  static void offer(Move& m, double key, int r) {
-    if (key < m.key || (key == m.key && r < m.robot)) m = Move{key, r};
+    if (!lazy_) {
+      Move best;
+      for (int r : members_[from])
+        if (const Move x{c(r, to) - c(r, from), r}; x.before(best)) best = x;
+      best_[pair(from, to)] = best;
+      return;
+    }
+    Top& t = top_[pair(from, to)];
+    t = Top{};
+    for (int r : members_[from]) t.offer({c(r, to) - c(r, from), r});
   }
   struct Box {
     Vec2 lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
@@ -134,8 +194,10 @@ class Transport {
   std::vector<double> cost_;  // robot-major
   std::vector<int> group_, slot_;
   std::vector<std::vector<int>> members_;
-  std::vector<Move> best_;
+  std::vector<Move> best_;  // per pair: its cheapest move (small groups)
+  std::vector<Top> top_;    // per pair: its kTop cheapest and a floor (large groups)
   std::vector<char> fresh_;
+  bool lazy_;
   double margin_ = 0;
 };
 

@@ -5,15 +5,18 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <future>
 #include <limits>
 #include <map>
 #include <numbers>
 #include <numeric>
 #include <optional>
+#include <thread>
 
 #include "swarmform/assignment.hpp"
 #include "swarmform/error.hpp"
+#include "swarmform/parallel.hpp"
 #include "swarmform/qp.hpp"
 
 namespace swarmform {
@@ -657,15 +660,36 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
 
 Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings& settings) {
   const auto deadline = deadline_of(settings);
-  std::vector<GroupModel> groups;
-  for (const auto& task : tasks) groups.push_back(model_group(task, settings));
-  Layout layout;
-  // The groups are independent: large ones are solved in parallel threads (for small ones a
-  // thread costs more than the solve).
+  // The groups are independent: large ones are modelled (their assignment) and solved in
+  // parallel threads (for small ones a thread costs more than the solve). The first failure in
+  // group order is the one reported, whatever the threads.
   std::size_t robots = 0;
   for (const auto& t : tasks) robots += t.starts.size();
-  const auto policy =
-      groups.size() > 1 && robots >= 200 ? std::launch::async : std::launch::deferred;
+  const bool parallel = tasks.size() > 1 && robots >= 200;
+  const bool large = std::any_of(tasks.begin(), tasks.end(), [](const GroupTask& t) {
+    return static_cast<Eigen::Index>(t.pattern.size()) >= kAuctionPoints;
+  });
+  std::vector<GroupModel> groups(tasks.size());
+  std::vector<std::exception_ptr> failed(tasks.size());
+  auto model = [&](std::size_t g) {
+    try {
+      groups[g] = model_group(tasks[g], settings);
+    } catch (...) {
+      failed[g] = std::current_exception();
+    }
+  };
+  const int threads = static_cast<int>(
+      std::min<std::size_t>(tasks.size(), std::max(1u, std::thread::hardware_concurrency())));
+  if (parallel && large && threads > 1) {  // an assignment of 400 points or more: ms each
+    ThreadPool pool(threads);
+    pool.parallel_for(tasks.size(), model);
+  } else {
+    for (std::size_t g = 0; g < tasks.size(); ++g) model(g);
+  }
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+  Layout layout;
+  const auto policy = parallel ? std::launch::async : std::launch::deferred;
   std::vector<std::future<PlacedPattern>> solving;
   for (const auto& g : groups)
     solving.push_back(std::async(policy, [&settings, &g, deadline] {

@@ -86,7 +86,10 @@ GroupModel model_group(const GroupTask& task, const PatternSettings& settings) {
     spread_s += g.centred[static_cast<std::size_t>(i)].squaredNorm();
   }
   const double l = spread_s > 0 && spread_p > 0 ? std::sqrt(spread_p / spread_s) : 1.0;
-  CostMatrix cost(n, n);
+  // One buffer per thread: a 1,000-point pattern's matrix is 8 MB, and a fresh one for each
+  // group was faulted in page by page (5 % of planning 16 letters of 1,000).
+  thread_local CostMatrix cost;
+  cost.resize(n, n);
   for (Eigen::Index i = 0; i < n; ++i)
     for (Eigen::Index j = 0; j < n; ++j)
       cost(i, j) = (task.starts[static_cast<std::size_t>(i)] - mean_p -

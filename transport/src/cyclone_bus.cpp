@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -253,7 +254,11 @@ class CycloneTopic {
   // per key.
   void open(bool read, bool write, bool lossy = false) {
     dds_qos_t* qos = make_qos(TopicOf<Msg>::qos);
-    if (write && writer_ <= 0) writer_ = dds_create_writer(participant_, topic_, qos, nullptr);
+    if (write && writer_ <= 0) {
+      writer_ = dds_create_writer(participant_, topic_, qos, nullptr);
+      if (dds_instance_handle_t h = 0; writer_ > 0 && dds_get_instance_handle(writer_, &h) >= 0)
+        own_.store(h);
+    }
     if (read && reader_ <= 0) {
       dds_listener_t* listener = dds_create_listener(this);
       dds_lset_data_available(listener, &CycloneTopic::on_data_available);
@@ -290,7 +295,9 @@ class CycloneTopic {
       const int n = dds_take(reader, samples, infos, kBatch, kBatch);
       if (n <= 0) return;
       for (int i = 0; i < n; ++i)
-        if (infos[i].valid_data)
+        // Never our own (ignorelocal says so too; a clean-clone CI run once saw a bus hear
+        // itself, as Fast DDS checks the writer as well).
+        if (infos[i].valid_data && infos[i].publication_handle != self->own_.load())
           self->inbox_.push(from_wire(*static_cast<const Wire*>(samples[i])));
       dds_return_loan(reader, samples, n);
     }
@@ -299,6 +306,7 @@ class CycloneTopic {
   dds_entity_t participant_;
   std::string name_;
   dds_entity_t topic_ = 0, writer_ = 0, reader_ = 0;
+  std::atomic<dds_instance_handle_t> own_{0};  // the writer's handle, read by the listener
 };
 
 // A domain may be created once per process; several buses on one domain (tests) share it.

@@ -88,6 +88,22 @@ double replicated_assignment_cost(const Points& p, const Points& c, const std::v
   return solve_assignment(cost).cost;
 }
 
+// A cold solve, then a warm one from its grouping and prices once the centroids have moved (as
+// in K-means): each must cost what the replicated assignment costs.
+void expect_exact_cold_then_warm(const Points& p, Points c, const std::vector<int>& sizes,
+                                 Rng& rng, int trial) {
+  std::vector<double> prices;
+  const auto cold = transport_assign(p, c, sizes, &prices);
+  expect_sizes(cold, sizes);
+  const double expected_cold = replicated_assignment_cost(p, c, sizes);
+  EXPECT_NEAR(transport_cost(p, c, cold), expected_cold, 1e-9 * expected_cold) << trial;
+  for (auto& x : c) x += Vec2(rng.uniform(-5, 5), rng.uniform(-5, 5));  // centroids move
+  const auto warm = transport_assign(p, c, sizes, &prices, &cold);
+  expect_sizes(warm, sizes);
+  const double expected_warm = replicated_assignment_cost(p, c, sizes);
+  EXPECT_NEAR(transport_cost(p, c, warm), expected_warm, 1e-9 * expected_warm) << trial;
+}
+
 }  // namespace
 
 TEST(Transport, EqualsBruteForceOnSmallCases) {
@@ -160,14 +176,7 @@ TEST(Transport, WarmStartsAgreeWithTheAssignmentOnReplicatedCentroids) {
     const int n = 300 + static_cast<int>(rng.below(300)), k = 3 + static_cast<int>(rng.below(10));
     const Points p = random_points(rng, n, 100);
     Points c = random_points(rng, k, 100);
-    const auto sizes = random_sizes(rng, n, k);
-    std::vector<double> prices;
-    const auto first = transport_assign(p, c, sizes, &prices);
-    for (auto& x : c) x += Vec2(rng.uniform(-5, 5), rng.uniform(-5, 5));  // centroids move
-    const auto warm = transport_assign(p, c, sizes, &prices, &first);
-    expect_sizes(warm, sizes);
-    const double expected = replicated_assignment_cost(p, c, sizes);
-    EXPECT_NEAR(transport_cost(p, c, warm), expected, 1e-9 * expected) << trial;
+    expect_exact_cold_then_warm(p, c, random_sizes(rng, n, k), rng, trial);
   }
 }
 
@@ -186,16 +195,7 @@ TEST(Transport, LargeGroupsStayExactColdAndWarm) {
       for (auto& x : c) x = Vec2(std::round(x.x()), std::round(x.y()));
     std::vector<int> sizes(k, n / k);
     sizes[0] += n % k;
-    std::vector<double> prices;
-    const auto cold = transport_assign(p, c, sizes, &prices);
-    expect_sizes(cold, sizes);
-    const double expected_cold = replicated_assignment_cost(p, c, sizes);
-    EXPECT_NEAR(transport_cost(p, c, cold), expected_cold, 1e-9 * expected_cold) << trial;
-    for (auto& x : c) x += Vec2(rng.uniform(-5, 5), rng.uniform(-5, 5));  // centroids move
-    const auto warm = transport_assign(p, c, sizes, &prices, &cold);
-    expect_sizes(warm, sizes);
-    const double expected_warm = replicated_assignment_cost(p, c, sizes);
-    EXPECT_NEAR(transport_cost(p, c, warm), expected_warm, 1e-9 * expected_warm) << trial;
+    expect_exact_cold_then_warm(p, c, sizes, rng, trial);
   }
 }
 

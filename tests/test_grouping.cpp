@@ -90,8 +90,8 @@ double replicated_assignment_cost(const Points& p, const Points& c, const std::v
 
 // A cold solve, then a warm one from its grouping and prices once the centroids have moved (as
 // in K-means): each must cost what the replicated assignment costs.
-void expect_exact_cold_then_warm(const Points& p, Points c, const std::vector<int>& sizes,
-                                 Rng& rng, int trial) {
+void expect_exact_cold_then_warm(const Points& p, Points c, const std::vector<int>& sizes, Rng& rng,
+                                 int trial) {
   std::vector<double> prices;
   const auto cold = transport_assign(p, c, sizes, &prices);
   expect_sizes(cold, sizes);

@@ -370,10 +370,9 @@ std::vector<transport::IdentitySpec> identities_of(const std::vector<Secured>& s
   return ids;
 }
 
-// The watcher's DDS: the run's, or Cyclone DDS for a mixed run (either reads both).
-Vendor watcher_vendor(VendorMix dds) {
-  return dds == VendorMix::kMixed ? Vendor::kCycloneDds : vendor_of(dds, 0);
-}
+// The watcher's DDS: the coordinator's (process 0), in a mixed run too, so that what it needs
+// first (config, grouping, the end) comes within one vendor (watcher/main.cpp says why).
+Vendor watcher_vendor(VendorMix dds) { return vendor_of(dds, 0); }
 
 // The live view beside a run: started before the run's processes, so that it sees them come
 // up, and waited for after them, so that the page can show the end. Returns its pid (0 if it

@@ -49,7 +49,10 @@ transport::BusOptions bus_options(node::WatchArgs& a) {
     groups = plan.spec.clock == Clock::kLockstep && verdict_carries_states(plan.scenario)
                  ? 0  // the verdicts carry the states
                  : group_count(plan.scenario, plan.spec.method);
-    if (plan.spec.dds != VendorMix::kMixed) a.dds = vendor_of(plan.spec.dds, 0);
+    // Mixed: the coordinator's vendor (process 0), so that the config, the grouping, the end
+    // and the coordinator's heartbeat reach it within one vendor. A Cyclone DDS watcher of a
+    // mixed plan across namespaces missed the (Fast DDS) coordinator for a whole run in 4 of 10.
+    a.dds = vendor_of(plan.spec.dds, 0);
     network.address = host->address;
     network.peers.clear();
     for (const auto& h : plan.hosts) network.peers.push_back(h.address);

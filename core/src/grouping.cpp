@@ -3,9 +3,10 @@
 // only nodes are the K groups: a path moves robots group to group, and the cheapest move from
 // group g to group h (over g's robots) is kept per (g, h), computed when a search first needs
 // it and kept up to date as robots move, so one augmentation costs O(K^2) plus, now and then,
-// a rescan of a group: each pair keeps its kTop cheapest moves and a floor under every move it
-// does not keep, so a rescan is needed only once those kept have left (at 16,000 robots in 16
-// groups, rescans after each departure were two thirds of the grouping's time). Between
+// a rescan of a group. In groups of 400 robots or more each pair keeps its kTop cheapest moves
+// and a floor under every move it does not keep, so a rescan is needed only once those kept
+// have left (at 16,000 robots in 16 groups, rescans after each departure were two thirds of
+// the grouping's time); smaller groups keep the cheapest move only. Between
 // K-means steps the previous grouping and prices are kept: only the robots that are no longer
 // in a cheapest group are re-inserted.
 #include "swarmform/grouping.hpp"
@@ -37,10 +38,12 @@ class Transport {
         group_(n_, -1),
         slot_(n_, -1),
         members_(k_),
-        best_(static_cast<std::size_t>(k_) * k_),
         fresh_(static_cast<std::size_t>(k_) * k_, 0),
         lazy_(n_ >= kLazyGroupSize * k_) {
-    if (lazy_) top_.resize(best_.size());
+    if (lazy_)
+      top_.resize(fresh_.size());
+    else
+      best_.resize(fresh_.size());
   }
 
   // No robot placed; the costs to `centroids` (k of them).

@@ -48,7 +48,7 @@ void LiveView::size_for(std::size_t robots) {
   goals_.resize(2 * robots, kNotHeard);
   robot_step_.resize(robots, -1);
   robot_ns_.resize(robots, 0);
-  robot_take_.resize(robots, 0);
+  unshown_.resize(robots, 0);
 }
 
 void LiveView::take(const std::vector<agents::Message>& messages, Clock::time_point now) {
@@ -123,7 +123,6 @@ void LiveView::take_states(int step, const std::vector<int>& robots,
     step_ = step;
     at_newest_ = 0;
   }
-  ++takes_;
   bool applied = false;
   for (std::size_t k = 0; k < robots.size() && k < states.size(); ++k) {
     const auto id = static_cast<std::size_t>(robots[k]);
@@ -133,7 +132,7 @@ void LiveView::take_states(int step, const std::vector<int>& robots,
     if (step == step_ && robot_step_[id] != step) ++at_newest_;
     robot_step_[id] = step;
     robot_ns_[id] = time_ns;
-    robot_take_[id] = takes_;
+    unshown_[id] = 1;
     xy_[2 * id] = static_cast<float>(states[k].position.x());
     xy_[2 * id + 1] = static_cast<float>(states[k].position.y());
     if (k < goals.size()) {
@@ -284,7 +283,8 @@ std::shared_ptr<const Frame> LiveView::make_frame(Clock::time_point now) {
   int at_goal = 0;
   std::int64_t oldest_new_ns = std::numeric_limits<std::int64_t>::max();
   for (std::size_t id = 0; id < robot_step_.size(); ++id) {
-    if (robot_take_[id] > framed_takes_) oldest_new_ns = std::min(oldest_new_ns, robot_ns_[id]);
+    if (unshown_[id]) oldest_new_ns = std::min(oldest_new_ns, robot_ns_[id]);
+    unshown_[id] = 0;
     if (robot_step_[id] < 0 || std::isnan(goals_[2 * id])) continue;
     const double e = std::hypot(static_cast<double>(xy_[2 * id]) - goals_[2 * id],
                                 static_cast<double>(xy_[2 * id + 1]) - goals_[2 * id + 1]);
@@ -293,7 +293,6 @@ std::shared_ptr<const Frame> LiveView::make_frame(Clock::time_point now) {
     if (g >= 0 && static_cast<std::size_t>(g) < errors.size())
       errors[static_cast<std::size_t>(g)] += e;
   }
-  framed_takes_ = takes_;
   const std::int64_t made_ns = agents::wall_ns();
   lag_ms_.add((made_ns - oldest_new_ns) / 1'000'000);
   const double dt = scenario_ ? scenario_->controller.dt : 0.0;

@@ -84,11 +84,10 @@ class LiveView {
   std::uint64_t goals_version_ = 0, setup_version_ = 0;
   bool goals_changed_ = false;
   int step_ = 0, seen_ = 0;
-  std::vector<int> robot_step_;                 // the step of each robot's latest state (-1: none)
-  std::vector<std::int64_t> robot_ns_;          // its publication (wall ns)
-  std::vector<std::uint64_t> robot_take_;       // the take that brought it (takes_ counts them)
-  std::uint64_t takes_ = 0, framed_takes_ = 0;  // framed: the last take in a frame
-  int at_newest_ = 0;                           // robots whose latest state is of step_
+  std::vector<int> robot_step_;         // the step of each robot's latest state (-1: none)
+  std::vector<std::int64_t> robot_ns_;  // its publication (wall ns)
+  std::vector<char> unshown_;           // it is in no frame yet
+  int at_newest_ = 0;                   // robots whose latest state is of step_
   bool fresh_states_ = false;
   Clock::time_point first_fresh_{};  // when the first state since the last frame came
   std::optional<Clock::time_point> first_state_, coordinator_heard_;

@@ -113,7 +113,7 @@ add_test(NAME Deploy.PartitionLongerThanLostAfterIsExit1
          COMMAND ${CMAKE_COMMAND} -E env PARTITION=4 LOST=1
                  ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/partition_lost 137 cyclonedds
-                 ${PROJECT_SOURCE_DIR}/scenarios/tests/uncc600_short.yaml 2)
+                 ${PROJECT_SOURCE_DIR}/scenarios/tests/uncc600_slow.yaml 2)
 # DDS-Security across hosts, for each vendor: a key set for the plan, sim's trajectory, the
 # wire between the hosts without scenario text; with Cyclone DDS a secured watcher on host a
 # (a secured Fast DDS watcher misses about one ZZU run in three across hosts: the run is over

@@ -23,6 +23,7 @@ inline constexpr int kNamespacesAtScale = 123;  // deploy/test_namespaces.sh, 2,
 inline constexpr int kRealtimeStopped = 124;
 inline constexpr int kRealtime500 = 125;
 inline constexpr int kRealtimeOverload = 126;
+inline constexpr int kRealtimeDense = 127;
 inline constexpr int kSecureCyclone = 140;
 inline constexpr int kSecureFast = 141;
 inline constexpr int kSecurePlainControl = 143;

@@ -64,18 +64,24 @@ TEST(Agents, StepLimitEndsTheRun) {
 }
 
 TEST(Agents, ManyCellsStillReproduceSimBitForBit) {
-  // 600 robots: the robot agents hear each other by cell, not through the coordinator. Short
-  // stall windows make the stall breaking (which looks at neighbours' goals) run too.
-  Scenario s = scenario("uncc600.yaml");
-  s.controller.max_steps = 450;  // stalls from about step 400 on (the count is chaotic)
-  s.controller.stall_steps = 20;
-  const CellGrid cells(s, step_reach(ControllerParams::from(s)));
-  ASSERT_GT(cells.count(), 1);
-  const SimResult sim = simulate(s, make_plan(s, 1, Method::kGrouped));
-  ASSERT_GT(sim.stalls, 0) << "the test must cover the stall breaking";
-  for (int per_agent : {75, 600}) {
-    SCOPED_TRACE(testing::Message() << per_agent << " robots per agent");
-    expect_same(agents::run_in_process(s, 1, Method::kGrouped, per_agent).result, sim);
+  // 600 robots: the robot agents hear each other by cell, not through the coordinator. UNCC-600
+  // as a whole (re-assigning every step, synchronized arrival, settling radii), then the test
+  // variant whose short stall windows make the stall breaking (which looks at neighbours'
+  // goals) run too.
+  for (const char* name : {"uncc600.yaml", "tests/uncc600_short.yaml"}) {
+    SCOPED_TRACE(name);
+    const Scenario s = scenario(name);
+    const CellGrid cells(s, step_reach(ControllerParams::from(s)));
+    ASSERT_GT(cells.count(), 1);
+    const SimResult sim = simulate(s, make_plan(s, 1, Method::kGrouped));
+    if (std::string(name) == "uncc600.yaml")
+      EXPECT_TRUE(sim.formed) << sim.reason;
+    else
+      ASSERT_GT(sim.stalls, 0) << "the test must cover the stall breaking";
+    for (int per_agent : {75, 600}) {
+      SCOPED_TRACE(testing::Message() << per_agent << " robots per agent");
+      expect_same(agents::run_in_process(s, 1, Method::kGrouped, per_agent).result, sim);
+    }
   }
 }
 

@@ -91,7 +91,7 @@ void expect_noticed(int domain, const std::string& victim_pattern, int sig,
                     const std::string& lost) {
   const std::string shm_before = shell("ls /dev/shm").output;
   const fs::path dir = temp_dir("fail" + std::to_string(domain));
-  Background run("run " + scenario("uncc600.yaml") +
+  Background run("run " + scenario("tests/uncc600_slow.yaml") +
                      " --robots-per-agent 150 --groups-per-agent 2 --dds cyclonedds --domain " +
                      std::to_string(domain) + " --out " + dir.string(),
                  dir);
@@ -122,7 +122,7 @@ void expect_noticed(int domain, const std::string& victim_pattern, int sig,
 TEST(Distributed, InterruptEndsEveryProcess) {
   const int domain = td::kInterrupt;
   const fs::path dir = temp_dir("interrupt");
-  Background run("run " + scenario("uncc600.yaml") +
+  Background run("run " + scenario("tests/uncc600_slow.yaml") +
                      " --robots-per-agent 150 --groups-per-agent 1 --domain " +
                      std::to_string(domain) + " --out " + dir.string(),
                  dir);

@@ -22,6 +22,7 @@ struct Limits {
   double max_speed, max_accel, dt, radius;
 };
 constexpr Limits kRadius1{2.0, 4.0, 0.05, 1.0};  // zzu.yaml, realtime500.yaml
+constexpr Limits kUncc{1.0, 2.0, 0.05, 0.25};    // uncc600.yaml
 
 struct Row {
   double x, y, vx, vy;
@@ -124,6 +125,39 @@ TEST(Realtime, ZzuFormsWithoutContactAndRecordsWhatTheRobotsDid) {
   }
   EXPECT_NE(r.output.find("data age (p50/p95/max)"), std::string::npos) << r.output;
   EXPECT_EQ(processes_on_domain(td::kRealtime), 0);
+}
+
+// The dense letters of UNCC-600 on the wall clock: they form as in the lock step (the
+// synchronized arrival and the settling radii need nothing but the grouping and the heard
+// states), and where they stall (the test variant, which keeps the plan's assignment) the
+// coordinator's stall breaking reaches the robot agents while they step on their own clocks.
+TEST(Realtime, DenseLettersFormAndStallsAreBroken) {
+  const fs::path dir = temp_dir("realtime_dense");
+  const std::string domain = " --domain " + std::to_string(td::kRealtimeDense);
+  Result r = shell(cli() + " run " + scenario("uncc600.yaml") + " --clock realtime" + domain +
+                   " --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto report = report_of(dir);
+  EXPECT_TRUE(report["formed"].get<bool>());
+  EXPECT_EQ(report["contacts"], 0);
+  EXPECT_LE(report["sim_time_s"].get<double>(), 12.0);
+  EXPECT_EQ(expect_physical(dir, kUncc), report["steps"].get<int>());
+  // The stalling variant, cut at step 300 (its first stalls come after step 250).
+  const fs::path short_dir = temp_dir("realtime_stalls");
+  fs::create_directories(short_dir);
+  const fs::path copy = short_dir / "uncc600_stalls.yaml";
+  ASSERT_EQ(shell("sed -e 's|max_steps: 450|max_steps: 300|' -e 's|file: ../data/|file: " +
+                  std::string(SWARMFORM_SOURCE_DIR) + "/scenarios/data/|' " +
+                  scenario("tests/uncc600_short.yaml") + " > " + copy.string())
+                .code,
+            0);
+  r = shell(cli() + " run " + copy.string() + " --clock realtime" + domain + " --out " +
+            short_dir.string());
+  EXPECT_EQ(r.code, 1) << r.output;  // the step limit, by design
+  report = report_of(short_dir);
+  EXPECT_GT(report["stalls"].get<int>(), 0) << r.output;
+  EXPECT_EQ(report["contacts"], 0);
+  EXPECT_EQ(processes_on_domain(td::kRealtimeDense), 0);
 }
 
 // Ten robot agents of 50 robots: robots of different agents meet at every border, each acting

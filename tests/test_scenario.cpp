@@ -66,6 +66,8 @@ TEST(Scenario, MalformedInputsNameFieldAndProblem) {
   expect_error(replace(g, "max: [20, 20]", "max: [-1, 20]"), "workspace.max", "greater than");
   expect_error(replace(g, "count: 5", "count: -5"), "robots.count", "between 1 and");
   expect_error(replace(g, "count: 5", "count: 2.5"), "robots.count", "must be an integer");
+  expect_error(g + "controller: {synchronized_arrival: often}\n", "controller.synchronized_arrival",
+               "");
   expect_error(replace(g, "count: 5", "count: 6"), "patterns",
                "need 5 robots in all, but robots.count is 6");
   expect_error(replace(g, "radius: 0.5", "radius: .nan"), "robots.radius", "finite");

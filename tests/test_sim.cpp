@@ -124,6 +124,58 @@ TEST(Sim, Rvo2CircleSettingsFormWithoutContact) {
   EXPECT_EQ(res.contacts, 0u);
 }
 
+// The straight-line bounds of a plan: the longest start-to-goal distance over V_p (the ideal
+// makespan) and the sum of the distances (the ideal total distance).
+struct Straight {
+  double makespan = 0, distance = 0;
+};
+Straight straight(const Scenario& s, const Plan& plan) {
+  Straight b;
+  const Points goals = plan.goal_of_robot();
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    const double d = (goals[i] - plan.starts[i]).norm();
+    b.makespan = std::max(b.makespan, d / s.robots.max_speed);
+    b.distance += d;
+  }
+  return b;
+}
+
+TEST(Sim, Uncc600FormsWithinItsTargets) {
+  // The paper's 600-robot benchmark: filled letters with goals exactly one avoidance diameter
+  // apart, which jammed until robots settled with their true radius and groups were paced to
+  // arrive together (docs/method.md 6.2, 6.3d).
+  const Scenario s = scenario("uncc600.yaml");
+  const Plan plan = make_plan(s, 1, Method::kGrouped);
+  const SimResult res = simulate(s, plan);
+  EXPECT_TRUE(res.formed) << res.reason;
+  check_run(s, res);
+  EXPECT_EQ(res.contacts, 0u);
+  const Straight b = straight(s, plan);
+  EXPECT_NEAR(b.makespan, 8.0, 0.05);
+  EXPECT_NEAR(b.distance, 2288, 1);
+  EXPECT_LE(res.sim_time_s, 1.5 * b.makespan);
+  EXPECT_LE(res.total_distance, 1.2 * b.distance);
+}
+
+TEST(Sim, DenseSquareAndDiscForm) {
+  // Our own dense benchmark (scenarios/dense_*.yaml): a filled square of 400 and a filled disc
+  // of 293 goals 2r (1 + margin) apart, placed fixed beyond a block of starts packed 0.6 apart.
+  // The target is a makespan of at most 2 x the straight-line bound: the disc meets it
+  // (1.85 x); the square misses it (2.08 x, docs/results.md), so its bound here only guards
+  // against a regression.
+  for (const auto& [name, ratio] :
+       {std::pair{"dense_disc.yaml", 2.0}, {"dense_square.yaml", 2.2}}) {
+    SCOPED_TRACE(name);
+    const Scenario s = scenario(name);
+    const Plan plan = make_plan(s, 1, Method::kGrouped);
+    const SimResult res = simulate(s, plan);
+    EXPECT_TRUE(res.formed) << res.reason;
+    check_run(s, res);
+    EXPECT_EQ(res.contacts, 0u);
+    EXPECT_LE(res.sim_time_s, ratio * straight(s, plan).makespan);
+  }
+}
+
 TEST(Sim, StepLimitIsReportedNotFormed) {
   const Scenario s = scenario("tests/stuck.yaml");
   const SimResult res = run(s, 1, Method::kGrouped);

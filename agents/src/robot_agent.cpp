@@ -87,7 +87,8 @@ std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
   }
   // Step 1 starts from the starts, which the grouping gives for every robot.
   for (const auto& p : g.starts) before_.push_back(MovingDisk{p, Vec2::Zero()});
-  before_goals_ = g.starts;
+  before_goals_ = g.goals;  // as in sim: the plan's goal stands for the one held before step 1
+  params_ = ControllerParams::from(scenario_, g.group_of, g.starts, g.goals);
   known_.resize(n_);
   for (std::size_t i = 0; i < n_; ++i) known_[i] = static_cast<int>(i);
   std::vector<Message> out;

@@ -32,6 +32,35 @@ ControllerParams ControllerParams::from(const Scenario& s) {
   return c;
 }
 
+ControllerParams ControllerParams::from(const Scenario& s, const std::vector<int>& group_of,
+                                        const Points& starts, const Points& goals) {
+  ControllerParams c = from(s);
+  auto times = arrival_times(s, group_of, starts, goals);
+  if (!times.empty()) c.arrival = std::make_shared<const std::vector<double>>(std::move(times));
+  return c;
+}
+
+std::vector<double> arrival_times(const Scenario& s, const std::vector<int>& group_of,
+                                  const Points& starts, const Points& goals) {
+  if (!s.controller.synchronized_arrival.value_or(s.controller.reassign)) return {};
+  std::vector<double> farthest;  // by group
+  for (std::size_t i = 0; i < group_of.size(); ++i) {
+    const auto g = static_cast<std::size_t>(group_of[i]);
+    if (g >= farthest.size()) farthest.resize(g + 1, 0);
+    farthest[g] = std::max(farthest[g], (goals[i] - starts[i]).norm());
+  }
+  const double v = s.robots.max_speed;
+  std::vector<double> times(group_of.size());
+  for (std::size_t i = 0; i < group_of.size(); ++i)
+    times[i] = farthest[static_cast<std::size_t>(group_of[i])] / v + v / s.robots.max_accel;
+  return times;
+}
+
+double avoidance_radius(double distance_to_goal, const ControllerParams& params) {
+  const double r = params.robot_radius, full = params.orca.radius;
+  return r + (full - r) * std::min(1.0, distance_to_goal / r);
+}
+
 namespace {
 
 // The unit direction from `p` to `goal`, or past the first obstacle in the way.
@@ -70,7 +99,7 @@ Vec2 heading(const Vec2& p, const Vec2& goal, const std::vector<Disk>& obstacles
 }  // namespace
 
 Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const std::vector<Disk>& obstacles,
-                        const ControllerParams& params) {
+                        const ControllerParams& params, double time_left) {
   const Vec2 to_goal = goal - position;
   const double dist = to_goal.norm();
   if (dist == 0) return Vec2::Zero();
@@ -79,7 +108,8 @@ Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const std::vecto
       params.steer_around ? heading(position, goal, obstacles, clearance,
                                     2 * params.orca.max_speed * params.orca.obstacle_time_horizon)
                           : Vec2(to_goal / dist);
-  return params.orca.max_speed * std::min(1.0, dist / params.gain_distance) * direction;
+  const double gain = std::max(params.gain_distance, params.orca.max_speed * time_left);
+  return params.orca.max_speed * std::min(1.0, dist / gain) * direction;
 }
 
 GroupCommand group_step(const Points& positions, const Points& goals, const Assignment* warm,
@@ -121,15 +151,15 @@ Vec2 keep_right(const Vec2& v) {
 
 MovingDisk robot_step(std::size_t self, int step, const std::vector<MovingDisk>& robots,
                       const NeighborGrid& grid, const std::vector<Disk>& obstacles,
-                      const Vec2& preferred, const ControllerParams& params,
-                      const StaleView* stale) {
+                      const Vec2& preferred, const ControllerParams& params, const StaleView* stale,
+                      const std::vector<double>* avoidance) {
   thread_local std::vector<int> neighbors;
   grid.near(self, params.orca.neighbor_dist, params.orca.max_neighbors,
             contact_reach(params.orca) + (stale ? stale->largest : 0), &neighbors);
   MovingDisk next;
   const Vec2 want = nudge(preferred, self, step, params.orca.max_speed);
   const OrcaProgram program(self, robots, neighbors, obstacles, params.orca,
-                            stale ? &stale->uncertainty : nullptr);
+                            stale ? &stale->uncertainty : nullptr, avoidance);
   next.velocity = program.solve(want);
   if (obstructed(robots[self].velocity, want, next.velocity, params.orca))
     next.velocity = program.solve(keep_right(want));

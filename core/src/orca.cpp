@@ -427,7 +427,8 @@ bool satisfies(const Vec2& v, const std::vector<Line>& lines, std::size_t count,
 
 OrcaProgram::OrcaProgram(std::size_t self, const std::vector<MovingDisk>& robots,
                          const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
-                         const OrcaParams& p, const std::vector<double>* uncertainty) {
+                         const OrcaParams& p, const std::vector<double>* uncertainty,
+                         const std::vector<double>* avoidance) {
   const MovingDisk& me = robots[self];
   lines_.reserve(obstacles.size() * 2 + neighbors.size() * 3);
   const Limits limits =
@@ -455,8 +456,10 @@ OrcaProgram::OrcaProgram(std::size_t self, const std::vector<MovingDisk>& robots
   hard_ = lines_.size();
   for (int j : neighbors) {
     const MovingDisk& other = robots[static_cast<std::size_t>(j)];
-    lines_.push_back(orca_line(me.position, me.velocity, other.position, other.velocity,
-                               2 * p.radius, 2 * contact, p.time_horizon, p.dt, 0.5));
+    const double combined =
+        avoidance ? (*avoidance)[self] + (*avoidance)[static_cast<std::size_t>(j)] : 2 * p.radius;
+    lines_.push_back(orca_line(me.position, me.velocity, other.position, other.velocity, combined,
+                               2 * contact, p.time_horizon, p.dt, 0.5));
   }
 }
 

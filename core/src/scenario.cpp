@@ -172,7 +172,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
     r.map(c, "controller",
           {"dt", "goal_tolerance", "max_steps", "time_horizon", "obstacle_time_horizon",
            "neighbor_dist", "max_neighbors", "safety_margin", "gain_distance", "reassign",
-           "stall_steps", "allow_contacts"});
+           "stall_steps", "allow_contacts", "synchronized_arrival"});
     auto& k = s.controller;
     auto pos = [&](const char* key, double& out) {
       if (c[key]) out = r.positive(c[key], std::string("controller.") + key);
@@ -198,6 +198,9 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& file) {
         r.fail("controller.safety_margin", c["safety_margin"], "must be between 0 and 1");
     }
     if (c["reassign"]) k.reassign = r.boolean(c["reassign"], "controller.reassign");
+    if (c["synchronized_arrival"])
+      k.synchronized_arrival =
+          r.boolean(c["synchronized_arrival"], "controller.synchronized_arrival");
     if (c["allow_contacts"])
       k.allow_contacts = r.boolean(c["allow_contacts"], "controller.allow_contacts");
   }

@@ -147,7 +147,8 @@ void end_run(SimResult& res, const std::vector<MovingDisk>& final_state,
 
 SimResult simulate(const Scenario& scenario, const Plan& plan, const SimOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  const ControllerParams params = ControllerParams::from(scenario);
+  const ControllerParams params =
+      ControllerParams::from(scenario, plan.group_of_robot(), plan.starts, plan.goal_of_robot());
   const std::size_t n = plan.starts.size();
   SimResult res;
   begin_run(res, scenario, plan, options.trajectory);

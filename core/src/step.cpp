@@ -95,13 +95,24 @@ std::vector<MovingDisk> step_robots(const std::vector<int>& ids, const Points& g
   auto at_goal = [&](std::size_t id) {
     return (in.before[id].position - in.before_goals[id]).norm() <= p.goal_tolerance;
   };
+  // Each known robot's avoidance radius, from the goal it held in the last step.
+  thread_local std::vector<double> avoidance_store;
+  std::vector<double>& avoidance = avoidance_store;  // the pool's threads read this thread's
+  avoidance.resize(in.before.size());
+  for (int id : in.known) {
+    const auto i = static_cast<std::size_t>(id);
+    avoidance[i] = avoidance_radius((in.before[i].position - in.before_goals[i]).norm(), p);
+  }
+  const double time = (step - 1) * p.orca.dt;  // of the states before this step
   std::vector<MovingDisk> after(ids.size());
   auto one = [&](std::size_t j) {
     const auto id = static_cast<std::size_t>(ids[j]);
-    Vec2 pref = preferred_velocity(in.before[id].position, goals[j], scenario.obstacles, p);
+    const double time_left = p.arrival ? (*p.arrival)[id] - time : 0;
+    Vec2 pref =
+        preferred_velocity(in.before[id].position, goals[j], scenario.obstacles, p, time_left);
     if (in.mode.breaking) pref = break_symmetry(id, pref, at_goal(id), in.mode.stalls);
-    after[j] =
-        robot_step(id, step, robots, grid, scenario.obstacles, pref, p, in.steps ? &view : nullptr);
+    after[j] = robot_step(id, step, robots, grid, scenario.obstacles, pref, p,
+                          in.steps ? &view : nullptr, &avoidance);
   };
   if (pool)
     pool->parallel_for(ids.size(), one);

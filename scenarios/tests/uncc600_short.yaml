@@ -1,5 +1,6 @@
 # UNCC-600 for 450 steps with short stall windows (tests): a distributed run with many cells
-# and stall breaking, quick.
+# and stall breaking, quick. The plan's assignment is kept (reassign: false) with synchronized
+# arrival on: UNCC-600 itself now forms in 239 steps without a stall, this way it stalls.
 name: uncc600_short
 workspace: {min: [-10, -10], max: [80, 40]}
 robots:
@@ -13,4 +14,5 @@ patterns:
   - {file: ../data/uncc600/goals.csv, column: pattern, value: 1}   # N
   - {file: ../data/uncc600/goals.csv, column: pattern, value: 2}   # C
   - {file: ../data/uncc600/goals.csv, column: pattern, value: 3}   # C
-controller: {dt: 0.05, goal_tolerance: 0.02, max_steps: 450, stall_steps: 20}
+controller: {dt: 0.05, goal_tolerance: 0.02, max_steps: 450, stall_steps: 20, reassign: false,
+             synchronized_arrival: true}

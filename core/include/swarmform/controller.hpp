@@ -3,6 +3,7 @@
 #pragma once
 
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "swarmform/assignment.hpp"
@@ -18,9 +19,22 @@ struct ControllerParams {
   double goal_tolerance = 0.05;
   bool reassign = true;      // re-solve the assignment every step (Algorithm 2, line 2)
   bool steer_around = true;  // tangent past blocking obstacles (off while breaking a stall)
+  // Synchronized arrival (docs/method.md 6.2): by robot id, the time [s] after the start at
+  // which the robot's group is paced to arrive; null: the paper's law alone.
+  std::shared_ptr<const std::vector<double>> arrival;
 
   static ControllerParams from(const Scenario& scenario);
+  // The same with the arrival times of a plan (every robot's group, start and goal, by robot
+  // id), as every process of a run computes them from the grouping.
+  static ControllerParams from(const Scenario& scenario, const std::vector<int>& group_of,
+                               const Points& starts, const Points& goals);
 };
+
+// Synchronized arrival, by robot id: for each group, the time its robot farthest from its goal
+// needs at V_p, plus the time to reach V_p from rest. Empty when the scenario keeps the
+// paper's law (controller.synchronized_arrival: false).
+std::vector<double> arrival_times(const Scenario& scenario, const std::vector<int>& group_of,
+                                  const Points& starts, const Points& goals);
 
 // One group's assignment of its robots to its goals on the current positions (pseudo-cost
 // -p_i(k-1).q_j, warm-started from `warm`; kept as it is when re-assignment is off).
@@ -34,9 +48,17 @@ GroupCommand group_step(const Points& positions, const Points& goals, const Assi
 // Eq. (19): V_p min(1, |q - p| / K_c) u. The paper's u points straight at the goal; when an
 // obstacle blocks that straight line, u is instead the tangent past the first blocking
 // obstacle on the side nearer the goal direction (ORCA alone stops a robot aimed at an
-// obstacle's centre, a local minimum).
+// obstacle's centre, a local minimum). K_c is at least V_p times `time_left` until the robot's
+// arrival time, so that the robots of a group are paced to arrive together.
 Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const std::vector<Disk>& obstacles,
-                        const ControllerParams& params);
+                        const ControllerParams& params, double time_left = 0);
+
+// The radius robot i avoids others with in the horizon half-planes (a pair takes the sum):
+// params.orca.radius (with the safety margin) away from its goal, shrinking to the true radius
+// as it comes within that radius of the goal it holds. Goals are planned 2 r (1 + margin)
+// apart, so settled robots are left a margin between each other instead of sitting exactly
+// on ORCA's avoidance diameter, where a dense shape locks.
+double avoidance_radius(double distance_to_goal, const ControllerParams& params);
 
 // A tiny deterministic nudge of the preferred velocity (1e-4 V_p, direction from robot id
 // and step), as RVO2's examples do with random noise: exactly symmetric encounters (two
@@ -65,7 +87,8 @@ struct StaleView {
 MovingDisk robot_step(std::size_t self, int step, const std::vector<MovingDisk>& robots,
                       const NeighborGrid& grid, const std::vector<Disk>& obstacles,
                       const Vec2& preferred, const ControllerParams& params,
-                      const StaleView* stale = nullptr);
+                      const StaleView* stale = nullptr,
+                      const std::vector<double>* avoidance = nullptr);
 
 // The stall detector of the whole formation (run by the simulator, or by the coordinator of a
 // distributed run). A stall: within `stall_steps` the robots' total remaining distance to

@@ -77,9 +77,13 @@ class OrcaProgram {
   // `uncertainty` (by robot index, or null for none): < 0 for a robot stepped on the same
   // states as this one (its state after the last step, exact), else the robot's entry in
   // `robots` is a StaleBound's estimate with that uncertainty.
+  // `avoidance` (by robot index, or null: params.radius for every robot): each robot's radius
+  // for the horizon half-planes, between the true radius and params.radius; a pair avoids
+  // with the sum of its two (docs/method.md 6.3d: robots settling at their goals).
   OrcaProgram(std::size_t self, const std::vector<MovingDisk>& robots,
               const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
-              const OrcaParams& params, const std::vector<double>* uncertainty = nullptr);
+              const OrcaParams& params, const std::vector<double>* uncertainty = nullptr,
+              const std::vector<double>* avoidance = nullptr);
   Vec2 solve(const Vec2& preferred) const;
 
  private:

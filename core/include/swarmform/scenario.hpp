@@ -49,6 +49,9 @@ struct ControllerSpec {
   bool reassign = true;         // re-assign goals every step
   int stall_steps = 100;        // no progress for this many steps is a stall
   bool allow_contacts = false;  // a run with robots closer than 2r still ends with exit 0
+  // Pace each group's robots to arrive together (docs/method.md 6.2); unset: with `reassign`,
+  // whose optimal assignment is what makes synchronized straight lines safe.
+  std::optional<bool> synchronized_arrival;
 };
 
 struct SolverSpec {

@@ -33,8 +33,10 @@ for dds in fastdds cyclonedds mixed; do
   run "ZZU, one process per robot" zzu.yaml "$dds"
   run "ZZU, 4 robot agents x 8 robots" zzu.yaml "$dds" --robots-per-agent 8
 done
-# UNCC-600 does not complete (docs/results.md): 1500 steps of it, as a scenario copy.
-sed -e "s|file: data/|file: $PWD/scenarios/data/|" -e 's/max_steps: [0-9]*/max_steps: 1500/' scenarios/uncc600.yaml \
+# 1500 steps of 600 robots: UNCC-600 forms in 220, so its slow test variant (V_p = 0.02, the
+# same work per step), as a scenario copy.
+sed -e "s|file: ../data/|file: $PWD/scenarios/data/|" -e 's/max_steps: [0-9]*/max_steps: 1500/' \
+  scenarios/tests/uncc600_slow.yaml \
   > "$out/uncc1500.yaml"
 cp "$out/uncc1500.yaml" scenarios/.bench_uncc1500.yaml
 trap 'rm -rf "$out" scenarios/.bench_uncc1500.yaml' EXIT

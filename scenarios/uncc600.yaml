@@ -14,4 +14,4 @@ patterns:
   - {file: data/uncc600/goals.csv, column: pattern, value: 1}   # N
   - {file: data/uncc600/goals.csv, column: pattern, value: 2}   # C
   - {file: data/uncc600/goals.csv, column: pattern, value: 3}   # C
-controller: {dt: 0.05, goal_tolerance: 0.02, max_steps: 12000}   # see docs/results.md: the filled letters jam
+controller: {dt: 0.05, goal_tolerance: 0.02, max_steps: 2000}   # forms in 220 (docs/results.md)

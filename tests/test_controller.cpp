@@ -15,6 +15,7 @@ Scenario two_groups() {
   s.robots.max_speed = 2;
   s.robots.max_accel = 4;
   s.controller.safety_margin = 0.2;
+  s.controller.synchronized_arrival = true;
   return s;
 }
 
@@ -28,17 +29,12 @@ TEST(Controller, ArrivalTimesAreEachGroupsLongestDistanceAtFullSpeed) {
   const Points goals = {Vec2(3, 0), Vec2(6, 8), Vec2(1, 5)};
   const auto t = arrival_times(s, group_of, starts, goals);
   ASSERT_EQ(t.size(), 3u);
-  const double ramp = 2.0 / 4.0;  // V_p / a
+  const double ramp = 2.0 / (2 * 4.0);  // V_p / 2a
   EXPECT_DOUBLE_EQ(t[0], 4 / 2.0 + ramp);
   EXPECT_DOUBLE_EQ(t[2], 4 / 2.0 + ramp);
   EXPECT_DOUBLE_EQ(t[1], 10 / 2.0 + ramp);
-  // Off without re-assignment unless asked for, and off when asked.
-  s.controller.reassign = false;
-  EXPECT_TRUE(arrival_times(s, group_of, starts, goals).empty());
-  s.controller.synchronized_arrival = true;
-  EXPECT_EQ(arrival_times(s, group_of, starts, goals).size(), 3u);
-  s.controller.reassign = true;
-  s.controller.synchronized_arrival = false;
+  // Off unless asked for (the default).
+  s.controller.synchronized_arrival = Scenario().controller.synchronized_arrival;
   EXPECT_TRUE(arrival_times(s, group_of, starts, goals).empty());
 }
 
@@ -60,8 +56,9 @@ TEST(Controller, PacedRobotsMoveInProportionAndArriveTogether) {
 TEST(Controller, SettlingRadiusShrinksToTheTrueRadiusAtTheGoal) {
   const Scenario s = two_groups();
   const ControllerParams p = ControllerParams::from(s);
+  // r = 0.25, margin 0.2: 0.25 at the goal, 0.3 from 2 r = 0.5 away on, linear between.
   EXPECT_DOUBLE_EQ(avoidance_radius(0, p), 0.25);
-  EXPECT_DOUBLE_EQ(avoidance_radius(0.125, p), 0.25 + 0.5 * 0.05);
-  EXPECT_DOUBLE_EQ(avoidance_radius(0.25, p), 0.3);
+  EXPECT_NEAR(avoidance_radius(0.125, p), 0.25 + 0.05 / 4, 1e-15);
+  EXPECT_DOUBLE_EQ(avoidance_radius(0.5, p), 0.3);
   EXPECT_DOUBLE_EQ(avoidance_radius(7, p), 0.3);
 }

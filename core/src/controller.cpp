@@ -42,7 +42,7 @@ ControllerParams ControllerParams::from(const Scenario& s, const std::vector<int
 
 std::vector<double> arrival_times(const Scenario& s, const std::vector<int>& group_of,
                                   const Points& starts, const Points& goals) {
-  if (!s.controller.synchronized_arrival.value_or(s.controller.reassign)) return {};
+  if (!s.controller.synchronized_arrival) return {};
   std::vector<double> farthest;  // by group
   for (std::size_t i = 0; i < group_of.size(); ++i) {
     const auto g = static_cast<std::size_t>(group_of[i]);
@@ -52,13 +52,13 @@ std::vector<double> arrival_times(const Scenario& s, const std::vector<int>& gro
   const double v = s.robots.max_speed;
   std::vector<double> times(group_of.size());
   for (std::size_t i = 0; i < group_of.size(); ++i)
-    times[i] = farthest[static_cast<std::size_t>(group_of[i])] / v + v / s.robots.max_accel;
+    times[i] = farthest[static_cast<std::size_t>(group_of[i])] / v + v / (2 * s.robots.max_accel);
   return times;
 }
 
 double avoidance_radius(double distance_to_goal, const ControllerParams& params) {
   const double r = params.robot_radius, full = params.orca.radius;
-  return r + (full - r) * std::min(1.0, distance_to_goal / r);
+  return r + (full - r) * std::min(1.0, distance_to_goal / (kSettlingRadii * r));
 }
 
 namespace {

@@ -31,8 +31,8 @@ struct ControllerParams {
 };
 
 // Synchronized arrival, by robot id: for each group, the time its robot farthest from its goal
-// needs at V_p, plus the time to reach V_p from rest. Empty when the scenario keeps the
-// paper's law (controller.synchronized_arrival: false).
+// needs at V_p, plus V_p / 2a, what getting up to V_p from rest costs. Empty unless the
+// scenario asks for it (controller.synchronized_arrival: true).
 std::vector<double> arrival_times(const Scenario& scenario, const std::vector<int>& group_of,
                                   const Points& starts, const Points& goals);
 
@@ -54,11 +54,14 @@ Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const std::vecto
                         const ControllerParams& params, double time_left = 0);
 
 // The radius robot i avoids others with in the horizon half-planes (a pair takes the sum):
-// params.orca.radius (with the safety margin) away from its goal, shrinking to the true radius
-// as it comes within that radius of the goal it holds. Goals are planned 2 r (1 + margin)
-// apart, so settled robots are left a margin between each other instead of sitting exactly
-// on ORCA's avoidance diameter, where a dense shape locks.
+// params.orca.radius (with the safety margin) away from its goal, shrinking linearly to the
+// true radius over the last kSettlingRadii radii before the goal it holds. Goals are planned
+// 2 r (1 + margin) apart, so settled robots are left a margin between each other instead of sitting
+// exactly on ORCA's avoidance diameter, where a dense shape locks.
 double avoidance_radius(double distance_to_goal, const ControllerParams& params);
+// The last diameter: of 0.5, 1, 1.5, 2 and 3 radii (docs/results.md, "Dense shapes"), 2 met
+// every dense target (UNCC-600, the dense square and disc) with the most room.
+inline constexpr double kSettlingRadii = 2;
 
 // A tiny deterministic nudge of the preferred velocity (1e-4 V_p, direction from robot id
 // and step), as RVO2's examples do with random noise: exactly symmetric encounters (two

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,14 +43,12 @@ struct ControllerSpec {
   double obstacle_time_horizon = 1;
   double neighbor_dist = 0;  // 0: 2 V_p * time_horizon + 4 r
   int max_neighbors = 16;
-  double safety_margin = 0.1;   // ORCA avoids with radius r (1 + margin)
-  double gain_distance = 0;     // K_c of eq. (19); raised to max(V_p tau, V_p^2 / a)
-  bool reassign = true;         // re-assign goals every step
-  int stall_steps = 100;        // no progress for this many steps is a stall
-  bool allow_contacts = false;  // a run with robots closer than 2r still ends with exit 0
-  // Pace each group's robots to arrive together (docs/method.md 6.2); unset: with `reassign`,
-  // whose optimal assignment is what makes synchronized straight lines safe.
-  std::optional<bool> synchronized_arrival;
+  double safety_margin = 0.1;         // ORCA avoids with radius r (1 + margin)
+  double gain_distance = 0;           // K_c of eq. (19); raised to max(V_p tau, V_p^2 / a)
+  bool reassign = true;               // re-assign goals every step
+  int stall_steps = 100;              // no progress for this many steps is a stall
+  bool allow_contacts = false;        // a run with robots closer than 2r still ends with exit 0
+  bool synchronized_arrival = false;  // pace each group to arrive together (docs/method.md 6.2)
 };
 
 struct SolverSpec {

@@ -31,9 +31,9 @@ cleanup() {
 trap cleanup EXIT
 rm -rf "$work"; mkdir -p "$work"
 if [ "${LOST:-0}" = 1 ] && [ -n "$scenario" ]; then
-  # The run must outlast the partition and the silence that follows it: on a fast machine the
-  # scenario's own step limit (450 steps in about a second) came first. Its files stay where
-  # they are (absolute paths).
+  # The run must outlast the partition and the silence that follows it, whatever the scenario's
+  # own step limit (450 steps were over in about a second on a fast machine). Its files stay
+  # where they are (absolute paths).
   sed -E -e "s|max_steps: [0-9]+|max_steps: 100000|" \
     -e "s|file: \.\./|file: $(cd "$(dirname "$scenario")" && pwd)/../|g" "$scenario" > "$work/scenario.yaml"
   scenario=$work/scenario.yaml

@@ -98,6 +98,25 @@ int expect_physical(const fs::path& dir, const Limits& l) {
   return checked;
 }
 
+// A copy of scenarios/`name` in `dir` with each (from, to) replaced once, its data files named by
+// absolute path (they stay where they are).
+fs::path edited_scenario(const std::string& name, const fs::path& dir,
+                         const std::vector<std::pair<std::string, std::string>>& edits) {
+  fs::create_directories(dir);
+  std::string yaml = read(scenario(name));
+  for (const auto& [from, to] : edits) {
+    const auto at = yaml.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) yaml.replace(at, from.size(), to);
+  }
+  const fs::path data = fs::path(scenario(name)).parent_path();
+  for (auto at = yaml.find("file: "); at != std::string::npos; at = yaml.find("file: ", at + 1))
+    if (yaml[at + 6] != '/') yaml.insert(at + 6, data.string() + "/");
+  const fs::path file = dir / fs::path(name).filename();
+  std::ofstream(file) << yaml;
+  return file;
+}
+
 nlohmann::json report_of(const fs::path& dir) {
   return nlohmann::json::parse(read(dir / "report.json"));
 }
@@ -144,13 +163,8 @@ TEST(Realtime, DenseLettersFormAndStallsAreBroken) {
   EXPECT_EQ(expect_physical(dir, kUncc), report["steps"].get<int>());
   // The stalling variant, cut at step 300 (its first stalls come after step 250).
   const fs::path short_dir = temp_dir("realtime_stalls");
-  fs::create_directories(short_dir);
-  const fs::path copy = short_dir / "uncc600_stalls.yaml";
-  ASSERT_EQ(shell("sed -e 's|max_steps: 450|max_steps: 300|' -e 's|file: ../data/|file: " +
-                  std::string(SWARMFORM_SOURCE_DIR) + "/scenarios/data/|' " +
-                  scenario("tests/uncc600_short.yaml") + " > " + copy.string())
-                .code,
-            0);
+  const fs::path copy = edited_scenario("tests/uncc600_short.yaml", short_dir,
+                                        {{"max_steps: 450", "max_steps: 300"}});
   r = shell(cli() + " run " + copy.string() + " --clock realtime" + domain + " --out " +
             short_dir.string());
   EXPECT_EQ(r.code, 1) << r.output;  // the step limit, by design
@@ -211,16 +225,9 @@ TEST(Realtime, NeighboursOfAStoppedRobotAgentNeverTouchIt) {
 // the wall clock and says so, and still no robot touches another.
 TEST(Realtime, OverloadedRunReportsItsLag) {
   const fs::path dir = temp_dir("realtime_overload");
-  fs::create_directories(dir);
-  std::string yaml = read(scenario("zzu.yaml"));
-  const auto at = yaml.find("  dt: 0.05");
-  ASSERT_NE(at, std::string::npos);
-  yaml.replace(at, 10, "  dt: 0.001");
-  const auto steps_at = yaml.find("  max_steps: 20000");
-  ASSERT_NE(steps_at, std::string::npos);
-  yaml.replace(steps_at, 18, "  max_steps: 1500");
-  const fs::path file = dir / "zzu_fast.yaml";
-  std::ofstream(file) << yaml;
+  const fs::path file =
+      edited_scenario("zzu.yaml", dir,
+                      {{"  dt: 0.05", "  dt: 0.001"}, {"  max_steps: 20000", "  max_steps: 1500"}});
   const Result r =
       shell(cli() + " run " + file.string() + " --clock realtime --domain " +
             std::to_string(td::kRealtimeOverload) + " --out " + (dir / "out").string());

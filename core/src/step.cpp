@@ -96,9 +96,7 @@ std::vector<MovingDisk> step_robots(const std::vector<int>& ids, const Points& g
     return (in.before[id].position - in.before_goals[id]).norm() <= p.goal_tolerance;
   };
   // Each known robot's avoidance radius, from the goal it held in the last step.
-  thread_local std::vector<double> avoidance_store;
-  std::vector<double>& avoidance = avoidance_store;  // the pool's threads read this thread's
-  avoidance.resize(in.before.size());
+  std::vector<double> avoidance(in.before.size());
   for (int id : in.known) {
     const auto i = static_cast<std::size_t>(id);
     avoidance[i] = avoidance_radius((in.before[i].position - in.before_goals[i]).norm(), p);

@@ -158,8 +158,9 @@ MovingDisk robot_step(std::size_t self, int step, const std::vector<MovingDisk>&
             contact_reach(params.orca) + (stale ? stale->largest : 0), &neighbors);
   MovingDisk next;
   const Vec2 want = nudge(preferred, self, step, params.orca.max_speed);
-  const OrcaProgram program(self, robots, neighbors, obstacles, params.orca,
-                            stale ? &stale->uncertainty : nullptr, avoidance);
+  thread_local OrcaProgram program;
+  program.build(self, robots, neighbors, obstacles, params.orca,
+                stale ? &stale->uncertainty : nullptr, avoidance);
   next.velocity = program.solve(want);
   if (obstructed(robots[self].velocity, want, next.velocity, params.orca))
     next.velocity = program.solve(keep_right(want));

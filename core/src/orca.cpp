@@ -185,52 +185,72 @@ void program3(const std::vector<Line>& lines, std::size_t hard, std::size_t begi
 // not give (a random start may lie inside the margin). Between robots the same: goals are
 // planned exactly one avoidance diameter apart, and a full push made settled robots in dense
 // shapes shove each other off their goals.
-Line orca_line(const Vec2& pos, const Vec2& vel, const Vec2& other_pos, const Vec2& other_v,
-               double combined_radius, double contact_radius, double horizon, double dt,
-               double responsibility) {
-  const Vec2 rel_pos = other_pos - pos;
-  const Vec2 rel_vel = vel - other_v;
-  const double dist_sq = rel_pos.squaredNorm();
-  if (dist_sq <= contact_radius * contact_radius)
+// A neighbour seen from this robot: relative position and velocity, computed once for both
+// of its half-planes.
+struct Relative {
+  Vec2 pos{0, 0}, vel{0, 0};
+  double dist_sq = 0, dist = 0;
+};
+
+Relative relative(const Vec2& pos, const Vec2& vel, const Vec2& other_pos, const Vec2& other_v) {
+  Relative r;
+  r.pos = other_pos - pos;
+  r.vel = vel - other_v;
+  r.dist_sq = r.pos.squaredNorm();
+  r.dist = std::sqrt(r.dist_sq);
+  return r;
+}
+
+Line orca_line(const Relative& rel, const Vec2& vel, double combined_radius, double contact_radius,
+               double inv_horizon, double inv_dt, double responsibility) {
+  if (rel.dist_sq <= contact_radius * contact_radius)
     combined_radius = contact_radius;
   else
-    combined_radius = std::min(combined_radius, std::sqrt(dist_sq) * (1 - 1e-9));
+    combined_radius = std::min(combined_radius, rel.dist * (1 - 1e-9));
   const double r_sq = combined_radius * combined_radius;
   Line line;
   Vec2 u;
-  if (dist_sq > r_sq) {
+  if (rel.dist_sq > r_sq) {
     // Velocity obstacle: a cone truncated by a disk of radius R / horizon at rel_pos / horizon.
-    const Vec2 w = rel_vel - rel_pos / horizon;
+    const Vec2 w = rel.vel - rel.pos * inv_horizon;
     const double w_sq = w.squaredNorm();
-    const double dot1 = w.dot(rel_pos);
+    const double dot1 = w.dot(rel.pos);
     if (dot1 < 0 && dot1 * dot1 > r_sq * w_sq) {
       const double w_len = std::sqrt(w_sq);
-      const Vec2 unit_w = w / w_len;
+      const Vec2 unit_w = w * (1 / w_len);
       line.direction = Vec2(unit_w.y(), -unit_w.x());
-      u = (combined_radius / horizon - w_len) * unit_w;
+      u = (combined_radius * inv_horizon - w_len) * unit_w;
     } else {
-      const double leg = std::sqrt(dist_sq - r_sq);
-      if (det(rel_pos, w) > 0) {
-        line.direction = Vec2(rel_pos.x() * leg - rel_pos.y() * combined_radius,
-                              rel_pos.x() * combined_radius + rel_pos.y() * leg) /
-                         dist_sq;
+      const double leg = std::sqrt(rel.dist_sq - r_sq), inv = 1 / rel.dist_sq;
+      const Vec2& p = rel.pos;
+      if (det(p, w) > 0) {
+        line.direction =
+            Vec2(p.x() * leg - p.y() * combined_radius, p.x() * combined_radius + p.y() * leg) *
+            inv;
       } else {
-        line.direction = -Vec2(rel_pos.x() * leg + rel_pos.y() * combined_radius,
-                               -rel_pos.x() * combined_radius + rel_pos.y() * leg) /
-                         dist_sq;
+        line.direction =
+            -Vec2(p.x() * leg + p.y() * combined_radius, -p.x() * combined_radius + p.y() * leg) *
+            inv;
       }
-      u = rel_vel.dot(line.direction) * line.direction - rel_vel;
+      u = rel.vel.dot(line.direction) * line.direction - rel.vel;
     }
   } else {
     // Already overlapping: get apart within one step.
-    const Vec2 w = rel_vel - rel_pos / dt;
+    const Vec2 w = rel.vel - rel.pos * inv_dt;
     const double w_len = w.norm();
-    const Vec2 unit_w = w_len > kEps ? Vec2(w / w_len) : Vec2(-rel_pos.normalized());
+    const Vec2 unit_w = w_len > kEps ? Vec2(w / w_len) : Vec2(-rel.pos.normalized());
     line.direction = Vec2(unit_w.y(), -unit_w.x());
-    u = (combined_radius / dt - w_len) * unit_w;
+    u = (combined_radius * inv_dt - w_len) * unit_w;
   }
   line.point = vel + responsibility * u;
   return line;
+}
+
+// True if every velocity of the lens lies in the line's half-plane (with room for rounding):
+// such a line can never change a program's answer, and most lines of distant neighbours are.
+bool redundant(const Line& line, const VelocityLens& lens) {
+  return det(line.direction, line.point - lens.center_a) <= -(lens.radius_a + 1e-9) ||
+         det(line.direction, line.point - lens.center_b) <= -(lens.radius_b + 1e-9);
 }
 
 }  // namespace
@@ -387,8 +407,8 @@ Limits no_contact_limits(std::size_t self, const std::vector<MovingDisk>& robots
     const auto k = static_cast<std::size_t>(j);
     const MovingDisk& other = robots[k];
     const double rho = uncertainty ? (*uncertainty)[k] : -1;
-    if ((other.position - me.position).norm() > 2 * contact + 2 * reach + std::max(0.0, rho))
-      continue;
+    const double within = 2 * contact + 2 * reach + std::max(0.0, rho);
+    if ((other.position - me.position).squaredNorm() > within * within) continue;
     if (rho < 0) {
       add(path(other), k > self, 2 * contact * (1 + 1e-9), 0.5);
     } else {  // its estimated path at this step: one step at its velocity, then braking
@@ -399,16 +419,19 @@ Limits no_contact_limits(std::size_t self, const std::vector<MovingDisk>& robots
     }
   }
   for (const Disk& o : obstacles) {
-    if ((o.center - me.position).norm() > contact + o.radius + reach) continue;
+    const double within = contact + o.radius + reach;
+    if ((o.center - me.position).squaredNorm() > within * within) continue;
     add(Segment{o.center, o.center}, true, (contact + o.radius) * (1 + 1e-9), 1.0);
   }
+  double ratio = brake.per_speed(out.speed_cap);
   for (const Side& side : sides) {
     const double toward = out.braking.dot(side.n);
-    if (toward > 0 && brake.per_speed(out.speed_cap) * toward > side.share)
+    if (toward > 0 && ratio * toward > side.share) {
       out.speed_cap =
           std::max(out.braking.norm(), brake.speed_for(side.share / toward, out.speed_cap));
+      ratio = brake.per_speed(out.speed_cap);
+    }
   }
-  const double ratio = brake.per_speed(out.speed_cap);
   for (const Side& side : sides) {
     // Allowed: v.n <= share / ratio, left of the line; implied by |v| <= S when that is less.
     if (side.share / ratio >= out.speed_cap) continue;
@@ -429,8 +452,15 @@ OrcaProgram::OrcaProgram(std::size_t self, const std::vector<MovingDisk>& robots
                          const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
                          const OrcaParams& p, const std::vector<double>* uncertainty,
                          const std::vector<double>* avoidance) {
+  build(self, robots, neighbors, obstacles, p, uncertainty, avoidance);
+}
+
+void OrcaProgram::build(std::size_t self, const std::vector<MovingDisk>& robots,
+                        const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
+                        const OrcaParams& p, const std::vector<double>* uncertainty,
+                        const std::vector<double>* avoidance) {
   const MovingDisk& me = robots[self];
-  lines_.reserve(obstacles.size() * 2 + neighbors.size() * 3);
+  lines_.clear();
   const Limits limits =
       no_contact_limits(self, robots, neighbors, obstacles, p, uncertainty, &lines_);
   braking_ = limits.braking;
@@ -438,29 +468,34 @@ OrcaProgram::OrcaProgram(std::size_t self, const std::vector<MovingDisk>& robots
   lens_ = VelocityLens{Vec2::Zero(), limits.speed_cap, me.velocity, p.max_accel * p.dt};
   safe_ = lines_.size();
   const double contact = contact_radius(p);
+  const double inv_dt = 1 / p.dt;
+  auto add = [&](const Line& line) {
+    if (!redundant(line, lens_)) lines_.push_back(line);
+  };
   for (const Disk& o : obstacles) {
     const double reach = p.radius + o.radius;
     // Only obstacles that could be reached within the horizon matter.
     if ((o.center - me.position).norm() - reach > p.max_speed * p.obstacle_time_horizon) continue;
-    lines_.push_back(orca_line(me.position, me.velocity, o.center, Vec2::Zero(), reach,
-                               contact + o.radius, p.obstacle_time_horizon, p.dt, 1.0));
+    add(orca_line(relative(me.position, me.velocity, o.center, Vec2::Zero()), me.velocity, reach,
+                  contact + o.radius, 1 / p.obstacle_time_horizon, inv_dt, 1.0));
   }
   obstacle_lines_ = lines_.size();
   // Then two half-planes per neighbour: ORCA's "no contact within one step" (kept when the
   // program is infeasible, before the horizon's) and "no contact within the time horizon".
+  thread_local std::vector<Line> horizon_lines;
+  horizon_lines.clear();
+  const double inv_horizon = 1 / p.time_horizon;
   for (int j : neighbors) {
     const MovingDisk& other = robots[static_cast<std::size_t>(j)];
-    lines_.push_back(orca_line(me.position, me.velocity, other.position, other.velocity,
-                               2 * contact, 2 * contact, p.dt, p.dt, 0.5));
-  }
-  hard_ = lines_.size();
-  for (int j : neighbors) {
-    const MovingDisk& other = robots[static_cast<std::size_t>(j)];
+    const Relative rel = relative(me.position, me.velocity, other.position, other.velocity);
+    add(orca_line(rel, me.velocity, 2 * contact, 2 * contact, inv_dt, inv_dt, 0.5));
     const double combined =
         avoidance ? (*avoidance)[self] + (*avoidance)[static_cast<std::size_t>(j)] : 2 * p.radius;
-    lines_.push_back(orca_line(me.position, me.velocity, other.position, other.velocity, combined,
-                               2 * contact, p.time_horizon, p.dt, 0.5));
+    const Line line = orca_line(rel, me.velocity, combined, 2 * contact, inv_horizon, inv_dt, 0.5);
+    if (!redundant(line, lens_)) horizon_lines.push_back(line);
   }
+  hard_ = lines_.size();
+  lines_.insert(lines_.end(), horizon_lines.begin(), horizon_lines.end());
 }
 
 Vec2 OrcaProgram::solve(const Vec2& preferred) const {
@@ -516,33 +551,50 @@ NeighborGrid::NeighborGrid(const std::vector<MovingDisk>& robots, const std::vec
   while (cells(0) > 1e9 || cells(1) > 1e9) cell_ *= 2;
   nx_ = std::max(1L, static_cast<long>(cells(0)));
   ny_ = std::max(1L, static_cast<long>(cells(1)));
-  // Only occupied cells are stored, in an open-addressing table of at least twice as many
-  // slots as robots: a sparse, wide swarm costs no more than a dense one.
-  std::size_t size = 16;
-  while (size < 2 * ids.size()) size *= 2;
-  mask_ = size - 1;
-  slots_.assign(size, Slot{});
-  std::vector<std::size_t> slot_of(ids.size());
+  std::vector<long> key_of(ids.size());
   for (std::size_t k = 0; k < ids.size(); ++k) {
     long cx, cy;
-    const long key = cell_of(at(k), &cx, &cy);
-    const std::size_t h = probe(key);
-    slots_[h].key = key;
-    ++slots_[h].end;  // counts the cell's robots until the starts are laid out below
-    slot_of[k] = h;
+    key_of[k] = cell_of(at(k), &cx, &cy);
   }
-  int next = 0;
-  for (Slot& slot : slots_) {
-    slot.start = next;
-    next += slot.end;
-    slot.end = slot.start;
+  // The robots are laid out cell by cell. A box of few cells per robot gets an array of every
+  // cell's start (a lookup is one load); otherwise only occupied cells are stored, in an
+  // open-addressing table of at least twice as many slots as robots, so that a sparse, wide
+  // swarm costs no more than a dense one.
+  std::vector<int> place(ids.size());  // each robot's index in the layout
+  const auto cell_count = static_cast<double>(nx_) * static_cast<double>(ny_);
+  if (cell_count <= std::max(4096.0, 8.0 * static_cast<double>(ids.size()))) {
+    dense_.assign(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
+    for (long key : key_of) ++dense_[static_cast<std::size_t>(key) + 1];
+    for (std::size_t c = 1; c < dense_.size(); ++c) dense_[c] += dense_[c - 1];
+    std::vector<int> fill(dense_.begin(), dense_.end() - 1);
+    for (std::size_t k = 0; k < ids.size(); ++k)
+      place[k] = fill[static_cast<std::size_t>(key_of[k])]++;
+  } else {
+    std::size_t size = 16;
+    while (size < 2 * ids.size()) size *= 2;
+    mask_ = size - 1;
+    slots_.assign(size, Slot{});
+    std::vector<std::size_t> slot_of(ids.size());
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      const std::size_t h = probe(key_of[k]);
+      slots_[h].key = key_of[k];
+      ++slots_[h].end;  // counts the cell's robots until the starts are laid out below
+      slot_of[k] = h;
+    }
+    int next = 0;
+    for (Slot& slot : slots_) {
+      slot.start = next;
+      next += slot.end;
+      slot.end = slot.start;
+    }
+    for (std::size_t k = 0; k < ids.size(); ++k) place[k] = slots_[slot_of[k]].end++;
   }
   items_.resize(ids.size());
   positions_.resize(ids.size());
   for (std::size_t k = 0; k < ids.size(); ++k) {
-    const auto at_slot = static_cast<std::size_t>(slots_[slot_of[k]].end++);
-    items_[at_slot] = ids[k];
-    positions_[at_slot] = at(k);
+    const auto i = static_cast<std::size_t>(place[k]);
+    items_[i] = ids[k];
+    positions_[i] = at(k);
   }
 }
 
@@ -554,10 +606,19 @@ std::size_t NeighborGrid::probe(long key) const {
   return h;
 }
 
-const NeighborGrid::Slot* NeighborGrid::find(long x, long y) const {
-  if (slots_.empty() || x < 0 || x >= nx_ || y < 0 || y >= ny_) return nullptr;
-  const Slot& slot = slots_[probe(x * ny_ + y)];
-  return slot.key == -1 ? nullptr : &slot;
+bool NeighborGrid::find(long x, long y, int* start, int* end) const {
+  if (x < 0 || x >= nx_ || y < 0 || y >= ny_) return false;
+  const long key = x * ny_ + y;
+  if (!dense_.empty()) {
+    *start = dense_[static_cast<std::size_t>(key)];
+    *end = dense_[static_cast<std::size_t>(key) + 1];
+    return *start < *end;
+  }
+  if (slots_.empty()) return false;
+  const Slot& slot = slots_[probe(key)];
+  *start = slot.start;
+  *end = slot.end;
+  return slot.key != -1;
 }
 
 long NeighborGrid::cell_of(const Vec2& p, long* cx, long* cy) const {
@@ -575,38 +636,66 @@ std::vector<int> NeighborGrid::near(std::size_t self, double range, int max_coun
 
 void NeighborGrid::near(std::size_t self, double range, int max_count, double keep_range,
                         std::vector<int>* out) const {
-  const auto& robots = *robots_;
-  const Vec2& me = robots[self].position;
+  const Vec2 me = (*robots_)[self].position;
   long cx, cy;
   cell_of(me, &cx, &cy);
   range = std::max(range, keep_range);
   const double range_sq = range * range, keep_sq = keep_range * keep_range;
   const auto wanted = static_cast<std::size_t>(std::max(0, max_count));
   const long reach = static_cast<long>(std::ceil(range / cell_));
-  // Rings of cells around the robot's own, nearest first. Every point of ring k + 1 is at
-  // least k cells away, so the search ends once the nearest `max_count` (and everything
-  // within keep_range) are known to be closer than that.
-  thread_local std::vector<std::pair<double, int>> found_buffer;
-  std::vector<std::pair<double, int>>& found = found_buffer;
-  found.clear();
-  double bound_sq = range_sq;  // nothing farther can be in the answer
+  // The nearest `wanted` so far, sorted by (distance, index) as RVO2 keeps its k nearest: a
+  // candidate costs one comparison once the list is full, and the list's last entry bounds the
+  // cells still worth a visit. Those pushed out but within keep_range go to `kept`.
+  using Found = std::pair<double, int>;
+  thread_local std::vector<Found> best_buffer, kept_buffer;
+  best_buffer.resize(std::max<std::size_t>(best_buffer.size(), wanted));
+  Found* const best = best_buffer.data();
+  std::vector<Found>& kept = kept_buffer;
+  kept.clear();
+  std::size_t count = 0;
+  double bound_sq = wanted == 0 ? keep_sq : range_sq;  // nothing farther is in the answer
+  const Vec2* const pos = positions_.data();
+  const int* const item = items_.data();
+  const int me_id = static_cast<int>(self);
+  auto scan = [&](int start, int end) {
+    for (int k = start; k < end; ++k) {
+      const double ex = pos[k].x() - me.x(), ey = pos[k].y() - me.y();
+      const double d = ex * ex + ey * ey;
+      if (d > bound_sq || item[k] == me_id) continue;
+      const Found f{d, item[k]};
+      if (count == wanted) {
+        if (wanted == 0 || !(f < best[count - 1])) {
+          if (d <= keep_sq) kept.push_back(f);
+          continue;
+        }
+        if (best[count - 1].first <= keep_sq) kept.push_back(best[count - 1]);
+        --count;
+      }
+      std::size_t at = count;
+      for (; at > 0 && f < best[at - 1]; --at) best[at] = best[at - 1];
+      best[at] = f;
+      if (++count == wanted) bound_sq = std::max(keep_sq, best[count - 1].first);
+    }
+  };
+  auto gap = [&](double lo, double v) {  // from v to the cell [lo, lo + cell)
+    return v < lo ? lo - v : (v > lo + cell_ ? v - lo - cell_ : 0.0);
+  };
   auto visit = [&](long x, long y) {
+    if (x < 0 || x >= nx_ || y < 0 || y >= ny_) return;
     // Skip a cell whose every point is beyond the bound (border cells hold the robots beyond
     // the grid's box too, so they reach out without limit).
     const double x0 = origin_.x() + static_cast<double>(x) * cell_;
     const double y0 = origin_.y() + static_cast<double>(y) * cell_;
-    const double dx =
-        x == 0 || x == nx_ - 1 ? 0.0 : std::max({0.0, x0 - me.x(), me.x() - x0 - cell_});
-    const double dy =
-        y == 0 || y == ny_ - 1 ? 0.0 : std::max({0.0, y0 - me.y(), me.y() - y0 - cell_});
+    const double dx = x == 0 || x == nx_ - 1 ? 0.0 : gap(x0, me.x());
+    const double dy = y == 0 || y == ny_ - 1 ? 0.0 : gap(y0, me.y());
     if (dx * dx + dy * dy > bound_sq) return;
-    const Slot* slot = find(x, y);
-    if (!slot) return;
-    for (int k = slot->start; k < slot->end; ++k) {
-      const double d = (positions_[static_cast<std::size_t>(k)] - me).squaredNorm();
-      const int j = items_[static_cast<std::size_t>(k)];
-      if (d <= bound_sq && static_cast<std::size_t>(j) != self) found.emplace_back(d, j);
+    if (!dense_.empty()) {  // the common case, without a call
+      const auto key = static_cast<std::size_t>(x * ny_ + y);
+      scan(dense_[key], dense_[key + 1]);
+      return;
     }
+    int start, end;
+    if (find(x, y, &start, &end)) scan(start, end);
   };
   for (long ring = 0; ring <= reach; ++ring) {
     for (long x = cx - ring; x <= cx + ring; ++x) {
@@ -620,26 +709,12 @@ void NeighborGrid::near(std::size_t self, double range, int max_count, double ke
     // Every robot not seen yet is at least `ring` cells away.
     const double done = static_cast<double>(ring) * cell_, done_sq = done * done;
     if (done_sq >= range_sq) break;
-    if (found.size() >= wanted && wanted > 0) {
-      std::nth_element(found.begin(), found.begin() + static_cast<long>(wanted - 1), found.end());
-      const double kth = found[wanted - 1].first;
-      if (done_sq > keep_sq && kth < done_sq) break;
-      bound_sq = std::max(keep_sq, std::min(bound_sq, kth));
-    }
-  }
-  std::erase_if(found, [&](const std::pair<double, int>& f) { return f.first > bound_sq; });
-  std::size_t count = wanted;
-  if (found.size() > count && keep_range > 0)
-    count = std::max(count, static_cast<std::size_t>(std::count_if(
-                                found.begin(), found.end(), [&](const std::pair<double, int>& f) {
-                                  return f.first <= keep_sq;
-                                })));
-  if (found.size() > count) {
-    std::nth_element(found.begin(), found.begin() + static_cast<long>(count), found.end());
-    found.resize(count);
+    if (count == wanted && done_sq > keep_sq && (wanted == 0 || best[count - 1].first < done_sq))
+      break;
   }
   out->clear();
-  for (const auto& f : found) out->push_back(f.second);
+  for (std::size_t k = 0; k < count; ++k) out->push_back(best[k].second);
+  for (const Found& f : kept) out->push_back(f.second);
   std::sort(out->begin(), out->end());
 }
 

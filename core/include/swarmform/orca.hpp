@@ -84,6 +84,13 @@ class OrcaProgram {
               const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
               const OrcaParams& params, const std::vector<double>* uncertainty = nullptr,
               const std::vector<double>* avoidance = nullptr);
+  OrcaProgram() = default;
+  // The same as constructing anew, keeping the memory of the last program (one per thread
+  // serves every robot of a step without an allocation).
+  void build(std::size_t self, const std::vector<MovingDisk>& robots,
+             const std::vector<int>& neighbors, const std::vector<Disk>& obstacles,
+             const OrcaParams& params, const std::vector<double>* uncertainty = nullptr,
+             const std::vector<double>* avoidance = nullptr);
   Vec2 solve(const Vec2& preferred) const;
 
  private:
@@ -132,13 +139,14 @@ class NeighborGrid {
     long key = -1;           // x * ny_ + y of an occupied cell, -1 for a free slot
     int start = 0, end = 0;  // its robots: items_[start .. end)
   };
-  std::vector<Slot> slots_;
+  std::vector<int> dense_;   // when the box has few cells: cell c's robots are [c, c + 1)
+  std::vector<Slot> slots_;  // otherwise the occupied cells, hashed
   std::size_t mask_ = 0;
   std::vector<int> items_;  // robot ids by cell
   Points positions_;        // their positions, in the same order (read without a jump)
   long cell_of(const Vec2& p, long* cx, long* cy) const;
   std::size_t probe(long key) const;  // the slot holding `key`, or the free one it would take
-  const Slot* find(long x, long y) const;
+  bool find(long x, long y, int* start, int* end) const;  // false for an empty cell
 };
 
 }  // namespace swarmform

@@ -482,13 +482,18 @@ void OrcaProgram::build(std::size_t self, const std::vector<MovingDisk>& robots,
   obstacle_lines_ = lines_.size();
   // Then two half-planes per neighbour: ORCA's "no contact within one step" (kept when the
   // program is infeasible, before the horizon's) and "no contact within the time horizon".
+  const double speed = me.velocity.norm(), skip_factor = 2 * p.dt * 1.001;
   thread_local std::vector<Line> horizon_lines;
   horizon_lines.clear();
   const double inv_horizon = 1 / p.time_horizon;
   for (int j : neighbors) {
     const MovingDisk& other = robots[static_cast<std::size_t>(j)];
     const Relative rel = relative(me.position, me.velocity, other.position, other.velocity);
-    add(orca_line(rel, me.velocity, 2 * contact, 2 * contact, inv_dt, inv_dt, 0.5));
+    // Every velocity of the one-step obstacle is at least (D - 2r) / tau from the origin, and
+    // below (D - 2r) / (2 tau) the line is the cut-off circle's: a neighbour farther than this
+    // has a redundant line (most neighbours; checked against redundant() on every scenario).
+    if (rel.dist - 2 * contact <= skip_factor * (rel.vel.norm() + lens_.radius_a + speed) + 1e-9)
+      add(orca_line(rel, me.velocity, 2 * contact, 2 * contact, inv_dt, inv_dt, 0.5));
     const double combined =
         avoidance ? (*avoidance)[self] + (*avoidance)[static_cast<std::size_t>(j)] : 2 * p.radius;
     const Line line = orca_line(rel, me.velocity, combined, 2 * contact, inv_horizon, inv_dt, 0.5);
@@ -562,7 +567,7 @@ NeighborGrid::NeighborGrid(const std::vector<MovingDisk>& robots, const std::vec
   // swarm costs no more than a dense one.
   std::vector<int> place(ids.size());  // each robot's index in the layout
   const auto cell_count = static_cast<double>(nx_) * static_cast<double>(ny_);
-  if (cell_count <= std::max(4096.0, 8.0 * static_cast<double>(ids.size()))) {
+  if (cell_count <= 4096.0 + 16.0 * static_cast<double>(ids.size())) {
     dense_.assign(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
     for (long key : key_of) ++dense_[static_cast<std::size_t>(key) + 1];
     for (std::size_t c = 1; c < dense_.size(); ++c) dense_[c] += dense_[c - 1];

@@ -491,7 +491,8 @@ void OrcaProgram::build(std::size_t self, const std::vector<MovingDisk>& robots,
     const Relative rel = relative(me.position, me.velocity, other.position, other.velocity);
     // Every velocity of the one-step obstacle is at least (D - 2r) / tau from the origin, and
     // below (D - 2r) / (2 tau) the line is the cut-off circle's: a neighbour farther than this
-    // has a redundant line (most neighbours; checked against redundant() on every scenario).
+    // has a redundant line (most neighbours; checked against redundant() over the circles,
+    // the dense disc and ZZU: never a line that would have been kept).
     if (rel.dist - 2 * contact <= skip_factor * (rel.vel.norm() + lens_.radius_a + speed) + 1e-9)
       add(orca_line(rel, me.velocity, 2 * contact, 2 * contact, inv_dt, inv_dt, 0.5));
     const double combined =

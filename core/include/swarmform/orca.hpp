@@ -139,7 +139,7 @@ class NeighborGrid {
     long key = -1;           // x * ny_ + y of an occupied cell, -1 for a free slot
     int start = 0, end = 0;  // its robots: items_[start .. end)
   };
-  std::vector<int> dense_;   // when the box has few cells: cell c's robots are [c, c + 1)
+  std::vector<int> dense_;   // when the box has few cells: cell c holds [dense_[c], dense_[c + 1])
   std::vector<Slot> slots_;  // otherwise the occupied cells, hashed
   std::size_t mask_ = 0;
   std::vector<int> items_;  // robot ids by cell

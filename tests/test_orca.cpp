@@ -124,7 +124,7 @@ TEST(Orca, TwoRobotsChoosingReciprocallyDoNotCollideWithinTheHorizon) {
   EXPECT_GT(checked, 300);
 }
 
-TEST(NeighborGrid, FindsTheNearestInIdOrder) {
+TEST(NeighborGrid, FindsTheNearestNearestFirst) {
   Rng rng(34);
   std::vector<MovingDisk> robots;
   for (int i = 0; i < 300; ++i)
@@ -132,7 +132,7 @@ TEST(NeighborGrid, FindsTheNearestInIdOrder) {
   const NeighborGrid grid(robots, 5.0);
   for (std::size_t self = 0; self < robots.size(); self += 17) {
     const auto got = grid.near(self, 8.0, 6);
-    // Brute force: the 6 nearest within 8, ties by index, then sorted by index.
+    // Brute force: the 6 nearest within 8, nearest first, ties by index.
     std::vector<std::pair<double, int>> all;
     for (std::size_t j = 0; j < robots.size(); ++j) {
       if (j == self) continue;
@@ -143,7 +143,6 @@ TEST(NeighborGrid, FindsTheNearestInIdOrder) {
     if (all.size() > 6) all.resize(6);
     std::vector<int> expect;
     for (const auto& a : all) expect.push_back(a.second);
-    std::sort(expect.begin(), expect.end());
     EXPECT_EQ(got, expect);
   }
 }
@@ -178,8 +177,7 @@ TEST(NeighborGrid, MatchesBruteForceOnClustersSubsetsAndTies) {
     for (std::size_t k = 0; k < all.size(); ++k)
       if (static_cast<int>(k) < count || all[k].first <= keep * keep)
         expect.push_back(all[k].second);
-    std::sort(expect.begin(), expect.end());
-    return expect;
+    return expect;  // nearest first, ties by index
   };
   std::vector<int> everyone(robots.size());
   for (std::size_t i = 0; i < robots.size(); ++i) everyone[i] = static_cast<int>(i);

@@ -720,8 +720,8 @@ void NeighborGrid::near(std::size_t self, double range, int max_count, double ke
   }
   out->clear();
   for (std::size_t k = 0; k < count; ++k) out->push_back(best[k].second);
+  std::sort(kept.begin(), kept.end());  // all after the list's last: the order stays (d, id)
   for (const Found& f : kept) out->push_back(f.second);
-  std::sort(out->begin(), out->end());
 }
 
 }  // namespace swarmform

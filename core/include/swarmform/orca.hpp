@@ -19,7 +19,7 @@ struct OrcaParams {
   double time_horizon = 2;    // for other robots [s]
   double obstacle_time_horizon = 2;
   double neighbor_dist = 10;  // robots farther than this are ignored
-  int max_neighbors = 16;     // the nearest this many, then taken in id order
+  int max_neighbors = 16;     // the nearest this many, taken nearest first
 };
 
 struct MovingDisk {
@@ -103,7 +103,8 @@ class OrcaProgram {
 
 // The new velocity of robot `self` (an index into `robots`): the velocity of the allowed set
 // closest to `preferred` outside every ORCA half-plane of its neighbours and the obstacles.
-// `neighbors` are indices into `robots` (not `self`), sorted by robot id; they must include
+// `neighbors` are indices into `robots` (not `self`), in an order that depends on the states
+// alone (robot_step: nearest first, as NeighborGrid::near gives them); they must include
 // every robot within contact_reach(). Whatever the settings, the velocity keeps the robot's
 // braking path clear of its neighbours' and the obstacles (no contact, ever, if every robot
 // steps with it on the same states); if ORCA's half-planes then leave nothing, the velocity that
@@ -114,8 +115,8 @@ Vec2 orca_velocity(std::size_t self, const std::vector<MovingDisk>& robots,
                    const Vec2& preferred, const OrcaParams& params);
 
 // A uniform grid over robot positions for the neighbour search. A query keeps the nearest
-// robots (ties by index) and returns them sorted by index, so results never depend on
-// insertion order.
+// robots and returns them nearest first, ties by index, so results never depend on insertion
+// order.
 class NeighborGrid {
  public:
   NeighborGrid(const std::vector<MovingDisk>& robots, double cell);
@@ -124,8 +125,8 @@ class NeighborGrid {
   // is the same as over all robots when every robot within range is among `ids`.
   NeighborGrid(const std::vector<MovingDisk>& robots, const std::vector<int>& ids, double cell);
   // The up to `max_count` nearest robots within `range` of robot `self` (by distance, then
-  // index), and beyond that count every robot within `keep_range`, sorted by index. `self` need
-  // not be in the grid.
+  // index), and beyond that count every robot within `keep_range`, all nearest first (ties by
+  // index). `self` need not be in the grid.
   std::vector<int> near(std::size_t self, double range, int max_count, double keep_range = 0) const;
   void near(std::size_t self, double range, int max_count, double keep_range,
             std::vector<int>* out) const;  // the same into `out`, which keeps its memory

@@ -469,15 +469,16 @@ void OrcaProgram::build(std::size_t self, const std::vector<MovingDisk>& robots,
   safe_ = lines_.size();
   const double contact = contact_radius(p);
   const double inv_dt = 1 / p.dt;
-  auto add = [&](const Line& line) {
-    if (!redundant(line, lens_)) lines_.push_back(line);
+  auto add = [&](const Line& line, std::vector<Line>& to) {
+    if (!redundant(line, lens_)) to.push_back(line);
   };
   for (const Disk& o : obstacles) {
     const double reach = p.radius + o.radius;
     // Only obstacles that could be reached within the horizon matter.
     if ((o.center - me.position).norm() - reach > p.max_speed * p.obstacle_time_horizon) continue;
     add(orca_line(relative(me.position, me.velocity, o.center, Vec2::Zero()), me.velocity, reach,
-                  contact + o.radius, 1 / p.obstacle_time_horizon, inv_dt, 1.0));
+                  contact + o.radius, 1 / p.obstacle_time_horizon, inv_dt, 1.0),
+        lines_);
   }
   obstacle_lines_ = lines_.size();
   // Then two half-planes per neighbour: ORCA's "no contact within one step" (kept when the
@@ -494,11 +495,11 @@ void OrcaProgram::build(std::size_t self, const std::vector<MovingDisk>& robots,
     // has a redundant line (most neighbours; checked against redundant() over the circles,
     // the dense disc and ZZU: never a line that would have been kept).
     if (rel.dist - 2 * contact <= skip_factor * (rel.vel.norm() + lens_.radius_a + speed) + 1e-9)
-      add(orca_line(rel, me.velocity, 2 * contact, 2 * contact, inv_dt, inv_dt, 0.5));
+      add(orca_line(rel, me.velocity, 2 * contact, 2 * contact, inv_dt, inv_dt, 0.5), lines_);
     const double combined =
         avoidance ? (*avoidance)[self] + (*avoidance)[static_cast<std::size_t>(j)] : 2 * p.radius;
-    const Line line = orca_line(rel, me.velocity, combined, 2 * contact, inv_horizon, inv_dt, 0.5);
-    if (!redundant(line, lens_)) horizon_lines.push_back(line);
+    add(orca_line(rel, me.velocity, combined, 2 * contact, inv_horizon, inv_dt, 0.5),
+        horizon_lines);
   }
   hard_ = lines_.size();
   lines_.insert(lines_.end(), horizon_lines.begin(), horizon_lines.end());
@@ -612,14 +613,7 @@ std::size_t NeighborGrid::probe(long key) const {
   return h;
 }
 
-bool NeighborGrid::find(long x, long y, int* start, int* end) const {
-  if (x < 0 || x >= nx_ || y < 0 || y >= ny_) return false;
-  const long key = x * ny_ + y;
-  if (!dense_.empty()) {
-    *start = dense_[static_cast<std::size_t>(key)];
-    *end = dense_[static_cast<std::size_t>(key) + 1];
-    return *start < *end;
-  }
+bool NeighborGrid::find_hashed(long key, int* start, int* end) const {
   if (slots_.empty()) return false;
   const Slot& slot = slots_[probe(key)];
   *start = slot.start;
@@ -695,13 +689,12 @@ void NeighborGrid::near(std::size_t self, double range, int max_count, double ke
     const double dx = x == 0 || x == nx_ - 1 ? 0.0 : gap(x0, me.x());
     const double dy = y == 0 || y == ny_ - 1 ? 0.0 : gap(y0, me.y());
     if (dx * dx + dy * dy > bound_sq) return;
-    if (!dense_.empty()) {  // the common case, without a call
-      const auto key = static_cast<std::size_t>(x * ny_ + y);
-      scan(dense_[key], dense_[key + 1]);
-      return;
-    }
+    const long key = x * ny_ + y;
     int start, end;
-    if (find(x, y, &start, &end)) scan(start, end);
+    if (!dense_.empty())  // the common case, without a call
+      scan(dense_[static_cast<std::size_t>(key)], dense_[static_cast<std::size_t>(key) + 1]);
+    else if (find_hashed(key, &start, &end))
+      scan(start, end);
   };
   for (long ring = 0; ring <= reach; ++ring) {
     for (long x = cx - ring; x <= cx + ring; ++x) {

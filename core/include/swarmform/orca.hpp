@@ -147,7 +147,7 @@ class NeighborGrid {
   Points positions_;        // their positions, in the same order (read without a jump)
   long cell_of(const Vec2& p, long* cx, long* cy) const;
   std::size_t probe(long key) const;  // the slot holding `key`, or the free one it would take
-  bool find(long x, long y, int* start, int* end) const;  // false for an empty cell
+  bool find_hashed(long key, int* start, int* end) const;  // false for an empty cell
 };
 
 }  // namespace swarmform

@@ -163,6 +163,33 @@ TEST(OptimalPattern, EqualsBruteForceOverAssignmentsAndDisjuncts) {
   EXPECT_GT(obstructed, 5);  // the obstacle really got in the way in many trials
 }
 
+TEST(OptimalPattern, ManyPointsAmongObstaclesKeepEveryGoalClear) {
+  // A 48-point grid whose best place has obstacles among its points: the search skips the runs
+  // of points far from an obstacle (10 at a time), and must still keep every goal clear.
+  Rng rng(9);
+  int straddled = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    PatternSettings st = small_world(4 + 4 * (trial % 3));
+    GroupTask t;
+    t.label = "grid";
+    for (int i = 0; i < 48; ++i) {
+      t.pattern.emplace_back(i % 8, i / 8);
+      t.starts.emplace_back(6 + rng.uniform(0, 8), 7 + rng.uniform(0, 6));
+    }
+    st.obstacles.clear();
+    for (int o = 0; o < 3; ++o)
+      st.obstacles.push_back({{rng.uniform(7, 13), rng.uniform(8, 12)}, rng.uniform(0.2, 0.6)});
+    const PlacedPattern pp = optimal_pattern(t, st);
+    expect_valid(pp, t, st);
+    EXPECT_TRUE(pp.proven_optimal);
+    const Box box = bounding_box(pp.goals);
+    for (const Disk& o : st.obstacles)
+      straddled += (o.center.array() > box.min.array()).all() &&
+                   (o.center.array() < box.max.array()).all();
+  }
+  EXPECT_GT(straddled, 3);  // obstacles inside the letters' boxes, between their points
+}
+
 TEST(OptimalPattern, SquareModelIsMoreConservativeThanOctagon) {
   Rng rng(8);
   for (int trial = 0; trial < 20; ++trial) {

@@ -22,9 +22,10 @@ DiagonalQp random_qp(Rng& rng, int n) {
 }
 
 LinearConstraint random_constraint(Rng& rng, int n, double spread) {
-  LinearConstraint c{Eigen::VectorXd(n), rng.uniform(-spread, spread)};
-  for (int i = 0; i < n; ++i) c.a(i) = rng.uniform(-1, 1);
-  return c;
+  const double rhs = rng.uniform(-spread, spread);
+  Eigen::VectorXd a(n);
+  for (int i = 0; i < n; ++i) a(i) = rng.uniform(-1, 1);
+  return {a, rhs};
 }
 
 }  // namespace
@@ -215,4 +216,68 @@ TEST(Miqp, ACutoffSearchesOnlyForBetter) {
   const auto none = solve_miqp(qp, ds, below);
   EXPECT_FALSE(none.feasible);
   EXPECT_EQ(none.lower_bound, below.cutoff);
+}
+
+// Blocks of disjunctions with a guard that implies them (here: each disjunction has an option
+// x0 >= t_i, and the guard is x0 >= max t_i), nested or not, leave the search exactly as it
+// was: the same optimum, the same nodes.
+TEST(Miqp, GuardedBlocksChangeNothingButTheWork) {
+  Rng rng(11);
+  int feasible = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const int n = 2 + static_cast<int>(rng.below(3));
+    DiagonalQp qp = random_qp(rng, n);
+    qp.constraints.push_back(random_constraint(rng, n, 3));
+    std::vector<Disjunction> ds(4 + rng.below(8));
+    std::vector<double> threshold;
+    for (auto& d : ds) {
+      for (int o = 0; o < 1 + static_cast<int>(rng.below(3)); ++o)
+        d.options.push_back(random_constraint(rng, n, 4));
+      threshold.push_back(rng.uniform(-6, 6));
+      Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
+      a(0) = 1;
+      d.options.push_back({a, threshold.back()});
+    }
+    auto guard = [&](std::size_t first, std::size_t last) {
+      Eigen::VectorXd a = Eigen::VectorXd::Zero(n);
+      a(0) = 1;
+      const double t = *std::max_element(threshold.begin() + static_cast<long>(first),
+                                         threshold.begin() + static_cast<long>(last));
+      return DisjunctionBlock{first, last, {LinearConstraint(a, t)}};
+    };
+    const std::size_t half = ds.size() / 2;
+    const std::vector<DisjunctionBlock> flat{guard(0, half), guard(half, ds.size())};
+    const std::vector<DisjunctionBlock> nested{guard(0, ds.size()), guard(0, half),
+                                               guard(half, ds.size()), guard(1, 2)};
+    const MiqpResult plain = solve_miqp(qp, ds, MiqpLimits{100000, std::nullopt});
+    for (const auto* blocks : {&flat, &nested}) {
+      const MiqpResult got = solve_miqp(qp, ds, MiqpLimits{100000, std::nullopt}, *blocks);
+      ASSERT_EQ(got.feasible, plain.feasible) << "trial " << trial;
+      EXPECT_EQ(got.nodes, plain.nodes) << "trial " << trial;
+      if (!got.feasible) continue;
+      EXPECT_EQ(got.solution.objective, plain.solution.objective) << "trial " << trial;
+      EXPECT_EQ(got.proven_optimal, plain.proven_optimal);
+    }
+    feasible += plain.feasible;
+  }
+  EXPECT_GT(feasible, 30);
+  DiagonalQp qp = random_qp(rng, 2);
+  const std::vector<Disjunction> one(1, Disjunction{{random_constraint(rng, 2, 1)}});
+  EXPECT_THROW(solve_miqp(qp, one, MiqpLimits{}, {DisjunctionBlock{0, 2, {}}}),
+               std::invalid_argument);
+  EXPECT_THROW(solve_miqp(qp, one, MiqpLimits{}, {DisjunctionBlock{1, 1, {}}}),
+               std::invalid_argument);
+}
+
+// The skipping is real: a guard that holds where its disjunctions do not (a broken promise)
+// makes the search accept a point that breaks them.
+TEST(Miqp, AGuardThatHoldsSkipsItsBlock) {
+  const auto [qp, ds] = squares(1);  // the point (0.1, 0.1) must leave the unit square
+  const MiqpResult honest = solve_miqp(qp, ds, 1000);
+  ASSERT_TRUE(honest.proven_optimal);
+  EXPECT_GT(honest.solution.objective, 0.5);
+  const DisjunctionBlock broken{0, 1, {LinearConstraint(Eigen::Vector2d(1, 0), -100)}};
+  const MiqpResult fooled = solve_miqp(qp, ds, MiqpLimits{}, {broken});
+  ASSERT_TRUE(fooled.proven_optimal);
+  EXPECT_NEAR(fooled.solution.objective, 0, 1e-12);  // the target, inside the square
 }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -137,15 +138,55 @@ Eigen::Index var(std::size_t group, int which) {
 LinearConstraint constraint(Eigen::Index n,
                             std::initializer_list<std::pair<Eigen::Index, double>> terms,
                             double rhs) {
-  LinearConstraint c{Eigen::VectorXd::Zero(n), rhs};
-  for (const auto& [i, v] : terms) c.a(i) += v;
+  // Sorted by index, repeats summed, then appended in order: no reallocation.
+  std::array<std::pair<Eigen::Index, double>, 8> sorted;
+  std::size_t count = 0;
+  for (const auto& [i, v] : terms) {
+    std::size_t at = 0;
+    while (at < count && sorted[at].first < i) ++at;
+    if (at < count && sorted[at].first == i) {
+      sorted[at].second += v;
+      continue;
+    }
+    if (count == sorted.size()) throw std::logic_error("constraint: too many terms");
+    std::move_backward(sorted.begin() + at, sorted.begin() + count, sorted.begin() + count + 1);
+    sorted[at] = {i, v};
+    ++count;
+  }
+  LinearConstraint c;
+  c.a.resize(n);
+  c.a.reserve(static_cast<Eigen::Index>(count));
+  for (std::size_t k = 0; k < count; ++k) c.a.insertBack(sorted[k].first) = sorted[k].second;
+  c.b = rhs;
   return c;
 }
 
 struct JointProblem {
   DiagonalQp qp;
   std::vector<Disjunction> disjunctions;
+  std::vector<DisjunctionBlock> blocks;  // a group's points against one obstacle
 };
+
+// The four ways the points of group k in `extent` (centred pattern units) keep `gap` clear of
+// the fixed box `box`.
+Disjunction clear_of(Eigen::Index n, const Box& extent, std::size_t k, const Box& box,
+                     double gap) {
+  Disjunction d;
+  for (int axis = 0; axis < 2; ++axis) {
+    const Eigen::Index a = var(k, 0), c = var(k, 1 + axis);
+    d.options.push_back(constraint(n, {{a, -extent.max(axis)}, {c, -1}}, gap - box.min(axis)));
+    d.options.push_back(constraint(n, {{a, extent.min(axis)}, {c, 1}}, box.max(axis) + gap));
+  }
+  return d;
+}
+Disjunction clear_of(Eigen::Index n, const GroupModel& g, std::size_t k, const Box& box,
+                     double gap) {
+  return clear_of(n, g.extent, k, box, gap);
+}
+
+// Points per block of obstacle disjunctions inside a letter's (consecutive glyph points lie
+// close together, so a letter around an obstacle checks only the runs near it).
+constexpr std::size_t kPointsPerBlock = 10;
 
 // Objective, separation bound (17), workspace (18) and obstacle disjunctions (16) for the given
 // groups in one joint vector.
@@ -157,6 +198,11 @@ JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings&
   const double r = settings.radius;
   const Box& ws = settings.workspace;
   const int sides = settings.obstacle_model.sides;
+  std::vector<Vec2> normals;  // of the polygon's edges
+  for (int e = 0; e < sides; ++e) {
+    const double angle = 2 * std::numbers::pi * e / sides;
+    normals.emplace_back(std::cos(angle), std::sin(angle));
+  }
   for (std::size_t k = 0; k < groups.size(); ++k) {
     const GroupModel& g = groups[k];
     const double count = static_cast<double>(g.centred.size());
@@ -177,15 +223,29 @@ JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings&
       // Outside the regular polygon circumscribed about the disk of radius r + r_o: on the far
       // side of at least one edge. sides == 4 is the paper's square (16).
       const double reach = settings.avoid() + o.radius;
+      // Guards of blocks: points whose box is clear of the polygon's bounding box are outside
+      // it. The vertices are at the angles half way between the edge normals.
+      Vec2 half(0, 0);
+      for (int e = 0; e < sides; ++e) {
+        const double angle = std::numbers::pi * (2 * e + 1) / sides;
+        half = half.cwiseMax(Vec2(std::abs(std::cos(angle)), std::abs(std::sin(angle))));
+      }
+      half *= reach / std::cos(std::numbers::pi / sides);
+      const Box around{o.center - half, o.center + half};
+      const std::size_t first = jp.disjunctions.size(), count = g.centred.size();
+      if (count > 0) jp.blocks.push_back({first, first + count, clear_of(n, g, k, around, 0).options});
+      for (std::size_t i = 0; count > kPointsPerBlock && i < count; i += kPointsPerBlock) {
+        const std::size_t end = std::min(count, i + kPointsPerBlock);
+        const Box run = bounding_box(std::vector<Vec2>(g.centred.begin() + i, g.centred.begin() + end));
+        jp.blocks.push_back({first + i, first + end, clear_of(n, run, k, around, 0).options});
+      }
       for (const Vec2& s : g.centred) {
         Disjunction d;
-        for (int e = 0; e < sides; ++e) {
-          const double angle = 2 * std::numbers::pi * e / sides;
-          const Vec2 normal(std::cos(angle), std::sin(angle));
+        d.options.reserve(normals.size());
+        for (const Vec2& normal : normals)
           d.options.push_back(constraint(n,
                                          {{a, normal.dot(s)}, {cx, normal.x()}, {cy, normal.y()}},
                                          reach + normal.dot(o.center)));
-        }
         jp.disjunctions.push_back(std::move(d));
       }
     }
@@ -248,7 +308,7 @@ struct JointResult {
 JointResult solve_joint(const std::vector<GroupModel>& groups, const JointProblem& jp,
                         const MiqpLimits& limits) {
   JointResult out;
-  out.miqp = solve_miqp(jp.qp, jp.disjunctions, limits);
+  out.miqp = solve_miqp(jp.qp, jp.disjunctions, limits, jp.blocks);
   if (out.miqp.feasible)
     for (std::size_t k = 0; k < groups.size(); ++k)
       out.placed.push_back(place(groups[k], out.miqp.solution.x, k, out.miqp));
@@ -262,18 +322,6 @@ Disjunction apart(Eigen::Index n, const std::vector<GroupModel>& groups, std::si
   for (int axis = 0; axis < 2; ++axis) {
     d.options.push_back(before(n, groups, a, b, axis, gap));
     d.options.push_back(before(n, groups, b, a, axis, gap));
-  }
-  return d;
-}
-
-// The four ways group k of a joint problem keeps `gap` clear of the fixed box `box`.
-Disjunction clear_of(Eigen::Index n, const GroupModel& g, std::size_t k, const Box& box,
-                     double gap) {
-  Disjunction d;
-  for (int axis = 0; axis < 2; ++axis) {
-    const Eigen::Index a = var(k, 0), c = var(k, 1 + axis);
-    d.options.push_back(constraint(n, {{a, -g.extent.max(axis)}, {c, -1}}, gap - box.min(axis)));
-    d.options.push_back(constraint(n, {{a, g.extent.min(axis)}, {c, 1}}, box.max(axis) + gap));
   }
   return d;
 }

@@ -32,18 +32,20 @@ class ConstraintPool {
   // Index of the added constraint, or kAlwaysTrue / kNeverTrue for a zero row.
   static constexpr int kAlwaysTrue = -1, kNeverTrue = -2;
   int add(const LinearConstraint& c) {
-    const Eigen::VectorXd scaled = (c.a.array() * inv_sqrt_w_).matrix();
-    const double norm = scaled.norm();
+    double norm = 0;
+    for (Eigen::SparseVector<double>::InnerIterator it(c.a); it; ++it)
+      norm += std::pow(it.value() * inv_sqrt_w_(it.index()), 2);
+    norm = std::sqrt(norm);
     const double rhs = c.b - c.a.dot(qp_.target);
     if (!std::isfinite(rhs) || !std::isfinite(norm))
       throw std::invalid_argument("QP constraint is not finite");
     if (norm == 0) return rhs > kFeasibilityTolerance ? kNeverTrue : kAlwaysTrue;
     // Kept sparse: the search evaluates options of every disjunction at every node, and each
-    // touches a few of many variables.
-    for (Eigen::Index i = 0; i < scaled.size(); ++i)
-      if (scaled(i) != 0) {
-        index_.push_back(static_cast<int>(i));
-        value_.push_back(scaled(i) / norm);
+    // touches a few of many variables. (The indices of a sparse vector ascend.)
+    for (Eigen::SparseVector<double>::InnerIterator it(c.a); it; ++it)
+      if (const double scaled = it.value() * inv_sqrt_w_(it.index()); scaled != 0) {
+        index_.push_back(static_cast<int>(it.index()));
+        value_.push_back(scaled / norm);
       }
     start_.push_back(index_.size());
     h_.push_back(rhs / norm);
@@ -55,6 +57,11 @@ class ConstraintPool {
     for (std::size_t e = start_[i]; e < start_[i + 1]; ++e) sum += value_[e] * y(index_[e]);
     return sum;
   }
+  // out -= scale * g_k
+  void subtract(int k, double scale, Eigen::VectorXd& out) const {
+    const auto i = static_cast<std::size_t>(k);
+    for (std::size_t e = start_[i]; e < start_[i + 1]; ++e) out(index_[e]) -= scale * value_[e];
+  }
   Eigen::VectorXd g(int k) const {
     const auto i = static_cast<std::size_t>(k);
     Eigen::VectorXd out = Eigen::VectorXd::Zero(dim());
@@ -62,6 +69,23 @@ class ConstraintPool {
     return out;
   }
   double h(int k) const { return h_[static_cast<std::size_t>(k)]; }
+  // g_j . g_k, from the sparse rows (their indices ascend).
+  double dot(int j, int k) const {
+    std::size_t a = start_[static_cast<std::size_t>(j)], b = start_[static_cast<std::size_t>(k)];
+    const std::size_t a_end = start_[static_cast<std::size_t>(j) + 1],
+                      b_end = start_[static_cast<std::size_t>(k) + 1];
+    double sum = 0;
+    while (a < a_end && b < b_end) {
+      if (index_[a] < index_[b]) {
+        ++a;
+      } else if (index_[b] < index_[a]) {
+        ++b;
+      } else {
+        sum += value_[a++] * value_[b++];
+      }
+    }
+    return sum;
+  }
   Eigen::VectorXd to_x(const Eigen::VectorXd& y) const {
     return qp_.target + (y.array() * inv_sqrt_w_).matrix();
   }
@@ -78,6 +102,54 @@ class ConstraintPool {
   std::vector<double> h_;
 };
 
+// The Cholesky factor L (lower triangular, G = L L^T) of the Gram matrix G of the active
+// constraints' normals, updated as they enter and leave: O(k^2) a step instead of O(k^3).
+class GramFactor {
+ public:
+  explicit GramFactor(Eigen::Index n) : l_(n, n) {}
+  Eigen::Index size() const { return k_; }
+  void clear() { k_ = 0; }
+  // L^-1 b and L^-T b.
+  Eigen::VectorXd forward(const Eigen::VectorXd& b) const {
+    return l_.topLeftCorner(k_, k_).triangularView<Eigen::Lower>().solve(b);
+  }
+  Eigen::VectorXd backward(const Eigen::VectorXd& b) const {
+    return l_.topLeftCorner(k_, k_).transpose().triangularView<Eigen::Upper>().solve(b);
+  }
+  // A new last normal g with L^-1 (N^T g) = l and |g - N G^-1 N^T g| = d.
+  void add(const Eigen::VectorXd& l, double d) {
+    if (k_ == l_.rows()) l_.conservativeResize(k_ + 1, k_ + 1);
+    l_.row(k_).head(k_) = l.transpose();
+    l_(k_, k_) = d;
+    ++k_;
+  }
+  // Without normal j: its row goes, and Givens rotations of the columns restore the triangle.
+  void drop(Eigen::Index j) {
+    const Eigen::Index below = k_ - j - 1;
+    if (below > 0) l_.block(j, 0, below, k_) = l_.block(j + 1, 0, below, k_).eval();
+    for (Eigen::Index c = j; c + 1 < k_; ++c) {
+      const double a = l_(c, c), b = l_(c, c + 1), rho = std::hypot(a, b);
+      if (rho == 0) continue;
+      const double cs = a / rho, sn = b / rho;
+      for (Eigen::Index i = c; i + 1 < k_; ++i) {
+        const double x = l_(i, c), y = l_(i, c + 1);
+        l_(i, c) = cs * x + sn * y;
+        l_(i, c + 1) = -sn * x + cs * y;
+      }
+    }
+    --k_;
+  }
+
+ private:
+  Eigen::MatrixXd l_;
+  Eigen::Index k_ = 0;
+};
+
+// The dive's budget in nodes (an eighth of solver.max_nodes if less): enough for the first
+// solution of every benchmark that has one near the root (100 to 300 nodes), and no more, as
+// where it needs more it rarely finds one (20 letters among 12 obstacles: none in 25,000).
+constexpr long kDiveNodes = 1000;
+
 // A dual feasible point: y with the active constraints and their multipliers.
 struct DualState {
   Eigen::VectorXd y;
@@ -85,19 +157,36 @@ struct DualState {
   std::vector<double> u;
 };
 
+// `factor` becomes that of the active set of `s`, from scratch (in its own storage).
+void factor_of(const ConstraintPool& pool, const DualState& s, GramFactor& factor) {
+  factor.clear();
+  for (std::size_t j = 0; j < s.active.size(); ++j) {
+    Eigen::VectorXd dots(static_cast<Eigen::Index>(j));
+    for (std::size_t i = 0; i < j; ++i)
+      dots(static_cast<Eigen::Index>(i)) = pool.dot(s.active[i], s.active[j]);
+    const Eigen::VectorXd l = factor.forward(dots);
+    factor.add(l, std::sqrt(std::max(pool.dot(s.active[j], s.active[j]) - l.squaredNorm(), 1e-300)));
+  }
+}
+
 // Goldfarb-Idnani with the identity Hessian: from a dual feasible state, add the most violated
 // constraint of `set` at a time, dropping active ones whose multiplier would turn negative.
 // Infeasibility shows up as a direction in which the dual grows without bound.
 // With a deadline that passes it gives up and returns false.
+// `known`, if given, is the factor of s.active, and is updated with it (the children of a node
+// start from copies of their parent's, in storage reused from child to child).
 bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualState& s,
-               std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt) {
+               std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt,
+               GramFactor* known = nullptr) {
   const Eigen::Index n = pool.dim();
   const long max_iterations = 50 * static_cast<long>(set.size() + n) + 100;
   long iterations = 0;
-  // The active constraints' normals as columns, kept in step with s.active.
-  Eigen::MatrixXd nm(n, static_cast<Eigen::Index>(s.active.size()));
-  for (std::size_t j = 0; j < s.active.size(); ++j)
-    nm.col(static_cast<Eigen::Index>(j)) = pool.g(s.active[j]);
+  // The Cholesky factor of the active normals' Gram matrix, kept in step with s.active, and
+  // every product with the normals from their sparse rows (forming and factoring the matrix
+  // densely at each step was most of the search's time).
+  GramFactor own(known ? 0 : n);
+  if (!known) factor_of(pool, s, own);
+  GramFactor& factor = known ? *known : own;
   while (true) {
     if (deadline && std::chrono::steady_clock::now() >= *deadline) return false;
     int p = -1;
@@ -111,16 +200,18 @@ bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualStat
     }
     if (p < 0) return true;
     const Eigen::VectorXd np = pool.g(p);
+    Eigen::VectorXd np_dots(static_cast<Eigen::Index>(s.active.size()));  // nm^T np
+    for (std::size_t j = 0; j < s.active.size(); ++j)
+      np_dots(static_cast<Eigen::Index>(j)) = pool.dot(s.active[j], p);
     double up = 0;
     while (true) {
       if (++iterations > max_iterations) throw std::runtime_error("QP solver did not converge");
       const auto k = static_cast<Eigen::Index>(s.active.size());
       Eigen::VectorXd z = np;
-      Eigen::VectorXd r(k);
-      if (k > 0) {
-        r = (nm.transpose() * nm).ldlt().solve(nm.transpose() * np);
-        z.noalias() -= nm * r;
-      }
+      const Eigen::VectorXd l = factor.forward(np_dots);
+      const Eigen::VectorXd r = factor.backward(l);  // the Gram matrix's solve of nm^T np
+      for (Eigen::Index j = 0; j < k; ++j)
+        pool.subtract(s.active[static_cast<std::size_t>(j)], r(j), z);
       double t1 = std::numeric_limits<double>::infinity();
       Eigen::Index drop = -1;
       for (Eigen::Index j = 0; j < k; ++j) {
@@ -141,14 +232,15 @@ bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualStat
       if (t2 <= t1) {
         s.active.push_back(p);
         s.u.push_back(up);
-        nm.conservativeResize(n, k + 1);
-        nm.col(k) = np;
+        factor.add(l, std::sqrt(zz));  // |z|^2 = |np|^2 - |l|^2, without the cancellation
         break;
       }
       s.active.erase(s.active.begin() + drop);
       s.u.erase(s.u.begin() + drop);
-      if (drop + 1 < k) nm.middleCols(drop, k - drop - 1) = nm.rightCols(k - drop - 1).eval();
-      nm.conservativeResize(n, k - 1);
+      factor.drop(drop);
+      const Eigen::Index tail = k - drop - 1;
+      if (tail > 0) np_dots.segment(drop, tail) = np_dots.tail(tail).eval();
+      np_dots.conservativeResize(k - 1);
     }
   }
 }
@@ -194,6 +286,8 @@ struct Node {
   long id;
   std::vector<int> set;  // pool indices of the constraints in force
   DualState state;
+  long branch = kUnknown;  // the disjunction to branch on (-1: feasible), once known
+  static constexpr long kUnknown = -2;
 };
 
 struct WorseBound {
@@ -209,12 +303,37 @@ struct PooledDisjunction {
   bool always = false;
 };
 
+// Blocks of disjunctions in the pool, ordered by first disjunction and the wider first (so
+// that an outer block is tried before the blocks inside it). A block is skipped when one of
+// its guard options holds with a margin, so that rounding cannot skip a violated disjunction.
+struct PooledBlocks {
+  std::vector<std::size_t> first, last;
+  std::vector<std::vector<int>> guard;
+  bool holds(const ConstraintPool& pool, std::size_t b, const Eigen::VectorXd& y) const {
+    for (int k : guard[b])
+      if (pool.slack(k, y) >= 1e3 * kFeasibilityTolerance) return true;
+    return false;
+  }
+};
+
 // Index of the disjunction y violates most, or -1 if y satisfies them all.
 long most_violated(const ConstraintPool& pool, const std::vector<PooledDisjunction>& ds,
-                   const Eigen::VectorXd& y) {
+                   const PooledBlocks& blocks, const Eigen::VectorXd& y) {
   long best = -1;
   double worst = 10 * kFeasibilityTolerance;
+  std::size_t b = 0;  // the next block to consider
   for (std::size_t d = 0; d < ds.size(); ++d) {
+    bool skip = false;
+    for (; b < blocks.first.size() && blocks.first[b] <= d; ++b)
+      if (blocks.first[b] == d && blocks.holds(pool, b, y)) {
+        d = blocks.last[b] - 1;
+        skip = true;
+        break;
+      }
+    if (skip) {
+      while (b < blocks.first.size() && blocks.first[b] <= d) ++b;  // inside the skipped one
+      continue;
+    }
     if (ds[d].always) continue;
     double least = std::numeric_limits<double>::infinity();
     for (int k : ds[d].options) {
@@ -232,7 +351,7 @@ long most_violated(const ConstraintPool& pool, const std::vector<PooledDisjuncti
 }  // namespace
 
 MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disjunctions,
-                      const MiqpLimits& limits) {
+                      const MiqpLimits& limits, const std::vector<DisjunctionBlock>& blocks) {
   if ((qp.weight.array() <= 0).any()) throw std::invalid_argument("QP weights must be positive");
   MiqpResult result;
   ConstraintPool pool(qp);
@@ -247,6 +366,27 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     }
     if (!pooled[d].always && pooled[d].options.empty()) return result;  // nothing can hold
   }
+  std::vector<const DisjunctionBlock*> sorted;
+  for (const DisjunctionBlock& b : blocks) {
+    if (b.first >= b.last || b.last > disjunctions.size())
+      throw std::invalid_argument("a disjunction block must be non-empty and in range");
+    sorted.push_back(&b);
+  }
+  std::stable_sort(sorted.begin(), sorted.end(), [](const auto* a, const auto* b) {
+    return a->first < b->first || (a->first == b->first && a->last > b->last);
+  });
+  PooledBlocks guarded;
+  for (const DisjunctionBlock* b : sorted) {
+    std::vector<int> guard;
+    for (const auto& option : b->guard)
+      if (const int k = pool.add(option); k >= 0) guard.push_back(k);
+    guarded.first.push_back(b->first);
+    guarded.last.push_back(b->last);
+    guarded.guard.push_back(std::move(guard));
+  }
+  auto violated = [&](const Eigen::VectorXd& y) {
+    return most_violated(pool, pooled, guarded, y);
+  };
   auto objective = [&](const DualState& s) { return s.y.squaredNorm() + qp.constant; };
 
   std::priority_queue<Node, std::vector<Node>, WorseBound> open;
@@ -265,10 +405,12 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     return !std::isfinite(incumbent) || bound < incumbent - 1e-12 * std::abs(incumbent);
   };
   // A child of `parent` with option k in force; none if infeasible or not below the incumbent.
+  GramFactor parent_factor(qp.weight.size()), work(qp.weight.size());
   auto child_of = [&](const Node& parent, int k) -> std::optional<Node> {
     Node child{0, next_id++, parent.set, parent.state};
     child.set.push_back(k);
-    if (!solve_ldp(pool, child.set, child.state)) return std::nullopt;
+    work = parent_factor;  // same size: no allocation
+    if (!solve_ldp(pool, child.set, child.state, std::nullopt, &work)) return std::nullopt;
     child.bound = objective(child.state);
     if (!improves(child.bound)) return std::nullopt;
     return child;
@@ -289,7 +431,7 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
   // 12-obstacle benchmark miss a limit it met without). It does not change the optimum: the
   // best-first search below covers the whole tree.
   if (!open.empty()) {
-    const long dive_nodes = std::max(1L, limits.max_nodes / 8);
+    const long dive_nodes = std::max(1L, std::min(limits.max_nodes / 8, kDiveNodes));
     const auto now = std::chrono::steady_clock::now();
     const auto dive_end = limits.deadline ? now + (*limits.deadline - now) / 8
                                           : std::chrono::steady_clock::time_point::max();
@@ -299,7 +441,7 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
       Node cur = std::move(stack.back());
       stack.pop_back();
       if (!improves(cur.bound)) continue;
-      const long d = most_violated(pool, pooled, cur.state.y);
+      const long d = violated(cur.state.y);
       if (d < 0) {
         incumbent = cur.bound;
         best = cur.state;
@@ -307,6 +449,7 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
         break;
       }
       std::vector<Node> children;
+      factor_of(pool, cur.state, parent_factor);
       for (int k : pooled[static_cast<std::size_t>(d)].options) {
         ++result.nodes;
         if (auto child = child_of(cur, k)) children.push_back(std::move(*child));
@@ -318,11 +461,12 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
   }
 
   while (!open.empty()) {
-    Node node = open.top();
+    // Best first: when the least open bound reaches the incumbent, so has every other one.
+    if (!improves(open.top().bound)) break;
+    Node node = std::move(const_cast<Node&>(open.top()));  // popped next: moving it is safe
     open.pop();
     ++result.nodes;
-    if (!improves(node.bound)) continue;
-    const long d = most_violated(pool, pooled, node.state.y);
+    const long d = node.branch == Node::kUnknown ? violated(node.state.y) : node.branch;
     // Best first: no open node can do better than this feasible one.
     if (d < 0) return finish(node.state, true);
     const bool out_of_nodes = result.nodes >= limits.max_nodes;
@@ -334,10 +478,12 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
       result.lower_bound = node.bound;  // best first: the least bound still open
       break;
     }
+    factor_of(pool, node.state, parent_factor);
     for (int k : pooled[static_cast<std::size_t>(d)].options) {
       auto child = child_of(node, k);
       if (!child) continue;
-      if (most_violated(pool, pooled, child->state.y) < 0) {
+      child->branch = violated(child->state.y);
+      if (child->branch < 0) {
         incumbent = child->bound;
         best = child->state;
         found = true;

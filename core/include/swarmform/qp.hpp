@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 #include <chrono>
 #include <limits>
 #include <optional>
@@ -11,10 +12,16 @@
 
 namespace swarmform {
 
-// a . x >= b
+// a . x >= b. Sparse: the layout search has tens of thousands, each over a few variables of
+// one or two letters.
 struct LinearConstraint {
-  Eigen::VectorXd a;
+  Eigen::SparseVector<double> a;
   double b = 0;
+  LinearConstraint() = default;
+  LinearConstraint(Eigen::SparseVector<double> coefficients, double rhs)
+      : a(std::move(coefficients)), b(rhs) {}
+  LinearConstraint(const Eigen::VectorXd& coefficients, double rhs)
+      : a(coefficients.sparseView()), b(rhs) {}
 };
 
 // minimize  sum_i weight[i] * (x[i] - target[i])^2 + constant   subject to constraints.
@@ -66,10 +73,18 @@ struct MiqpLimits {
   double cutoff = std::numeric_limits<double>::infinity();
 };
 
+// A promise that speeds up the search and changes nothing else: whenever one of `guard` holds,
+// every disjunction with index in [first, last) holds too (a letter far from an obstacle keeps
+// all its points clear of it). The search then skips the block instead of checking each one.
+// Blocks may nest (a letter, and runs of its points).
+struct DisjunctionBlock {
+  std::size_t first = 0, last = 0;
+  std::vector<LinearConstraint> guard;
+};
 // Global optimum of the QP under every disjunction, by best-first branch and bound: each node
 // solves the QP with the options chosen so far; the most violated disjunction is branched on.
 MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disjunctions,
-                      const MiqpLimits& limits);
+                      const MiqpLimits& limits, const std::vector<DisjunctionBlock>& blocks = {});
 inline MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disjunctions,
                              long max_nodes) {
   return solve_miqp(qp, disjunctions, MiqpLimits{max_nodes, std::nullopt});

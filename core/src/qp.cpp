@@ -109,15 +109,22 @@ class GramFactor {
   explicit GramFactor(Eigen::Index n) : l_(n, n) {}
   Eigen::Index size() const { return k_; }
   void clear() { k_ = 0; }
-  // L^-1 b and L^-T b.
-  Eigen::VectorXd forward(const Eigen::VectorXd& b) const {
-    return l_.topLeftCorner(k_, k_).triangularView<Eigen::Lower>().solve(b);
+  // This becomes `other` (of the same dimension), copying only its triangle's columns in use.
+  void copy_from(const GramFactor& other) {
+    k_ = other.k_;
+    if (l_.rows() < k_) l_.resize(other.l_.rows(), other.l_.cols());
+    for (Eigen::Index c = 0; c < k_; ++c)
+      l_.col(c).segment(c, k_ - c) = other.l_.col(c).segment(c, k_ - c);
   }
-  Eigen::VectorXd backward(const Eigen::VectorXd& b) const {
-    return l_.topLeftCorner(k_, k_).transpose().triangularView<Eigen::Upper>().solve(b);
+  // b becomes L^-1 b, or L^-T b.
+  void forward(Eigen::Ref<Eigen::VectorXd> b) const {
+    l_.topLeftCorner(k_, k_).triangularView<Eigen::Lower>().solveInPlace(b);
+  }
+  void backward(Eigen::Ref<Eigen::VectorXd> b) const {
+    l_.topLeftCorner(k_, k_).transpose().triangularView<Eigen::Upper>().solveInPlace(b);
   }
   // A new last normal g with L^-1 (N^T g) = l and |g - N G^-1 N^T g| = d.
-  void add(const Eigen::VectorXd& l, double d) {
+  void add(const Eigen::Ref<const Eigen::VectorXd>& l, double d) {
     if (k_ == l_.rows()) l_.conservativeResize(k_ + 1, k_ + 1);
     l_.row(k_).head(k_) = l.transpose();
     l_(k_, k_) = d;
@@ -149,6 +156,8 @@ class GramFactor {
 // solution of every benchmark that has one near the root (100 to 300 nodes), and no more, as
 // where it needs more it rarely finds one (20 letters among 12 obstacles: none in 25,000).
 constexpr long kDiveNodes = 1000;
+// Open nodes checked for a solution when a limit stops the best-first search.
+constexpr long kLimitScan = 5000;
 
 // A dual feasible point: y with the active constraints and their multipliers.
 struct DualState {
@@ -160,12 +169,15 @@ struct DualState {
 // `factor` becomes that of the active set of `s`, from scratch (in its own storage).
 void factor_of(const ConstraintPool& pool, const DualState& s, GramFactor& factor) {
   factor.clear();
+  thread_local Eigen::VectorXd l;
+  if (l.size() < static_cast<Eigen::Index>(s.active.size())) l.resize(s.active.size());
   for (std::size_t j = 0; j < s.active.size(); ++j) {
-    Eigen::VectorXd dots(static_cast<Eigen::Index>(j));
+    const auto k = static_cast<Eigen::Index>(j);
     for (std::size_t i = 0; i < j; ++i)
-      dots(static_cast<Eigen::Index>(i)) = pool.dot(s.active[i], s.active[j]);
-    const Eigen::VectorXd l = factor.forward(dots);
-    factor.add(l, std::sqrt(std::max(pool.dot(s.active[j], s.active[j]) - l.squaredNorm(), 1e-300)));
+      l(static_cast<Eigen::Index>(i)) = pool.dot(s.active[i], s.active[j]);
+    factor.forward(l.head(k));
+    const double rest = pool.dot(s.active[j], s.active[j]) - l.head(k).squaredNorm();
+    factor.add(l.head(k), std::sqrt(std::max(rest, 1e-300)));
   }
 }
 
@@ -199,17 +211,23 @@ bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualStat
       }
     }
     if (p < 0) return true;
-    const Eigen::VectorXd np = pool.g(p);
-    Eigen::VectorXd np_dots(static_cast<Eigen::Index>(s.active.size()));  // nm^T np
-    for (std::size_t j = 0; j < s.active.size(); ++j)
+    // Scratch vectors of n + 1 (the active normals are independent, so at most n), used by
+    // their heads: no allocation per pivot.
+    thread_local Eigen::VectorXd np_dots, l, r, z;
+    for (Eigen::VectorXd* v : {&np_dots, &l, &r, &z})
+      if (v->size() < n + 1) v->resize(n + 1);
+    for (std::size_t j = 0; j < s.active.size(); ++j)  // N^T g_p
       np_dots(static_cast<Eigen::Index>(j)) = pool.dot(s.active[j], p);
     double up = 0;
     while (true) {
       if (++iterations > max_iterations) throw std::runtime_error("QP solver did not converge");
       const auto k = static_cast<Eigen::Index>(s.active.size());
-      Eigen::VectorXd z = np;
-      const Eigen::VectorXd l = factor.forward(np_dots);
-      const Eigen::VectorXd r = factor.backward(l);  // the Gram matrix's solve of nm^T np
+      l.head(k) = np_dots.head(k);
+      factor.forward(l.head(k));
+      r.head(k) = l.head(k);
+      factor.backward(r.head(k));  // the Gram matrix's solve of N^T g_p
+      z.head(n).setZero();
+      pool.subtract(p, -1, z);  // z = g_p - N r
       for (Eigen::Index j = 0; j < k; ++j)
         pool.subtract(s.active[static_cast<std::size_t>(j)], r(j), z);
       double t1 = std::numeric_limits<double>::infinity();
@@ -220,27 +238,25 @@ bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualStat
           drop = j;
         }
       }
-      const double zz = z.squaredNorm();
+      const double zz = z.head(n).squaredNorm();
       const bool primal_step = zz > 1e-20;
       if (!primal_step && drop < 0) return false;
       const double t2 =
           primal_step ? -pool.slack(p, s.y) / zz : std::numeric_limits<double>::infinity();
       const double t = std::min(t1, t2);
-      if (primal_step) s.y += t * z;
+      if (primal_step) s.y += t * z.head(n);
       for (Eigen::Index j = 0; j < k; ++j) s.u[j] = std::max(0.0, s.u[j] - t * r(j));
       up += t;
       if (t2 <= t1) {
         s.active.push_back(p);
         s.u.push_back(up);
-        factor.add(l, std::sqrt(zz));  // |z|^2 = |np|^2 - |l|^2, without the cancellation
+        factor.add(l.head(k), std::sqrt(zz));  // |z|^2 = |g_p|^2 - |l|^2, no cancellation
         break;
       }
       s.active.erase(s.active.begin() + drop);
       s.u.erase(s.u.begin() + drop);
       factor.drop(drop);
-      const Eigen::Index tail = k - drop - 1;
-      if (tail > 0) np_dots.segment(drop, tail) = np_dots.tail(tail).eval();
-      np_dots.conservativeResize(k - 1);
+      for (Eigen::Index j = drop; j + 1 < k; ++j) np_dots(j) = np_dots(j + 1);
     }
   }
 }
@@ -286,8 +302,6 @@ struct Node {
   long id;
   std::vector<int> set;  // pool indices of the constraints in force
   DualState state;
-  long branch = kUnknown;  // the disjunction to branch on (-1: feasible), once known
-  static constexpr long kUnknown = -2;
 };
 
 struct WorseBound {
@@ -409,7 +423,7 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
   auto child_of = [&](const Node& parent, int k) -> std::optional<Node> {
     Node child{0, next_id++, parent.set, parent.state};
     child.set.push_back(k);
-    work = parent_factor;  // same size: no allocation
+    work.copy_from(parent_factor);
     if (!solve_ldp(pool, child.set, child.state, std::nullopt, &work)) return std::nullopt;
     child.bound = objective(child.state);
     if (!improves(child.bound)) return std::nullopt;
@@ -466,7 +480,7 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     Node node = std::move(const_cast<Node&>(open.top()));  // popped next: moving it is safe
     open.pop();
     ++result.nodes;
-    const long d = node.branch == Node::kUnknown ? violated(node.state.y) : node.branch;
+    const long d = violated(node.state.y);
     // Best first: no open node can do better than this feasible one.
     if (d < 0) return finish(node.state, true);
     const bool out_of_nodes = result.nodes >= limits.max_nodes;
@@ -476,19 +490,25 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
       result.node_limit_reached = out_of_nodes;
       result.time_limit_reached = !out_of_nodes;
       result.lower_bound = node.bound;  // best first: the least bound still open
+      // Open nodes are checked for feasibility only when popped, so look at the first few
+      // still open, in bound order: the first feasible one is the best of them.
+      for (long look = 0; look < kLimitScan && !open.empty() && improves(open.top().bound);
+           ++look) {
+        if (violated(open.top().state.y) < 0) {
+          incumbent = open.top().bound;
+          best = open.top().state;
+          found = true;
+          break;
+        }
+        open.pop();
+      }
       break;
     }
     factor_of(pool, node.state, parent_factor);
     for (int k : pooled[static_cast<std::size_t>(d)].options) {
-      auto child = child_of(node, k);
-      if (!child) continue;
-      child->branch = violated(child->state.y);
-      if (child->branch < 0) {
-        incumbent = child->bound;
-        best = child->state;
-        found = true;
-      }
-      open.push(std::move(*child));
+      // Checked for feasibility when popped, not now: most children never are (three in
+      // four on the 12-obstacle benchmark), and the check is the search's largest cost.
+      if (auto child = child_of(node, k)) open.push(std::move(*child));
     }
   }
   // The tree is exhausted (infeasible unless an incumbent was found), or a limit was reached:

@@ -139,7 +139,12 @@ Vec2 nudge(const Vec2& preferred, std::size_t robot, int step, double max_speed)
 
 bool obstructed(const Vec2& velocity, const Vec2& preferred, const Vec2& chosen,
                 const OrcaParams& p) {
-  if (preferred.norm() <= 0.1 * p.max_speed) return false;  // arriving: slow is right
+  const double wanted = preferred.norm();
+  if (wanted <= 0.1 * p.max_speed) return false;  // arriving: slow is right
+  // The projection lies in the lens, so its dot with `preferred` is at most |preferred| times
+  // the lens's reach from the origin: most robots pass that test without the projection.
+  const double reach = std::min(p.max_speed, velocity.norm() + p.max_accel * p.dt);
+  if (chosen.dot(preferred) >= 0.5 * wanted * reach * (1 + 1e-12) + 1e-300) return false;
   const VelocityLens lens{Vec2::Zero(), p.max_speed, velocity, p.max_accel * p.dt};
   return chosen.dot(preferred) < 0.5 * lens.project(preferred).dot(preferred);
 }

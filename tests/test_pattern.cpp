@@ -406,3 +406,20 @@ TEST(PlacePatterns, TheTimeLimitEndsTheHeuristicToo) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
             4.0 * kSlowdown);
 }
+
+TEST(PlacePatterns, LettersFillingTheWorkspaceAreSolvedAsOneProvenSet) {
+  // Six squares that cover more than half of a small workspace even at their least scale:
+  // solved as one set from the start, to a proven optimum that keeps every rule.
+  PatternSettings st = crowded_world();
+  st.workspace = {{28, 28}, {32.5, 32.5}};
+  Rng rng(45);
+  const auto tasks = crowded_squares(6, rng);
+  const Layout layout = place_patterns(tasks, st);
+  EXPECT_EQ(layout.largest_component, 6);
+  EXPECT_TRUE(layout.proven_optimal);
+  for (std::size_t g = 0; g < tasks.size(); ++g) expect_valid(layout.groups[g], tasks[g], st);
+  expect_apart(layout, st.letter_gap);
+  double own = 0;
+  for (const auto& t : tasks) own += optimal_pattern(t, st).cost;
+  EXPECT_GE(layout.cost, own - 1e-9);
+}

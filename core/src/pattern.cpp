@@ -184,6 +184,10 @@ Disjunction clear_of(Eigen::Index n, const GroupModel& g, std::size_t k, const B
   return clear_of(n, g.extent, k, box, gap);
 }
 
+// From this share of the workspace covered by the letters at their least scale, a conflict
+// among them is solved with every letter at once (place_patterns).
+constexpr double kOneSetFill = 0.5;
+
 // Points per block of obstacle disjunctions inside a letter's (consecutive glyph points lie
 // close together, so a letter around an obstacle checks only the runs near it).
 constexpr std::size_t kPointsPerBlock = 10;
@@ -791,6 +795,17 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
   std::map<int, double> bound_of;                  // and its lower bound
   std::map<int, bool> proven_of;
   std::map<int, double> greedy_of;
+  // Letters that fill much of the workspace even at their least scale end in one conflict set
+  // (20 letters in 600 x 400: 76 %), so with conflicts at all, solve them as one from the
+  // start: the sets the merging would solve on the way there cost a third of the time. The
+  // result is the same (the global optimum of the whole joint problem).
+  double least_area = 0;
+  for (const auto& g : groups) {
+    const Vec2 size = g.alpha_min * g.extent.size() + Vec2::Constant(settings.letter_gap);
+    least_area += size.x() * size.y();
+  }
+  bool all_at_once = static_cast<int>(groups.size()) <= kExactComponentGroups &&
+                     least_area >= kOneSetFill * settings.workspace.size().prod();
   while (true) {
     bool merged = false;
     for (std::size_t i = 0; i < groups.size(); ++i)
@@ -804,6 +819,8 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
           merged = true;
         }
     if (!merged) break;
+    if (all_at_once) std::fill(component.begin(), component.end(), component[0]);
+    all_at_once = false;
     std::map<int, std::vector<std::size_t>> members;
     for (std::size_t g = 0; g < groups.size(); ++g) members[component[g]].push_back(g);
     for (const auto& [id, in] : members) {

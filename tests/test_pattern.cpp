@@ -423,3 +423,19 @@ TEST(PlacePatterns, LettersFillingTheWorkspaceAreSolvedAsOneProvenSet) {
   for (const auto& t : tasks) own += optimal_pattern(t, st).cost;
   EXPECT_GE(layout.cost, own - 1e-9);
 }
+
+TEST(PlacePatterns, ATightSetStoppedByANodeLimitStillGetsAValidLayout) {
+  // The squares of the test above among two obstacles, with the exact search cut off at 20
+  // nodes: the heuristics' layout keeps every rule and reports a bound below its cost.
+  PatternSettings st = crowded_world();
+  st.workspace = {{28, 28}, {32.5, 32.5}};
+  st.obstacles = {{{30.2, 30.2}, 0.1}, {{29, 31.8}, 0.1}};
+  st.max_nodes = 20;
+  Rng rng(45);
+  const auto tasks = crowded_squares(6, rng);
+  const Layout layout = place_patterns(tasks, st);
+  EXPECT_FALSE(layout.proven_optimal);
+  EXPECT_LE(layout.lower_bound, layout.cost);
+  for (std::size_t g = 0; g < tasks.size(); ++g) expect_valid(layout.groups[g], tasks[g], st);
+  expect_apart(layout, st.letter_gap);
+}

@@ -502,16 +502,20 @@ std::vector<PlacedPattern> arranged(const std::vector<GroupModel>& groups, const
   return placements(groups, sol->x);
 }
 
-// Every letter at its least scale, packed bottom-left around the obstacles (tallest first, or
-// in the order of their places in `start` by y, each then at the lowest, leftmost free spot
-// with a slight pull toward its own x), then the fixed-choice QP from there: a layout where a
-// greedy placement finds no room. The packed letters keep every rule (their boxes clear of
-// each other by the gap and of the square around each obstacle's polygon), so the QP is
-// feasible. Empty if the letters do not fit.
+// How `packed` orders the letters and picks a corner.
+enum class PackOrder { kByStartY, kTallest, kWidest, kLargest };
+enum class PackCorner { kBottomLeft, kLeftBottom, kNearest };
+
+// Every letter at its least scale, packed around the obstacles in the given order, each at the
+// free corner lowest then leftmost (or leftmost then lowest) with a slight pull toward its own
+// place in `start`; then the fixed-choice QP from there: a layout where a greedy placement
+// finds no room. A letter may surround an obstacle if each of its points is outside the
+// obstacle's polygon. The packed letters keep every rule, so the QP is feasible. Empty if the
+// letters do not fit.
 std::vector<PlacedPattern> packed(const std::vector<GroupModel>& groups, const JointProblem& jp,
                                   const std::vector<PlacedPattern>& start,
-                                  const PatternSettings& settings, bool tallest_first,
-                                  Clock::time_point deadline) {
+                                  const PatternSettings& settings, PackOrder order_by,
+                                  PackCorner corner_by, Clock::time_point deadline) {
   const double r = settings.radius, gap = settings.letter_gap;
   const Box& ws = settings.workspace;
   const double left = ws.min.x() + r, right = ws.max.x() - r;
@@ -521,31 +525,60 @@ std::vector<PlacedPattern> packed(const std::vector<GroupModel>& groups, const J
   std::vector<std::size_t> order(groups.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return tallest_first ? size(a).y() > size(b).y() : at(var(a, 2)) < at(var(b, 2));
+    switch (order_by) {
+      case PackOrder::kByStartY: return at(var(a, 2)) < at(var(b, 2));
+      case PackOrder::kTallest: return size(a).y() > size(b).y();
+      case PackOrder::kWidest: return size(a).x() > size(b).x();
+      case PackOrder::kLargest: return size(a).prod() > size(b).prod();
+    }
+    return false;
   });
-  // Boxes in the way: each obstacle's polygon fits in this square.
+  // Each obstacle's polygon: its edges' normals, its reach, and a square that holds it.
+  const int sides = settings.obstacle_model.sides;
+  std::vector<Vec2> normals;
+  for (int e = 0; e < sides; ++e) {
+    const double angle = 2 * std::numbers::pi * e / sides;
+    normals.emplace_back(std::cos(angle), std::sin(angle));
+  }
   std::vector<Box> blocked;
-  const double reach = 1 / std::cos(std::numbers::pi / settings.obstacle_model.sides);
+  const double corner_reach = 1 / std::cos(std::numbers::pi / sides);
   for (const Disk& o : settings.obstacles) {
-    const double half = (settings.avoid() + o.radius) * reach + 1e-9;
+    const double half = (settings.avoid() + o.radius) * corner_reach + 1e-9;
     blocked.push_back({o.center - Vec2(half, half), o.center + Vec2(half, half)});
   }
+  // Every point of letter k with its box's lower left corner at `c` outside the polygon of
+  // obstacle o (with a margin for rounding).
+  auto clear_of_obstacle = [&](std::size_t k, const Vec2& c, std::size_t o) {
+    const GroupModel& g = groups[k];
+    const Vec2 centre = c - g.alpha_min * g.extent.min;
+    const Disk& d = settings.obstacles[o];
+    const double reach = settings.avoid() + d.radius + 1e-7;
+    for (const Vec2& s : g.centred) {
+      const Vec2 q = centre + g.alpha_min * s - d.center;
+      bool outside = false;
+      for (const Vec2& n : normals) outside = outside || n.dot(q) >= reach;
+      if (!outside) return false;
+    }
+    return true;
+  };
   std::vector<Box> letters;
-  auto free = [&](const Box& b) {
+  auto free = [&](std::size_t k, const Box& b) {
     if (b.min.x() < left - 1e-9 || b.max.x() > right + 1e-9 || b.min.y() < bottom - 1e-9 ||
         b.max.y() > top + 1e-9)
       return false;
-    for (const Box& o : blocked)
-      if (gap_between(b, o) < 0) return false;
     for (const Box& l : letters)
       if (gap_between(b, l) < gap) return false;
+    for (std::size_t o = 0; o < blocked.size(); ++o)
+      if (gap_between(b, blocked[o]) < 0 && !clear_of_obstacle(k, b.min, o)) return false;
     return true;
   };
   Eigen::VectorXd x = at;
   for (std::size_t k : order) {
     const Vec2 s = size(k);
-    const double want = at(var(k, 1)) + groups[k].alpha_min * groups[k].extent.min.x();
-    std::vector<double> xs{left, std::clamp(want, left, std::max(left, right - s.x()))}, ys{bottom};
+    const Vec2 want(at(var(k, 1)) + groups[k].alpha_min * groups[k].extent.min.x(),
+                    at(var(k, 2)) + groups[k].alpha_min * groups[k].extent.min.y());
+    std::vector<double> xs{left, std::clamp(want.x(), left, std::max(left, right - s.x()))};
+    std::vector<double> ys{bottom, std::clamp(want.y(), bottom, std::max(bottom, top - s.y()))};
     for (const Box& l : letters) {
       xs.push_back(l.max.x() + gap + 1e-9);
       ys.push_back(l.max.y() + gap + 1e-9);
@@ -558,10 +591,12 @@ std::vector<PlacedPattern> packed(const std::vector<GroupModel>& groups, const J
     Vec2 corner;
     for (double y0 : ys)
       for (double x0 : xs) {
-        const double score = y0 + 1e-3 * std::abs(x0 - want);
+        const double score = corner_by == PackCorner::kBottomLeft  ? y0 + 1e-3 * std::abs(x0 - want.x())
+                             : corner_by == PackCorner::kLeftBottom ? x0 + 1e-3 * std::abs(y0 - want.y())
+                                                                    : (Vec2(x0, y0) - want).squaredNorm();
         if (score >= best) continue;
         const Box b{{x0, y0}, {x0 + s.x(), y0 + s.y()}};
-        if (free(b)) best = score, corner = b.min;
+        if (free(k, b)) best = score, corner = b.min;
       }
     if (!std::isfinite(best)) return {};
     letters.push_back({corner, corner + s});
@@ -572,6 +607,25 @@ std::vector<PlacedPattern> packed(const std::vector<GroupModel>& groups, const J
   const auto sol = fixed_choice_qp(jp, x, near_of(groups, x), deadline);
   if (!sol) return {};
   return placements(groups, sol->x);
+}
+
+// The cheapest of the packings in every order and with both corner rules, each from its
+// fixed-choice QP (empty if none fits).
+std::vector<PlacedPattern> best_packed(const std::vector<GroupModel>& groups,
+                                       const JointProblem& jp,
+                                       const std::vector<PlacedPattern>& start,
+                                       const PatternSettings& settings,
+                                       Clock::time_point deadline) {
+  std::vector<PlacedPattern> best;
+  for (PackOrder order : {PackOrder::kByStartY, PackOrder::kTallest, PackOrder::kWidest,
+                          PackOrder::kLargest})
+    for (PackCorner corner : {PackCorner::kBottomLeft, PackCorner::kLeftBottom, PackCorner::kNearest}) {
+      if (Clock::now() >= deadline) return best;
+      auto layout = packed(groups, jp, start, settings, order, corner, deadline);
+      if (!layout.empty() && (best.empty() || total_cost(layout) < total_cost(best)))
+        best = std::move(layout);
+    }
+  return best;
 }
 
 // Improves a feasible joint layout: the fixed-choice QP at the layout costs no more, so repeat
@@ -678,6 +732,10 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
   // current places, then polished.
   std::vector<PlacedPattern> greedy_layout = greedy(sub, settings, deadline);
   if (!greedy_layout.empty()) out.greedy_cost = total_cost(greedy_layout);
+  // Where the greedy placement finds no room, the packings first: they take milliseconds,
+  // and the greedy retries below may need all the time left.
+  std::vector<PlacedPattern> tight;
+  if (greedy_layout.empty()) tight = best_packed(sub, jp, current, settings, deadline);
   // Letters at their own scale take too much room: cap each at a share of the workspace.
   const double area = settings.workspace.size().x() * settings.workspace.size().y();
   for (double fill : {0.5, 0.3, 0.15}) {
@@ -691,8 +749,7 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
   };
   consider(std::move(greedy_layout));
   consider(std::move(exact));
-  if (start.empty()) consider(packed(sub, jp, current, settings, false, deadline));
-  if (start.empty()) consider(packed(sub, jp, current, settings, true, deadline));
+  consider(std::move(tight));
   if (start.empty() && limit.empty() && Clock::now() >= deadline)
     limit = fmt::format("solver.time_limit = {:g} s", settings.time_limit);
   if (start.empty())

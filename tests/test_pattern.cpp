@@ -184,8 +184,8 @@ TEST(OptimalPattern, ManyPointsAmongObstaclesKeepEveryGoalClear) {
     EXPECT_TRUE(pp.proven_optimal);
     const Box box = bounding_box(pp.goals);
     for (const Disk& o : st.obstacles)
-      straddled += (o.center.array() > box.min.array()).all() &&
-                   (o.center.array() < box.max.array()).all();
+      straddled +=
+          (o.center.array() > box.min.array()).all() && (o.center.array() < box.max.array()).all();
   }
   EXPECT_GT(straddled, 3);  // obstacles inside the letters' boxes, between their points
 }

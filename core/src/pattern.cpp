@@ -169,8 +169,7 @@ struct JointProblem {
 
 // The four ways the points of group k in `extent` (centred pattern units) keep `gap` clear of
 // the fixed box `box`.
-Disjunction clear_of(Eigen::Index n, const Box& extent, std::size_t k, const Box& box,
-                     double gap) {
+Disjunction clear_of(Eigen::Index n, const Box& extent, std::size_t k, const Box& box, double gap) {
   Disjunction d;
   for (int axis = 0; axis < 2; ++axis) {
     const Eigen::Index a = var(k, 0), c = var(k, 1 + axis);
@@ -192,6 +191,17 @@ constexpr double kOneSetFill = 0.5;
 // close together, so a letter around an obstacle checks only the runs near it).
 constexpr std::size_t kPointsPerBlock = 10;
 
+// The outward normals of the edges of the regular polygon with `sides` sides that the obstacle
+// model circumscribes about a disk (docs/method.md 2).
+std::vector<Vec2> edge_normals(int sides) {
+  std::vector<Vec2> normals;
+  for (int e = 0; e < sides; ++e) {
+    const double angle = 2 * std::numbers::pi * e / sides;
+    normals.emplace_back(std::cos(angle), std::sin(angle));
+  }
+  return normals;
+}
+
 // Objective, separation bound (17), workspace (18) and obstacle disjunctions (16) for the given
 // groups in one joint vector.
 JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings& settings) {
@@ -202,11 +212,7 @@ JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings&
   const double r = settings.radius;
   const Box& ws = settings.workspace;
   const int sides = settings.obstacle_model.sides;
-  std::vector<Vec2> normals;  // of the polygon's edges
-  for (int e = 0; e < sides; ++e) {
-    const double angle = 2 * std::numbers::pi * e / sides;
-    normals.emplace_back(std::cos(angle), std::sin(angle));
-  }
+  const std::vector<Vec2> normals = edge_normals(sides);
   for (std::size_t k = 0; k < groups.size(); ++k) {
     const GroupModel& g = groups[k];
     const double count = static_cast<double>(g.centred.size());
@@ -237,10 +243,12 @@ JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings&
       half *= reach / std::cos(std::numbers::pi / sides);
       const Box around{o.center - half, o.center + half};
       const std::size_t first = jp.disjunctions.size(), count = g.centred.size();
-      if (count > 0) jp.blocks.push_back({first, first + count, clear_of(n, g, k, around, 0).options});
+      if (count > 0)
+        jp.blocks.push_back({first, first + count, clear_of(n, g, k, around, 0).options});
       for (std::size_t i = 0; count > kPointsPerBlock && i < count; i += kPointsPerBlock) {
         const std::size_t end = std::min(count, i + kPointsPerBlock);
-        const Box run = bounding_box(std::vector<Vec2>(g.centred.begin() + i, g.centred.begin() + end));
+        const Box run =
+            bounding_box(std::vector<Vec2>(g.centred.begin() + i, g.centred.begin() + end));
         jp.blocks.push_back({first + i, first + end, clear_of(n, run, k, around, 0).options});
       }
       for (const Vec2& s : g.centred) {
@@ -507,11 +515,11 @@ enum class PackOrder { kByStartY, kTallest, kWidest, kLargest };
 enum class PackCorner { kBottomLeft, kLeftBottom, kNearest };
 
 // Every letter at its least scale, packed around the obstacles in the given order, each at the
-// free corner lowest then leftmost (or leftmost then lowest) with a slight pull toward its own
-// place in `start`; then the fixed-choice QP from there: a layout where a greedy placement
-// finds no room. A letter may surround an obstacle if each of its points is outside the
-// obstacle's polygon. The packed letters keep every rule, so the QP is feasible. Empty if the
-// letters do not fit.
+// free corner lowest then leftmost, leftmost then lowest (both with a slight pull toward its
+// own place in `start`), or nearest its own place; then the fixed-choice QP from there: a layout
+// where a greedy placement finds no room. A letter may surround an obstacle if each of its points
+// is outside the obstacle's polygon. The packed letters keep every rule, so the QP is feasible.
+// Empty if the letters do not fit.
 std::vector<PlacedPattern> packed(const std::vector<GroupModel>& groups, const JointProblem& jp,
                                   const std::vector<PlacedPattern>& start,
                                   const PatternSettings& settings, PackOrder order_by,
@@ -526,20 +534,20 @@ std::vector<PlacedPattern> packed(const std::vector<GroupModel>& groups, const J
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     switch (order_by) {
-      case PackOrder::kByStartY: return at(var(a, 2)) < at(var(b, 2));
-      case PackOrder::kTallest: return size(a).y() > size(b).y();
-      case PackOrder::kWidest: return size(a).x() > size(b).x();
-      case PackOrder::kLargest: return size(a).prod() > size(b).prod();
+      case PackOrder::kByStartY:
+        return at(var(a, 2)) < at(var(b, 2));
+      case PackOrder::kTallest:
+        return size(a).y() > size(b).y();
+      case PackOrder::kWidest:
+        return size(a).x() > size(b).x();
+      case PackOrder::kLargest:
+        return size(a).prod() > size(b).prod();
     }
     return false;
   });
   // Each obstacle's polygon: its edges' normals, its reach, and a square that holds it.
   const int sides = settings.obstacle_model.sides;
-  std::vector<Vec2> normals;
-  for (int e = 0; e < sides; ++e) {
-    const double angle = 2 * std::numbers::pi * e / sides;
-    normals.emplace_back(std::cos(angle), std::sin(angle));
-  }
+  const std::vector<Vec2> normals = edge_normals(sides);
   std::vector<Box> blocked;
   const double corner_reach = 1 / std::cos(std::numbers::pi / sides);
   for (const Disk& o : settings.obstacles) {
@@ -591,9 +599,10 @@ std::vector<PlacedPattern> packed(const std::vector<GroupModel>& groups, const J
     Vec2 corner;
     for (double y0 : ys)
       for (double x0 : xs) {
-        const double score = corner_by == PackCorner::kBottomLeft  ? y0 + 1e-3 * std::abs(x0 - want.x())
-                             : corner_by == PackCorner::kLeftBottom ? x0 + 1e-3 * std::abs(y0 - want.y())
-                                                                    : (Vec2(x0, y0) - want).squaredNorm();
+        const double score =
+            corner_by == PackCorner::kBottomLeft   ? y0 + 1e-3 * std::abs(x0 - want.x())
+            : corner_by == PackCorner::kLeftBottom ? x0 + 1e-3 * std::abs(y0 - want.y())
+                                                   : (Vec2(x0, y0) - want).squaredNorm();
         if (score >= best) continue;
         const Box b{{x0, y0}, {x0 + s.x(), y0 + s.y()}};
         if (free(k, b)) best = score, corner = b.min;
@@ -617,9 +626,10 @@ std::vector<PlacedPattern> best_packed(const std::vector<GroupModel>& groups,
                                        const PatternSettings& settings,
                                        Clock::time_point deadline) {
   std::vector<PlacedPattern> best;
-  for (PackOrder order : {PackOrder::kByStartY, PackOrder::kTallest, PackOrder::kWidest,
-                          PackOrder::kLargest})
-    for (PackCorner corner : {PackCorner::kBottomLeft, PackCorner::kLeftBottom, PackCorner::kNearest}) {
+  for (PackOrder order :
+       {PackOrder::kByStartY, PackOrder::kTallest, PackOrder::kWidest, PackOrder::kLargest})
+    for (PackCorner corner :
+         {PackCorner::kBottomLeft, PackCorner::kLeftBottom, PackCorner::kNearest}) {
       if (Clock::now() >= deadline) return best;
       auto layout = packed(groups, jp, start, settings, order, corner, deadline);
       if (!layout.empty() && (best.empty() || total_cost(layout) < total_cost(best)))

@@ -398,9 +398,7 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     guarded.last.push_back(b->last);
     guarded.guard.push_back(std::move(guard));
   }
-  auto violated = [&](const Eigen::VectorXd& y) {
-    return most_violated(pool, pooled, guarded, y);
-  };
+  auto violated = [&](const Eigen::VectorXd& y) { return most_violated(pool, pooled, guarded, y); };
   auto objective = [&](const DualState& s) { return s.y.squaredNorm() + qp.constant; };
 
   std::priority_queue<Node, std::vector<Node>, WorseBound> open;

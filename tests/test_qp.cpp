@@ -281,3 +281,19 @@ TEST(Miqp, AGuardThatHoldsSkipsItsBlock) {
   ASSERT_TRUE(fooled.proven_optimal);
   EXPECT_NEAR(fooled.solution.objective, 0, 1e-12);  // the target, inside the square
 }
+
+TEST(Miqp, TheOpenNodesMemoryBoundEndsTheSearchWithABound) {
+  const auto [qp, ds] = squares(4);
+  const auto full = solve_miqp(qp, ds, 100000);
+  ASSERT_TRUE(full.proven_optimal);
+  MiqpLimits tight;
+  tight.max_open_bytes = 1;  // whatever the root's children hold is too much
+  const auto limited = solve_miqp(qp, ds, tight);
+  EXPECT_TRUE(limited.memory_limit_reached);
+  EXPECT_TRUE(limited.limited());
+  EXPECT_FALSE(limited.proven_optimal);
+  EXPECT_LE(limited.lower_bound, full.solution.objective + 1e-12);
+  if (limited.feasible) {
+    EXPECT_GE(limited.solution.objective, full.solution.objective - 1e-12);
+  }
+}

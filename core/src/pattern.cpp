@@ -309,6 +309,11 @@ Clock::time_point deadline_of(const PatternSettings& settings) {
 // The limit that stopped a search without a feasible placement, for the message.
 std::string limit_reached(const MiqpResult& r, const PatternSettings& settings) {
   if (r.time_limit_reached) return fmt::format("solver.time_limit = {:g} s", settings.time_limit);
+  if (r.memory_limit_reached)
+    return fmt::format(
+        "its memory bound ({} MiB of open nodes; a lower solver.max_nodes or "
+        "solver.time_limit ends it sooner)",
+        MiqpLimits{}.max_open_bytes >> 20);
   return fmt::format("solver.max_nodes = {}", settings.max_nodes);
 }
 
@@ -366,7 +371,7 @@ PlacedPattern optimal_of(const GroupModel& model, const PatternSettings& setting
                          Clock::time_point deadline) {
   const std::vector<GroupModel> groups{model};
   const JointResult r = solve_joint(groups, build(groups, settings), limits_of(settings, deadline));
-  if (r.placed.empty() && (r.miqp.node_limit_reached || r.miqp.time_limit_reached))
+  if (r.placed.empty() && r.miqp.limited())
     throw InfeasibleError(fmt::format(
         "the pattern search for {} reached {} before it found a feasible placement; raise it",
         model.task->label, limit_reached(r.miqp, settings)));
@@ -731,7 +736,7 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
       return out;
     }
     exact = std::move(r.placed);  // a limit stopped it: the heuristic may do better
-    if (!r.miqp.node_limit_reached && !r.miqp.time_limit_reached)
+    if (!r.miqp.limited())
       throw InfeasibleError(fmt::format(
           "the patterns fit one by one but not together: no placement keeps every two of them "
           "{:.4g} apart inside the workspace",

@@ -182,16 +182,18 @@ void factor_of(const ConstraintPool& pool, const DualState& s, GramFactor& facto
 }
 
 // Goldfarb-Idnani with the identity Hessian: from a dual feasible state, add the most violated
-// constraint of `set` at a time, dropping active ones whose multiplier would turn negative.
+// constraint of `base` and `chosen` at a time, dropping active ones whose multiplier would
+// turn negative.
 // Infeasibility shows up as a direction in which the dual grows without bound.
 // With a deadline that passes it gives up and returns false.
 // `known`, if given, is the factor of s.active, and is updated with it (the children of a node
 // start from copies of their parent's, in storage reused from child to child).
-bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualState& s,
+bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& base,
+               const std::vector<int>& chosen, DualState& s,
                std::optional<std::chrono::steady_clock::time_point> deadline = std::nullopt,
                GramFactor* known = nullptr) {
   const Eigen::Index n = pool.dim();
-  const long max_iterations = 50 * static_cast<long>(set.size() + n) + 100;
+  const long max_iterations = 50 * static_cast<long>(base.size() + chosen.size() + n) + 100;
   long iterations = 0;
   // The Cholesky factor of the active normals' Gram matrix, kept in step with s.active, and
   // every product with the normals from their sparse rows (forming and factoring the matrix
@@ -203,13 +205,14 @@ bool solve_ldp(const ConstraintPool& pool, const std::vector<int>& set, DualStat
     if (deadline && std::chrono::steady_clock::now() >= *deadline) return false;
     int p = -1;
     double worst = -kFeasibilityTolerance;
-    for (int k : set) {
-      const double slack = pool.slack(k, s.y);
-      if (slack < worst && std::find(s.active.begin(), s.active.end(), k) == s.active.end()) {
-        worst = slack;
-        p = k;
+    for (const auto* set : {&base, &chosen})
+      for (int k : *set) {
+        const double slack = pool.slack(k, s.y);
+        if (slack < worst && std::find(s.active.begin(), s.active.end(), k) == s.active.end()) {
+          worst = slack;
+          p = k;
+        }
       }
-    }
     if (p < 0) return true;
     // Scratch vectors of n + 1 (the active normals are independent, so at most n), used by
     // their heads: no allocation per pivot.
@@ -288,7 +291,7 @@ std::optional<QpSolution> solve_qp(const DiagonalQp& qp,
     if (k >= 0) set->push_back(k);
   }
   DualState s{Eigen::VectorXd::Zero(qp.weight.size()), {}, {}};
-  if (!solve_ldp(pool, *set, s, deadline)) return std::nullopt;
+  if (!solve_ldp(pool, *set, {}, s, deadline)) return std::nullopt;
   QpSolution out;
   out.x = pool.to_x(s.y);
   out.objective = qp.objective(out.x);
@@ -300,7 +303,7 @@ namespace {
 struct Node {
   double bound;
   long id;
-  std::vector<int> set;  // pool indices of the constraints in force
+  std::vector<int> chosen;  // pool indices of the options in force (with the QP's own)
   DualState state;
 };
 
@@ -402,11 +405,18 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
   auto objective = [&](const DualState& s) { return s.y.squaredNorm() + qp.constant; };
 
   std::priority_queue<Node, std::vector<Node>, WorseBound> open;
+  std::size_t open_bytes = 0;  // held by the open nodes, roughly
+  auto bytes_of = [](const Node& node) {
+    return sizeof(Node) + node.chosen.capacity() * sizeof(int) +
+           static_cast<std::size_t>(node.state.y.size()) * sizeof(double) +
+           node.state.active.capacity() * sizeof(int) + node.state.u.capacity() * sizeof(double);
+  };
   long next_id = 0;
   {
-    Node root{0, next_id++, *base, DualState{Eigen::VectorXd::Zero(qp.weight.size()), {}, {}}};
-    if (solve_ldp(pool, root.set, root.state)) {
+    Node root{0, next_id++, {}, DualState{Eigen::VectorXd::Zero(qp.weight.size()), {}, {}}};
+    if (solve_ldp(pool, *base, root.chosen, root.state)) {
       root.bound = objective(root.state);
+      open_bytes += bytes_of(root);
       open.push(std::move(root));
     }
   }
@@ -419,10 +429,11 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
   // A child of `parent` with option k in force; none if infeasible or not below the incumbent.
   GramFactor parent_factor(qp.weight.size()), work(qp.weight.size());
   auto child_of = [&](const Node& parent, int k) -> std::optional<Node> {
-    Node child{0, next_id++, parent.set, parent.state};
-    child.set.push_back(k);
+    Node child{0, next_id++, parent.chosen, parent.state};
+    child.chosen.push_back(k);
     work.copy_from(parent_factor);
-    if (!solve_ldp(pool, child.set, child.state, std::nullopt, &work)) return std::nullopt;
+    if (!solve_ldp(pool, *base, child.chosen, child.state, std::nullopt, &work))
+      return std::nullopt;
     child.bound = objective(child.state);
     if (!improves(child.bound)) return std::nullopt;
     return child;
@@ -477,16 +488,19 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     if (!improves(open.top().bound)) break;
     Node node = std::move(const_cast<Node&>(open.top()));  // popped next: moving it is safe
     open.pop();
+    open_bytes -= bytes_of(node);
     ++result.nodes;
     const long d = violated(node.state.y);
     // Best first: no open node can do better than this feasible one.
     if (d < 0) return finish(node.state, true);
     const bool out_of_nodes = result.nodes >= limits.max_nodes;
+    const bool out_of_memory = open_bytes >= limits.max_open_bytes;
     const bool out_of_time =
         limits.deadline && std::chrono::steady_clock::now() >= *limits.deadline;
-    if (out_of_nodes || out_of_time) {
+    if (out_of_nodes || out_of_memory || out_of_time) {
       result.node_limit_reached = out_of_nodes;
-      result.time_limit_reached = !out_of_nodes;
+      result.memory_limit_reached = !out_of_nodes && out_of_memory;
+      result.time_limit_reached = !out_of_nodes && !out_of_memory;
       result.lower_bound = node.bound;  // best first: the least bound still open
       // Open nodes are checked for feasibility only when popped, so look at the first few
       // still open, in bound order: the first feasible one is the best of them.
@@ -506,17 +520,20 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     for (int k : pooled[static_cast<std::size_t>(d)].options) {
       // Checked for feasibility when popped, not now: most children never are (three in
       // four on the 12-obstacle benchmark), and the check is the search's largest cost.
-      if (auto child = child_of(node, k)) open.push(std::move(*child));
+      if (auto child = child_of(node, k)) {
+        open_bytes += bytes_of(*child);
+        open.push(std::move(*child));
+      }
     }
   }
   // The tree is exhausted (infeasible unless an incumbent was found), or a limit was reached:
   // then the best feasible solution seen, if any, is returned unproven.
   const bool exhausted = open.empty() || !improves(open.top().bound);
-  if (exhausted && !result.node_limit_reached && !result.time_limit_reached)
+  if (exhausted && !result.limited())
     result.lower_bound = incumbent;  // nothing below it; infinite when nothing is feasible
   if (found) {
     const double bound = result.lower_bound;
-    finish(best, exhausted && !result.node_limit_reached && !result.time_limit_reached);
+    finish(best, exhausted && !result.limited());
     if (!result.proven_optimal) result.lower_bound = std::min(bound, result.solution.objective);
   }
   return result;

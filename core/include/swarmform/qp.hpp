@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <chrono>
+#include <cstddef>
 #include <limits>
 #include <optional>
 #include <vector>
@@ -56,6 +57,8 @@ struct MiqpResult {
   bool proven_optimal = false;  // false only if a limit was reached
   bool node_limit_reached = false;
   bool time_limit_reached = false;
+  bool memory_limit_reached = false;  // the open nodes reached max_open_bytes
+  bool limited() const { return node_limit_reached || time_limit_reached || memory_limit_reached; }
   QpSolution solution;
   long nodes = 0;
   // No solution costs less: the optimum when proven, else the least bound of the open nodes
@@ -71,6 +74,10 @@ struct MiqpLimits {
   // found, `feasible` is false and `lower_bound` bounds every solution (it is at most cutoff
   // when the tree was exhausted, as then none is better).
   double cutoff = std::numeric_limits<double>::infinity();
+  // The open nodes of the best-first search may hold at most this much memory (about 1 KB
+  // each for 20 letters; with the allocator's and the heap's slack the process holds up to
+  // twice as much): past it the search stops as at a limit, unproven, with its bound.
+  std::size_t max_open_bytes = std::size_t{512} << 20;
 };
 
 // A promise that speeds up the search and changes nothing else: whenever one of `guard` holds,

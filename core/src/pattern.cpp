@@ -209,6 +209,9 @@ JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings&
   JointProblem jp;
   jp.qp.weight.resize(n);
   jp.qp.target.resize(n);
+  std::size_t points = 0;
+  for (const auto& g : groups) points += g.centred.size();
+  jp.disjunctions.reserve(points * settings.obstacles.size());
   const double r = settings.radius;
   const Box& ws = settings.workspace;
   const int sides = settings.obstacle_model.sides;

@@ -28,6 +28,14 @@ class ConstraintPool {
       : qp_(qp), inv_sqrt_w_(qp.weight.array().sqrt().inverse()) {
     start_.push_back(0);
   }
+  // Room for `rows` more constraints of `entries` coefficients in all (growing the arrays
+  // 300,000 rows at a time cost a tenth of a large search in copies and page faults).
+  void reserve(std::size_t rows, std::size_t entries) {
+    start_.reserve(start_.size() + rows);
+    h_.reserve(h_.size() + rows);
+    index_.reserve(index_.size() + entries);
+    value_.reserve(value_.size() + entries);
+  }
 
   // Index of the added constraint, or kAlwaysTrue / kNeverTrue for a zero row.
   static constexpr int kAlwaysTrue = -1, kNeverTrue = -2;
@@ -372,6 +380,16 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
   if ((qp.weight.array() <= 0).any()) throw std::invalid_argument("QP weights must be positive");
   MiqpResult result;
   ConstraintPool pool(qp);
+  {
+    std::size_t rows = qp.constraints.size(), entries = 0;
+    for (const auto& c : qp.constraints) entries += static_cast<std::size_t>(c.a.nonZeros());
+    for (const auto& d : disjunctions)
+      for (const auto& o : d.options) {
+        ++rows;
+        entries += static_cast<std::size_t>(o.a.nonZeros());
+      }
+    pool.reserve(rows, entries);
+  }
   auto base = add_all(pool, qp.constraints);
   if (!base) return result;
   std::vector<PooledDisjunction> pooled(disjunctions.size());

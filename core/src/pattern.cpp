@@ -184,8 +184,20 @@ Disjunction clear_of(Eigen::Index n, const GroupModel& g, std::size_t k, const B
 }
 
 // From this share of the workspace covered by the letters at their least scale, a conflict
-// among them is solved with every letter at once (place_patterns).
+// among them is solved with every letter at once (place_patterns), and the packing heuristic
+// runs before the exact search (solve_component).
 constexpr double kOneSetFill = 0.5;
+
+// The letters' boxes at their least scale, each with the gap added, cover this share of the
+// workspace or more.
+bool tight(const std::vector<GroupModel>& groups, const PatternSettings& settings) {
+  double area = 0;
+  for (const auto& g : groups) {
+    const Vec2 size = g.alpha_min * g.extent.size() + Vec2::Constant(settings.letter_gap);
+    area += size.x() * size.y();
+  }
+  return area >= kOneSetFill * settings.workspace.size().prod();
+}
 
 // Points per block of obstacle disjunctions inside a letter's (consecutive glyph points lie
 // close together, so a letter around an obstacle checks only the runs near it).
@@ -728,6 +740,12 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
   for (double b : own_bounds) out.lower_bound += b;
   std::string limit;
   std::vector<PlacedPattern> exact;  // the exact search's best, when a limit stopped it
+  // Letters this tight, bound for the exact search, get the packings first (milliseconds), so
+  // that a search stopped by a short limit still leaves a layout.
+  std::vector<PlacedPattern> packing;
+  const bool packed_first =
+      static_cast<int>(sub.size()) <= kExactComponentGroups && tight(sub, settings);
+  if (packed_first) packing = best_packed(sub, jp, current, settings, deadline);
   if (static_cast<int>(sub.size()) <= kExactComponentGroups) {
     // Half the time left, so that the heuristic has the rest if the tree is too large.
     const auto now = Clock::now();
@@ -752,8 +770,8 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
   if (!greedy_layout.empty()) out.greedy_cost = total_cost(greedy_layout);
   // Where the greedy placement finds no room, the packings first: they take milliseconds,
   // and the greedy retries below may need all the time left.
-  std::vector<PlacedPattern> tight;
-  if (greedy_layout.empty()) tight = best_packed(sub, jp, current, settings, deadline);
+  if (greedy_layout.empty() && !packed_first)
+    packing = best_packed(sub, jp, current, settings, deadline);
   // Letters at their own scale take too much room: cap each at a share of the workspace.
   const double area = settings.workspace.size().x() * settings.workspace.size().y();
   for (double fill : {0.5, 0.3, 0.15}) {
@@ -767,7 +785,7 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
   };
   consider(std::move(greedy_layout));
   consider(std::move(exact));
-  consider(std::move(tight));
+  consider(std::move(packing));
   if (start.empty() && limit.empty() && Clock::now() >= deadline)
     limit = fmt::format("solver.time_limit = {:g} s", settings.time_limit);
   if (start.empty())
@@ -874,13 +892,8 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
   // (20 letters in 600 x 400: 76 %), so with conflicts at all, solve them as one from the
   // start: the sets the merging would solve on the way there cost a third of the time. The
   // result is the same (the global optimum of the whole joint problem).
-  double least_area = 0;
-  for (const auto& g : groups) {
-    const Vec2 size = g.alpha_min * g.extent.size() + Vec2::Constant(settings.letter_gap);
-    least_area += size.x() * size.y();
-  }
-  bool all_at_once = static_cast<int>(groups.size()) <= kExactComponentGroups &&
-                     least_area >= kOneSetFill * settings.workspace.size().prod();
+  bool all_at_once =
+      static_cast<int>(groups.size()) <= kExactComponentGroups && tight(groups, settings);
   while (true) {
     bool merged = false;
     for (std::size_t i = 0; i < groups.size(); ++i)

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -138,25 +137,10 @@ Eigen::Index var(std::size_t group, int which) {
 LinearConstraint constraint(Eigen::Index n,
                             std::initializer_list<std::pair<Eigen::Index, double>> terms,
                             double rhs) {
-  // Sorted by index, repeats summed, then appended in order: no reallocation.
-  std::array<std::pair<Eigen::Index, double>, 8> sorted;
-  std::size_t count = 0;
-  for (const auto& [i, v] : terms) {
-    std::size_t at = 0;
-    while (at < count && sorted[at].first < i) ++at;
-    if (at < count && sorted[at].first == i) {
-      sorted[at].second += v;
-      continue;
-    }
-    if (count == sorted.size()) throw std::logic_error("constraint: too many terms");
-    std::move_backward(sorted.begin() + at, sorted.begin() + count, sorted.begin() + count + 1);
-    sorted[at] = {i, v};
-    ++count;
-  }
   LinearConstraint c;
   c.a.resize(n);
-  c.a.reserve(static_cast<Eigen::Index>(count));
-  for (std::size_t k = 0; k < count; ++k) c.a.insertBack(sorted[k].first) = sorted[k].second;
+  c.a.reserve(static_cast<Eigen::Index>(terms.size()));  // no reallocation as terms go in
+  for (const auto& [i, v] : terms) c.a.coeffRef(i) += v;
   c.b = rhs;
   return c;
 }

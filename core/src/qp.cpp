@@ -70,13 +70,7 @@ class ConstraintPool {
     const auto i = static_cast<std::size_t>(k);
     for (std::size_t e = start_[i]; e < start_[i + 1]; ++e) out(index_[e]) -= scale * value_[e];
   }
-  Eigen::VectorXd g(int k) const {
-    const auto i = static_cast<std::size_t>(k);
-    Eigen::VectorXd out = Eigen::VectorXd::Zero(dim());
-    for (std::size_t e = start_[i]; e < start_[i + 1]; ++e) out(index_[e]) = value_[e];
-    return out;
-  }
-  double h(int k) const { return h_[static_cast<std::size_t>(k)]; }
+
   // g_j . g_k, from the sparse rows (their indices ascend).
   double dot(int j, int k) const {
     std::size_t a = start_[static_cast<std::size_t>(j)], b = start_[static_cast<std::size_t>(k)];
@@ -115,7 +109,6 @@ class ConstraintPool {
 class GramFactor {
  public:
   explicit GramFactor(Eigen::Index n) : l_(n, n) {}
-  Eigen::Index size() const { return k_; }
   void clear() { k_ = 0; }
   // This becomes `other` (of the same dimension), copying only its triangle's columns in use.
   void copy_from(const GramFactor& other) {

@@ -212,6 +212,14 @@ JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings&
   const Box& ws = settings.workspace;
   const int sides = settings.obstacle_model.sides;
   const std::vector<Vec2> normals = edge_normals(sides);
+  // Half the sides of the polygon's bounding box for a reach of 1: its vertices are at the
+  // angles half way between the edge normals.
+  Vec2 unit_half(0, 0);
+  for (int e = 0; e < sides; ++e) {
+    const double angle = std::numbers::pi * (2 * e + 1) / sides;
+    unit_half = unit_half.cwiseMax(Vec2(std::abs(std::cos(angle)), std::abs(std::sin(angle))));
+  }
+  unit_half /= std::cos(std::numbers::pi / sides);
   for (std::size_t k = 0; k < groups.size(); ++k) {
     const GroupModel& g = groups[k];
     const double count = static_cast<double>(g.centred.size());
@@ -233,13 +241,8 @@ JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings&
       // side of at least one edge. sides == 4 is the paper's square (16).
       const double reach = settings.avoid() + o.radius;
       // Guards of blocks: points whose box is clear of the polygon's bounding box are outside
-      // it. The vertices are at the angles half way between the edge normals.
-      Vec2 half(0, 0);
-      for (int e = 0; e < sides; ++e) {
-        const double angle = std::numbers::pi * (2 * e + 1) / sides;
-        half = half.cwiseMax(Vec2(std::abs(std::cos(angle)), std::abs(std::sin(angle))));
-      }
-      half *= reach / std::cos(std::numbers::pi / sides);
+      // it.
+      const Vec2 half = reach * unit_half;
       const Box around{o.center - half, o.center + half};
       const std::size_t first = jp.disjunctions.size(), count = g.centred.size();
       if (count > 0)

@@ -28,7 +28,8 @@ inline std::optional<double> brute_force_qp(const DiagonalQp& qp,
       Eigen::MatrixXd a(static_cast<Eigen::Index>(act.size()), n);
       Eigen::VectorXd b(static_cast<Eigen::Index>(act.size()));
       for (std::size_t i = 0; i < act.size(); ++i) {
-        a.row(static_cast<Eigen::Index>(i)) = cs[static_cast<std::size_t>(act[i])].a.transpose();
+        a.row(static_cast<Eigen::Index>(i)) =
+            cs[static_cast<std::size_t>(act[i])].a.dense(n).transpose();
         b(static_cast<Eigen::Index>(i)) = cs[static_cast<std::size_t>(act[i])].b;
       }
       const Eigen::MatrixXd aw = a * qp.weight.cwiseInverse().asDiagonal();

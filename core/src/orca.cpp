@@ -134,17 +134,20 @@ bool program1(const std::vector<Line>& lines, std::size_t i, const VelocityLens&
 // lines.size() on success.
 std::size_t program2(const std::vector<Line>& lines, const VelocityLens& lens, const Vec2& opt,
                      bool direction_opt, Vec2* result) {
-  *result = direction_opt ? support(lens, opt) : lens.project(opt);
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    if (det(lines[i].direction, lines[i].point - *result) > 0) {
-      const Vec2 previous = *result;
-      if (!program1(lines, i, lens, opt, direction_opt, result)) {
-        *result = previous;
+  Vec2 at = direction_opt ? support(lens, opt) : lens.project(opt);
+  const std::size_t n = lines.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (det(lines[i].direction, lines[i].point - at) > 0) {
+      Vec2 next;
+      if (!program1(lines, i, lens, opt, direction_opt, &next)) {
+        *result = at;
         return i;
       }
+      at = next;
     }
   }
-  return lines.size();
+  *result = at;
+  return n;
 }
 
 // From line `begin` on, the robot lines cannot all hold: minimise the largest violation of
@@ -657,25 +660,33 @@ void NeighborGrid::near(std::size_t self, double range, int max_count, double ke
   const Vec2* const pos = positions_.data();
   const int* const item = items_.data();
   const int me_id = static_cast<int>(self);
+  // Locals for the loop: stores into `best` could alias anything captured by reference.
   auto scan = [&](int start, int end) {
+    const double mx = me.x(), my = me.y();
+    double bound = bound_sq;
+    std::size_t n = count;
     for (int k = start; k < end; ++k) {
-      const double ex = pos[k].x() - me.x(), ey = pos[k].y() - me.y();
+      const double ex = pos[k].x() - mx, ey = pos[k].y() - my;
       const double d = ex * ex + ey * ey;
-      if (d > bound_sq || item[k] == me_id) continue;
-      const Found f{d, item[k]};
-      if (count == wanted) {
-        if (wanted == 0 || !(f < best[count - 1])) {
+      if (d > bound) continue;
+      const int id = item[k];
+      if (id == me_id) continue;
+      const Found f{d, id};
+      if (n == wanted) {
+        if (wanted == 0 || !(f < best[n - 1])) {
           if (d <= keep_sq) kept.push_back(f);
           continue;
         }
-        if (best[count - 1].first <= keep_sq) kept.push_back(best[count - 1]);
-        --count;
+        if (best[n - 1].first <= keep_sq) kept.push_back(best[n - 1]);
+        --n;
       }
-      std::size_t at = count;
+      std::size_t at = n;
       for (; at > 0 && f < best[at - 1]; --at) best[at] = best[at - 1];
       best[at] = f;
-      if (++count == wanted) bound_sq = std::max(keep_sq, best[count - 1].first);
+      if (++n == wanted) bound = std::max(keep_sq, best[n - 1].first);
     }
+    bound_sq = bound;
+    count = n;
   };
   auto gap = [&](double lo, double v) {  // from v to the cell [lo, lo + cell)
     return v < lo ? lo - v : (v > lo + cell_ ? v - lo - cell_ : 0.0);

@@ -138,9 +138,10 @@ LinearConstraint constraint(Eigen::Index n,
                             std::initializer_list<std::pair<Eigen::Index, double>> terms,
                             double rhs) {
   LinearConstraint c;
-  c.a.resize(n);
-  c.a.reserve(static_cast<Eigen::Index>(terms.size()));  // no reallocation as terms go in
-  for (const auto& [i, v] : terms) c.a.coeffRef(i) += v;
+  for (const auto& [i, v] : terms) {
+    if (i < 0 || i >= n) throw std::logic_error("a constraint's variable is out of range");
+    c.a.add(i, v);
+  }
   c.b = rhs;
   return c;
 }
@@ -200,14 +201,15 @@ std::vector<Vec2> edge_normals(int sides) {
 
 // Objective, separation bound (17), workspace (18) and obstacle disjunctions (16) for the given
 // groups in one joint vector.
-JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings& settings) {
+JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings& settings,
+                   bool obstacles = true) {
   const auto n = static_cast<Eigen::Index>(3 * groups.size());
   JointProblem jp;
   jp.qp.weight.resize(n);
   jp.qp.target.resize(n);
   std::size_t points = 0;
   for (const auto& g : groups) points += g.centred.size();
-  jp.disjunctions.reserve(points * settings.obstacles.size());
+  jp.disjunctions.reserve(obstacles ? points * settings.obstacles.size() : 0);
   const double r = settings.radius;
   const Box& ws = settings.workspace;
   const int sides = settings.obstacle_model.sides;
@@ -236,7 +238,7 @@ JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings&
     cs.push_back(constraint(n, {{a, -g.extent.max.x()}, {cx, -1}}, -(ws.max.x() - r)));
     cs.push_back(constraint(n, {{a, g.extent.min.y()}, {cy, 1}}, ws.min.y() + r));
     cs.push_back(constraint(n, {{a, -g.extent.max.y()}, {cy, -1}}, -(ws.max.y() - r)));
-    for (const Disk& o : settings.obstacles) {
+    for (const Disk& o : obstacles ? settings.obstacles : std::vector<Disk>{}) {
       // Outside the regular polygon circumscribed about the disk of radius r + r_o: on the far
       // side of at least one edge. sides == 4 is the paper's square (16).
       const double reach = settings.avoid() + o.radius;
@@ -947,13 +949,17 @@ Layout place_patterns(const std::vector<GroupTask>& tasks, const PatternSettings
 
   // Left to right in scenario order, if that costs little more (an optional search: a limit
   // it hits keeps the separated layout).
-  JointProblem ordered = build(groups, settings);
-  for (std::size_t i = 0; i + 1 < groups.size(); ++i)
-    ordered.qp.constraints.push_back(before(n, groups, i, i + 1, 0, settings.letter_gap));
-  // Its QP relaxation bounds its cost from below: skip the search when even that costs too much.
-  const auto relaxed = solve_qp(ordered.qp);
+  // Its QP relaxation bounds its cost from below: skip the search when even that costs too much
+  // (the relaxation has no obstacle disjunctions, so it is built without them first).
+  auto in_order = [&](JointProblem jp) {
+    for (std::size_t i = 0; i + 1 < groups.size(); ++i)
+      jp.qp.constraints.push_back(before(n, groups, i, i + 1, 0, settings.letter_gap));
+    return jp;
+  };
+  const auto relaxed = solve_qp(in_order(build(groups, settings, false)).qp);
   if (!relaxed || relaxed->objective > (1 + settings.reading_order_tolerance) * layout.cost)
     return layout;
+  const JointProblem ordered = in_order(build(groups, settings));
   const JointResult r = solve_joint(groups, ordered, limits_of(settings, deadline));
   if (!r.placed.empty() &&
       total_cost(r.placed) <= (1 + settings.reading_order_tolerance) * layout.cost) {

@@ -14,6 +14,74 @@
 
 namespace swarmform {
 
+SparseRow::SparseRow(const Eigen::VectorXd& dense) {
+  for (Eigen::Index i = 0; i < dense.size(); ++i)
+    if (dense(i) != 0) add(i, dense(i));
+}
+
+SparseRow::SparseRow(const Eigen::SparseVector<double>& sparse) {
+  for (Eigen::SparseVector<double>::InnerIterator it(sparse); it; ++it)
+    if (it.value() != 0) add(it.index(), it.value());
+}
+
+SparseRow::SparseRow(const SparseRow& other)
+    : size_(other.size_), heap_(other.heap_ ? std::make_unique<Heap>(*other.heap_) : nullptr) {
+  std::copy(other.index_, other.index_ + kInline, index_);
+  std::copy(other.value_, other.value_ + kInline, value_);
+}
+
+SparseRow& SparseRow::operator=(const SparseRow& other) {
+  if (this != &other) *this = SparseRow(other);
+  return *this;
+}
+
+void SparseRow::add(Eigen::Index i, double v) {
+  if (i < 0 || i > std::numeric_limits<int>::max())
+    throw std::invalid_argument("a constraint's variable index is out of range");
+  const int at = static_cast<int>(i);
+  std::size_t e = 0;
+  while (e < size_ && index(e) < at) ++e;
+  if (e < size_ && index(e) == at) {
+    (size_ <= kInline ? value_[e] : heap_->value[e]) += v;
+    return;
+  }
+  if (size_ == kInline) {  // to the heap
+    heap_ = std::make_unique<Heap>();
+    heap_->index.assign(index_, index_ + kInline);
+    heap_->value.assign(value_, value_ + kInline);
+  }
+  if (size_ >= kInline) {
+    heap_->index.insert(heap_->index.begin() + static_cast<std::ptrdiff_t>(e), at);
+    heap_->value.insert(heap_->value.begin() + static_cast<std::ptrdiff_t>(e), v);
+  } else {
+    for (std::size_t k = size_; k > e; --k) {
+      index_[k] = index_[k - 1];
+      value_[k] = value_[k - 1];
+    }
+    index_[e] = at;
+    value_[e] = v;
+  }
+  ++size_;
+}
+
+double SparseRow::dot(const Eigen::VectorXd& x) const {
+  double sum = 0;
+  for (std::size_t e = 0; e < size_; ++e) sum += value(e) * x(index(e));
+  return sum;
+}
+
+double SparseRow::norm() const {
+  double sum = 0;
+  for (std::size_t e = 0; e < size_; ++e) sum += value(e) * value(e);
+  return std::sqrt(sum);
+}
+
+Eigen::VectorXd SparseRow::dense(Eigen::Index n) const {
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(n);
+  for (std::size_t e = 0; e < size_; ++e) out(index(e)) += value(e);
+  return out;
+}
+
 double DiagonalQp::objective(const Eigen::VectorXd& x) const {
   return (weight.array() * (x - target).array().square()).sum() + constant;
 }
@@ -41,8 +109,8 @@ class ConstraintPool {
   static constexpr int kAlwaysTrue = -1, kNeverTrue = -2;
   int add(const LinearConstraint& c) {
     double norm = 0;
-    for (Eigen::SparseVector<double>::InnerIterator it(c.a); it; ++it)
-      norm += std::pow(it.value() * inv_sqrt_w_(it.index()), 2);
+    for (std::size_t e = 0; e < c.a.nonZeros(); ++e)
+      norm += std::pow(c.a.value(e) * inv_sqrt_w_(c.a.index(e)), 2);
     norm = std::sqrt(norm);
     const double rhs = c.b - c.a.dot(qp_.target);
     if (!std::isfinite(rhs) || !std::isfinite(norm))
@@ -50,9 +118,9 @@ class ConstraintPool {
     if (norm == 0) return rhs > kFeasibilityTolerance ? kNeverTrue : kAlwaysTrue;
     // Kept sparse: the search evaluates options of every disjunction at every node, and each
     // touches a few of many variables. (The indices of a sparse vector ascend.)
-    for (Eigen::SparseVector<double>::InnerIterator it(c.a); it; ++it)
-      if (const double scaled = it.value() * inv_sqrt_w_(it.index()); scaled != 0) {
-        index_.push_back(static_cast<int>(it.index()));
+    for (std::size_t e = 0; e < c.a.nonZeros(); ++e)
+      if (const double scaled = c.a.value(e) * inv_sqrt_w_(c.a.index(e)); scaled != 0) {
+        index_.push_back(c.a.index(e));
         value_.push_back(scaled / norm);
       }
     start_.push_back(index_.size());
@@ -134,7 +202,8 @@ class GramFactor {
   // Without normal j: its row goes, and Givens rotations of the columns restore the triangle.
   void drop(Eigen::Index j) {
     const Eigen::Index below = k_ - j - 1;
-    if (below > 0) l_.block(j, 0, below, k_) = l_.block(j + 1, 0, below, k_).eval();
+    for (Eigen::Index i = j; i < j + below; ++i)  // up one row, in place (no temporary)
+      l_.row(i).head(k_) = l_.row(i + 1).head(k_);
     for (Eigen::Index c = j; c + 1 < k_; ++c) {
       const double a = l_(c, c), b = l_(c, c + 1), rho = std::hypot(a, b);
       if (rho == 0) continue;
@@ -440,8 +509,16 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
   // A child of `parent` with option k in force; none if infeasible or not below the incumbent.
   GramFactor parent_factor(qp.weight.size()), work(qp.weight.size());
   auto child_of = [&](const Node& parent, int k) -> std::optional<Node> {
-    Node child{0, next_id++, parent.chosen, parent.state};
+    // Copies with room for what the child adds (a copy's capacity is its size, and growing
+    // it was a third of the search's allocations).
+    Node child{0, next_id++, {}, {parent.state.y, {}, {}}};
+    child.chosen.reserve(parent.chosen.size() + 1);
+    child.chosen = parent.chosen;
     child.chosen.push_back(k);
+    child.state.active.reserve(parent.state.active.size() + 2);
+    child.state.active = parent.state.active;
+    child.state.u.reserve(parent.state.u.size() + 2);
+    child.state.u = parent.state.u;
     work.copy_from(parent_factor);
     if (!solve_ldp(pool, *base, child.chosen, child.state, std::nullopt, &work))
       return std::nullopt;

@@ -7,22 +7,58 @@
 #include <Eigen/SparseCore>
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
+#include <memory>
 #include <limits>
 #include <optional>
 #include <vector>
 
 namespace swarmform {
 
-// a . x >= b. Sparse: the layout search has tens of thousands, each over a few variables of
-// one or two letters.
+// The coefficients of a linear constraint: the nonzeros of a few of many variables, indices
+// ascending. Up to four are stored inline, with no allocation: the layout search builds
+// hundreds of thousands of rows of three or four (letters among obstacles), and as
+// Eigen::SparseVectors their two allocations each were a fifth of its time.
+class SparseRow {
+ public:
+  SparseRow() = default;
+  SparseRow(const Eigen::VectorXd& dense);                 // its nonzeros (implicit on purpose)
+  SparseRow(const Eigen::SparseVector<double>& sparse);    // likewise
+  SparseRow(const SparseRow& other);
+  SparseRow& operator=(const SparseRow& other);
+  SparseRow(SparseRow&&) noexcept = default;
+  SparseRow& operator=(SparseRow&&) noexcept = default;
+  ~SparseRow() = default;
+
+  void add(Eigen::Index i, double v);  // coefficient i += v
+  std::size_t nonZeros() const { return size_; }
+  int index(std::size_t e) const { return size_ <= kInline ? index_[e] : heap_->index[e]; }
+  double value(std::size_t e) const { return size_ <= kInline ? value_[e] : heap_->value[e]; }
+  double dot(const Eigen::VectorXd& x) const;
+  double norm() const;
+  Eigen::VectorXd dense(Eigen::Index n) const;  // as a vector of n
+
+ private:
+  static constexpr std::size_t kInline = 4;
+  struct Heap {
+    std::vector<int> index;
+    std::vector<double> value;
+  };
+  std::uint32_t size_ = 0;
+  int index_[kInline] = {};
+  double value_[kInline] = {};
+  std::unique_ptr<Heap> heap_;  // when there are more than kInline
+};
+
+// a . x >= b.
 struct LinearConstraint {
-  Eigen::SparseVector<double> a;
+  SparseRow a;
   double b = 0;
   LinearConstraint() = default;
-  LinearConstraint(Eigen::SparseVector<double> coefficients, double rhs)
-      : a(std::move(coefficients)), b(rhs) {}
-  LinearConstraint(const Eigen::VectorXd& coefficients, double rhs)
-      : a(coefficients.sparseView()), b(rhs) {}
+  LinearConstraint(SparseRow coefficients, double rhs) : a(std::move(coefficients)), b(rhs) {}
+  LinearConstraint(const Eigen::SparseVector<double>& coefficients, double rhs)
+      : a(coefficients), b(rhs) {}
+  LinearConstraint(const Eigen::VectorXd& coefficients, double rhs) : a(coefficients), b(rhs) {}
 };
 
 // minimize  sum_i weight[i] * (x[i] - target[i])^2 + constant   subject to constraints.

@@ -8,8 +8,8 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -22,8 +22,8 @@ namespace swarmform {
 class SparseRow {
  public:
   SparseRow() = default;
-  SparseRow(const Eigen::VectorXd& dense);                 // its nonzeros (implicit on purpose)
-  SparseRow(const Eigen::SparseVector<double>& sparse);    // likewise
+  SparseRow(const Eigen::VectorXd& dense);               // its nonzeros (implicit on purpose)
+  SparseRow(const Eigen::SparseVector<double>& sparse);  // likewise
   SparseRow(const SparseRow& other);
   SparseRow& operator=(const SparseRow& other);
   SparseRow(SparseRow&&) noexcept = default;

@@ -131,6 +131,33 @@ TEST(Miqp, MatchesEnumerationOfAllDisjunctChoices) {
   EXPECT_GT(feasible, 50);
 }
 
+// With more disjunctions than branching candidates, so that the search branches on the better
+// of two and prunes a node when one candidate leaves no child.
+TEST(Miqp, ManyDisjunctionsMatchEnumeration) {
+  Rng rng(11);
+  int feasible = 0, searched = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 2 + static_cast<int>(rng.below(2));
+    DiagonalQp qp = random_qp(rng, n);
+    for (int k = 0; k < 2; ++k) qp.constraints.push_back(random_constraint(rng, n, 3));
+    std::vector<Disjunction> ds(4 + rng.below(2));
+    for (auto& d : ds)
+      for (int o = 0; o < 2 + static_cast<int>(rng.below(2)); ++o)
+        d.options.push_back(random_constraint(rng, n, 4));
+    const auto expected = enumerate_miqp(qp, ds);
+    const MiqpResult got = solve_miqp(qp, ds, 100000);
+    ASSERT_EQ(expected.has_value(), got.feasible) << "trial " << trial;
+    if (!got.feasible) continue;
+    ++feasible;
+    searched += got.nodes > 2;
+    EXPECT_TRUE(got.proven_optimal);
+    EXPECT_NEAR(got.solution.objective, *expected, 1e-7 * std::max(1.0, std::abs(*expected)))
+        << "trial " << trial;
+  }
+  EXPECT_GT(feasible, 20);
+  EXPECT_GT(searched, 10);  // the trials do branch, beyond a dive straight to the optimum
+}
+
 TEST(Miqp, NodeLimitReportsUnproven) {
   // A point kept outside a square around the origin while it wants to sit at the origin:
   // the first node is infeasible for the disjunction, so a limit of one node stops early.

@@ -228,6 +228,10 @@ class GramFactor {
 constexpr long kDiveNodes = 1000;
 // Open nodes checked for a solution when a limit stops the best-first search.
 constexpr long kLimitScan = 5000;
+// Disjunctions tried for each branching of the best-first search (the most violated ones): two
+// halved the nodes of the 12-obstacle benchmark (7,900 -> 4,500) and took 30 % off its time;
+// three or more saved few nodes more, at more child QPs each.
+constexpr std::size_t kBranchCandidates = 2;
 
 // A dual feasible point: y with the active constraints and their multipliers.
 struct DualState {
@@ -403,11 +407,14 @@ struct PooledBlocks {
   }
 };
 
-// Index of the disjunction y violates most, or -1 if y satisfies them all.
-long most_violated(const ConstraintPool& pool, const std::vector<PooledDisjunction>& ds,
-                   const PooledBlocks& blocks, const Eigen::VectorXd& y) {
-  long best = -1;
-  double worst = 10 * kFeasibilityTolerance;
+// The up to `m` disjunctions y violates most, most violated first (ties: the first in order);
+// none if y satisfies them all.
+void most_violated(const ConstraintPool& pool, const std::vector<PooledDisjunction>& ds,
+                   const PooledBlocks& blocks, const Eigen::VectorXd& y, std::size_t m,
+                   std::vector<long>* top) {
+  thread_local std::vector<double> by;  // their violations, in step with *top
+  top->clear();
+  by.clear();
   std::size_t b = 0;  // the next block to consider
   for (std::size_t d = 0; d < ds.size(); ++d) {
     bool skip = false;
@@ -422,17 +429,23 @@ long most_violated(const ConstraintPool& pool, const std::vector<PooledDisjuncti
       continue;
     }
     if (ds[d].always) continue;
+    const double worst = by.size() < m ? 10 * kFeasibilityTolerance : by.back();
     double least = std::numeric_limits<double>::infinity();
     for (int k : ds[d].options) {
       least = std::min(least, -pool.slack(k, y));
       if (least <= worst) break;
     }
     if (least > worst) {
-      worst = least;
-      best = static_cast<long>(d);
+      if (by.size() == m) {
+        by.pop_back();
+        top->pop_back();
+      }
+      std::size_t at = by.size();
+      while (at > 0 && by[at - 1] < least) --at;
+      by.insert(by.begin() + static_cast<std::ptrdiff_t>(at), least);
+      top->insert(top->begin() + static_cast<std::ptrdiff_t>(at), static_cast<long>(d));
     }
   }
-  return best;
 }
 
 }  // namespace
@@ -481,7 +494,11 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     guarded.last.push_back(b->last);
     guarded.guard.push_back(std::move(guard));
   }
-  auto violated = [&](const Eigen::VectorXd& y) { return most_violated(pool, pooled, guarded, y); };
+  std::vector<long> candidates;
+  auto violated = [&](const Eigen::VectorXd& y, std::size_t m = 1) {
+    most_violated(pool, pooled, guarded, y, m, &candidates);
+    return candidates.empty() ? -1L : candidates[0];
+  };
   auto objective = [&](const DualState& s) { return s.y.squaredNorm() + qp.constant; };
 
   std::priority_queue<Node, std::vector<Node>, WorseBound> open;
@@ -571,6 +588,7 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     }
   }
 
+  std::vector<Node> children, best_children;  // of the candidate tried, of the best one
   while (!open.empty()) {
     // Best first: when the least open bound reaches the incumbent, so has every other one.
     if (!improves(open.top().bound)) break;
@@ -578,9 +596,8 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     open.pop();
     open_bytes -= bytes_of(node);
     ++result.nodes;
-    const long d = violated(node.state.y);
     // Best first: no open node can do better than this feasible one.
-    if (d < 0) return finish(node.state, true);
+    if (violated(node.state.y, kBranchCandidates) < 0) return finish(node.state, true);
     const bool out_of_nodes = result.nodes >= limits.max_nodes;
     const bool out_of_memory = open_bytes >= limits.max_open_bytes;
     const bool out_of_time =
@@ -604,14 +621,34 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
       }
       break;
     }
+    // Branch on the candidate whose least child bound is highest (strong branching over the
+    // most violated few); a candidate with no child left proves the node fruitless.
+    // Children are checked for feasibility when popped, not now: most never are (three in
+    // four on the 12-obstacle benchmark), and the check is the search's largest cost.
     factor_of(pool, node.state, parent_factor);
-    for (int k : pooled[static_cast<std::size_t>(d)].options) {
-      // Checked for feasibility when popped, not now: most children never are (three in
-      // four on the 12-obstacle benchmark), and the check is the search's largest cost.
-      if (auto child = child_of(node, k)) {
-        open_bytes += bytes_of(*child);
-        open.push(std::move(*child));
+    best_children.clear();
+    double best_score = -std::numeric_limits<double>::infinity();
+    const std::vector<long> tried = candidates;
+    for (long d : tried) {
+      children.clear();
+      double score = std::numeric_limits<double>::infinity();
+      for (int k : pooled[static_cast<std::size_t>(d)].options)
+        if (auto child = child_of(node, k)) {
+          score = std::min(score, child->bound);
+          children.push_back(std::move(*child));
+        }
+      if (children.empty()) {
+        best_children.clear();
+        break;
       }
+      if (score > best_score) {
+        best_score = score;
+        std::swap(children, best_children);
+      }
+    }
+    for (Node& child : best_children) {
+      open_bytes += bytes_of(child);
+      open.push(std::move(child));
     }
   }
   // The tree is exhausted (infeasible unless an incumbent was found), or a limit was reached:

@@ -241,6 +241,7 @@ int main(int argc, char** argv) {
       app.add_subcommand("render", "redraw the pictures and the player of an output folder");
   render->add_option("out_dir", render_dir, "an output folder of sim, run or trials")->required();
   render->add_flag("--png", render_png, "also export every SVG as PNG (needs rsvg-convert)");
+  node::use_huge_pages_for_heap();
   return node::guarded_main(app, argc, argv, [&] {
     if (*plan) return run_plan(plan_opts);
     if (*sim) return run_sim(sim_opts);

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
                "coordinator"};
   node::ProcessArgs args;
   node::add_process_options(app, args, agents::Role::kCoordinator);
+  node::use_huge_pages_for_heap();  // it plans
   node::exit_now(node::guarded_main(app, argc, argv, [&]() -> int {
     const auto t0 = std::chrono::steady_clock::now();
     const node::Process p = node::resolve(args);

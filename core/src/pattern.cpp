@@ -729,12 +729,17 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
   for (double b : own_bounds) out.lower_bound += b;
   std::string limit;
   std::vector<PlacedPattern> exact;  // the exact search's best, when a limit stopped it
-  // Letters this tight, bound for the exact search, get the packings first (milliseconds), so
-  // that a search stopped by a short limit still leaves a layout.
+  // Letters this tight, bound for the exact search, get the packings too (tens of
+  // milliseconds), so that a search stopped by a short limit still leaves a layout: beside the
+  // search on a second core, else after it, when it did not prove its optimum.
   std::vector<PlacedPattern> packing;
   const bool packed_first =
       static_cast<int>(sub.size()) <= kExactComponentGroups && tight(sub, settings);
-  if (packed_first) packing = best_packed(sub, jp, current, settings, deadline);
+  std::future<std::vector<PlacedPattern>> packing_done;
+  if (packed_first)
+    packing_done = std::async(
+        std::thread::hardware_concurrency() > 1 ? std::launch::async : std::launch::deferred,
+        [&] { return best_packed(sub, jp, current, settings, deadline); });
   if (static_cast<int>(sub.size()) <= kExactComponentGroups) {
     // Half the time left, so that the heuristic has the rest if the tree is too large.
     const auto now = Clock::now();
@@ -753,6 +758,7 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
           settings.letter_gap));
     limit = limit_reached(r.miqp, settings);
   }
+  if (packing_done.valid()) packing = packing_done.get();
   // The heuristic: the better of the greedy placement and the arrangement of the letters'
   // current places, then polished.
   std::vector<PlacedPattern> greedy_layout = greedy(sub, settings, deadline);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <span>
 #include <stdexcept>
 
 namespace swarmform {
@@ -109,8 +110,10 @@ class ConstraintPool {
   static constexpr int kAlwaysTrue = -1, kNeverTrue = -2;
   int add(const LinearConstraint& c) {
     double norm = 0;
-    for (std::size_t e = 0; e < c.a.nonZeros(); ++e)
-      norm += std::pow(c.a.value(e) * inv_sqrt_w_(c.a.index(e)), 2);
+    for (std::size_t e = 0; e < c.a.nonZeros(); ++e) {
+      const double scaled = c.a.value(e) * inv_sqrt_w_(c.a.index(e));
+      norm += scaled * scaled;
+    }
     norm = std::sqrt(norm);
     const double rhs = c.b - c.a.dot(qp_.target);
     if (!std::isfinite(rhs) || !std::isfinite(norm))
@@ -390,7 +393,7 @@ struct WorseBound {
 // Options of every disjunction in the pool. An option that always holds satisfies its
 // disjunction for good; one that never holds is left out.
 struct PooledDisjunction {
-  std::vector<int> options;
+  std::span<const int> options;  // into one array for all (one allocation, not one each)
   bool always = false;
 };
 
@@ -455,12 +458,14 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
   if ((qp.weight.array() <= 0).any()) throw std::invalid_argument("QP weights must be positive");
   MiqpResult result;
   ConstraintPool pool(qp);
+  std::size_t option_rows = 0;
   {
     std::size_t rows = qp.constraints.size(), entries = 0;
     for (const auto& c : qp.constraints) entries += static_cast<std::size_t>(c.a.nonZeros());
     for (const auto& d : disjunctions)
       for (const auto& o : d.options) {
         ++rows;
+        ++option_rows;
         entries += static_cast<std::size_t>(o.a.nonZeros());
       }
     pool.reserve(rows, entries);
@@ -468,14 +473,23 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
   auto base = add_all(pool, qp.constraints);
   if (!base) return result;
   std::vector<PooledDisjunction> pooled(disjunctions.size());
+  std::vector<int> option_index;
+  option_index.reserve(option_rows);
+  std::vector<std::size_t> option_start{0};
+  option_start.reserve(disjunctions.size() + 1);
   for (std::size_t d = 0; d < disjunctions.size(); ++d) {
     for (const auto& option : disjunctions[d].options) {
       const int k = pool.add(option);
       if (k == ConstraintPool::kAlwaysTrue) pooled[d].always = true;
-      if (k >= 0) pooled[d].options.push_back(k);
+      if (k >= 0) option_index.push_back(k);
     }
-    if (!pooled[d].always && pooled[d].options.empty()) return result;  // nothing can hold
+    option_start.push_back(option_index.size());
+    const bool none = option_start[d + 1] == option_start[d];
+    if (!pooled[d].always && none) return result;  // nothing can hold
   }
+  for (std::size_t d = 0; d < disjunctions.size(); ++d)
+    pooled[d].options = std::span<const int>(option_index.data() + option_start[d],
+                                             option_start[d + 1] - option_start[d]);
   std::vector<const DisjunctionBlock*> sorted;
   for (const DisjunctionBlock& b : blocks) {
     if (b.first >= b.last || b.last > disjunctions.size())

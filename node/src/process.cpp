@@ -1,13 +1,18 @@
 #include "swarmform/node/process.hpp"
 
 #include <fmt/format.h>
+#include <malloc.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "swarmform/error.hpp"
 #include "swarmform/sim.hpp"
@@ -83,6 +88,32 @@ NodeOptions node_options(const ProcessArgs& a, const Process& p, agents::Role ro
 void exit_now(int code) {
   std::fflush(nullptr);
   std::_Exit(code);
+}
+
+void use_huge_pages_for_heap() {
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+  constexpr std::size_t kHeapReserve = std::size_t{256} << 20, kBlock = std::size_t{16} << 20;
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  // Blocks below the mmap threshold (at most 32 MiB in glibc) come from the heap, end to end.
+  if (mallopt(M_MMAP_THRESHOLD, static_cast<int>(2 * kBlock)) != 1) return;
+  mallopt(M_TRIM_THRESHOLD, static_cast<int>(2 * kHeapReserve));
+  std::vector<void*> blocks;
+  for (std::size_t got = 0; got < kHeapReserve; got += kBlock)
+    if (void* b = std::malloc(kBlock)) blocks.push_back(b);
+  if (!blocks.empty()) {
+    auto lo = reinterpret_cast<std::uintptr_t>(blocks.front()), hi = lo;
+    for (void* b : blocks) {
+      lo = std::min(lo, reinterpret_cast<std::uintptr_t>(b));
+      hi = std::max(hi, reinterpret_cast<std::uintptr_t>(b) + kBlock);
+    }
+    // Only a heap grown in one piece: elsewhere the range could hold other mappings.
+    const bool contiguous = hi - lo <= blocks.size() * (kBlock + 4096);
+    const std::uintptr_t begin = (lo + kHuge - 1) & ~(kHuge - 1), end = hi & ~(kHuge - 1);
+    if (contiguous && end > begin)
+      madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  }
+  for (auto it = blocks.rbegin(); it != blocks.rend(); ++it) std::free(*it);
+#endif
 }
 
 int guarded_main(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {

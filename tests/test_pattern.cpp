@@ -424,6 +424,36 @@ TEST(PlacePatterns, LettersFillingTheWorkspaceAreSolvedAsOneProvenSet) {
   EXPECT_GE(layout.cost, own - 1e-9);
 }
 
+TEST(PlacePatterns, ATightSetStoppedNearItsEndRoundsItsOpenNodes) {
+  // The squares among obstacles again, the search stopped by a node limit at fractions of the
+  // nodes its proof takes: the open nodes' relaxations rounded (each disjunction fixed to its
+  // nearest option) give valid layouts, near the optimum when stopped late.
+  PatternSettings st = crowded_world();
+  st.workspace = {{28, 28}, {32.5, 32.5}};
+  st.obstacles = {{{30.2, 30.2}, 0.1}, {{29, 31.8}, 0.1}};
+  Rng rng(45);
+  const auto tasks = crowded_squares(6, rng);
+  const Layout full = place_patterns(tasks, st);
+  ASSERT_TRUE(full.proven_optimal);
+  long nodes = 0;
+  for (const auto& g : full.groups) nodes = std::max(nodes, g.nodes);
+  // (Below a fifth of the nodes the letters' own searches stop too; without the rounding, the
+  // layout at 30 % costs 18 % more than the optimum.)
+  for (double part : {0.2, 0.3, 0.4}) {
+    SCOPED_TRACE(part);
+    st.max_nodes = static_cast<long>(part * static_cast<double>(nodes));
+    const Layout layout = place_patterns(tasks, st);
+    EXPECT_FALSE(layout.proven_optimal);
+    for (std::size_t g = 0; g < tasks.size(); ++g) expect_valid(layout.groups[g], tasks[g], st);
+    expect_apart(layout, st.letter_gap);
+    EXPECT_LE(layout.lower_bound, full.cost + 1e-9);
+    EXPECT_GE(layout.cost, full.cost - 1e-9);
+    if (part >= 0.3) {
+      EXPECT_LE(layout.cost, 1.001 * full.cost);
+    }
+  }
+}
+
 TEST(PlacePatterns, ATightSetStoppedByANodeLimitStillGetsAValidLayout) {
   // The squares of the test above among two obstacles, with the exact search cut off at 20
   // nodes: the heuristics' layout keeps every rule and reports a bound below its cost.

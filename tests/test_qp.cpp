@@ -158,6 +158,42 @@ TEST(Miqp, ManyDisjunctionsMatchEnumeration) {
   EXPECT_GT(searched, 10);  // the trials do branch, beyond a dive straight to the optimum
 }
 
+TEST(Miqp, ALimitLeavesTheOpenNodesRelaxationsToRound) {
+  // Stopped by a node limit, the search hands back its least-bound open nodes' relaxations:
+  // in bound order, none below the reported bound, each breaking some disjunction.
+  Rng rng(12);
+  int checked = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 2 + static_cast<int>(rng.below(2));
+    DiagonalQp qp = random_qp(rng, n);
+    std::vector<Disjunction> ds(5);
+    for (auto& d : ds)
+      for (int o = 0; o < 3; ++o) d.options.push_back(random_constraint(rng, n, 4));
+    const MiqpResult got = solve_miqp(qp, ds, 2);
+    if (!got.limited()) {
+      EXPECT_TRUE(got.relaxed.empty());
+      continue;
+    }
+    EXPECT_LE(got.relaxed.size(), MiqpResult::kRelaxedKept);
+    double last = -std::numeric_limits<double>::infinity();
+    for (const Eigen::VectorXd& x : got.relaxed) {
+      ++checked;
+      const double f = qp.objective(x);
+      EXPECT_GE(f, got.lower_bound - 1e-9 * std::max(1.0, std::abs(f)));
+      EXPECT_GE(f, last - 1e-9 * std::max(1.0, std::abs(f)));
+      last = f;
+      bool broken = false;
+      for (const auto& d : ds) {
+        bool any = false;
+        for (const auto& o : d.options) any = any || o.a.dot(x) >= o.b;
+        broken = broken || !any;
+      }
+      EXPECT_TRUE(broken);
+    }
+  }
+  EXPECT_GT(checked, 20);
+}
+
 TEST(Miqp, NodeLimitReportsUnproven) {
   // A point kept outside a square around the origin while it wants to sit at the origin:
   // the first node is infeasible for the disjunction, so a limit of one node stops early.

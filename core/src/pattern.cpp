@@ -741,9 +741,14 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
         std::thread::hardware_concurrency() > 1 ? std::launch::async : std::launch::deferred,
         [&] { return best_packed(sub, jp, current, settings, deadline); });
   if (static_cast<int>(sub.size()) <= kExactComponentGroups) {
-    // Half the time left, so that the heuristic has the rest if the tree is too large.
+    // Half the time left, so that the heuristic has the rest if the tree is too large; most
+    // of it for a tight set, whose packings run beside it (the rest polishes their layout).
     const auto now = Clock::now();
-    JointResult r = solve_joint(sub, jp, limits_of(settings, now + (deadline - now) / 2));
+    const double share = packed_first ? 0.75 : 0.5;
+    JointResult r = solve_joint(
+        sub, jp,
+        limits_of(settings,
+                  now + std::chrono::duration_cast<Clock::duration>(share * (deadline - now))));
     out.lower_bound = std::max(out.lower_bound, r.miqp.lower_bound);
     if (r.miqp.proven_optimal) {
       out.placed = std::move(r.placed);
@@ -751,6 +756,15 @@ ComponentResult solve_component(const std::vector<GroupModel>& sub,
       return out;
     }
     exact = std::move(r.placed);  // a limit stopped it: the heuristic may do better
+    // Its open nodes of least bound, each disjunction fixed to the option it comes closest to:
+    // a convex QP. Near the end of a tight search they break few, and this is near the bound.
+    for (const Eigen::VectorXd& x : r.miqp.relaxed) {
+      if (Clock::now() >= deadline) break;
+      if (const auto sol = fixed_choice_qp(jp, x, near_of(sub, x), deadline)) {
+        auto rounded = placements(sub, sol->x);
+        if (exact.empty() || total_cost(rounded) < total_cost(exact)) exact = std::move(rounded);
+      }
+    }
     if (!r.miqp.limited())
       throw InfeasibleError(fmt::format(
           "the patterns fit one by one but not together: no placement keeps every two of them "

@@ -621,6 +621,7 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
       result.memory_limit_reached = !out_of_nodes && out_of_memory;
       result.time_limit_reached = !out_of_nodes && !out_of_memory;
       result.lower_bound = node.bound;  // best first: the least bound still open
+      result.relaxed.push_back(pool.to_x(node.state.y));
       // Open nodes are checked for feasibility only when popped, so look at the first few
       // still open, in bound order: the first feasible one is the best of them.
       for (long look = 0; look < kLimitScan && !open.empty() && improves(open.top().bound);
@@ -631,6 +632,8 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
           found = true;
           break;
         }
+        if (result.relaxed.size() < MiqpResult::kRelaxedKept)
+          result.relaxed.push_back(pool.to_x(open.top().state.y));
         open.pop();
       }
       break;

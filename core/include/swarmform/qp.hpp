@@ -100,6 +100,10 @@ struct MiqpResult {
   // No solution costs less: the optimum when proven, else the least bound of the open nodes
   // (with a cutoff that nothing beat: the cutoff, if the tree was exhausted).
   double lower_bound = -std::numeric_limits<double>::infinity();
+  // When a limit stopped the search: the relaxed solutions of the open nodes of least bound
+  // (up to kRelaxedKept, in bound order, none feasible), for a heuristic to round.
+  std::vector<Eigen::VectorXd> relaxed;
+  static constexpr std::size_t kRelaxedKept = 16;
 };
 
 struct MiqpLimits {

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   CLI::App app{"swarmform group agent: steers the robots of one group or several", "group_agent"};
   node::ProcessArgs args;
   node::add_process_options(app, args, agents::Role::kGroupAgent);
+  node::use_huge_pages_for_heap();  // it allocates per step
   node::exit_now(node::guarded_main(app, argc, argv, [&]() -> int {
     const node::Process p = node::resolve(args);
     const int groups = group_count(p.scenario, p.method);

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   CLI::App app{"swarmform robot agent: hosts robots and moves them with ORCA", "robot_agent"};
   node::ProcessArgs args;
   node::add_process_options(app, args, agents::Role::kRobotAgent);
+  node::use_huge_pages_for_heap();  // it allocates per step
   node::exit_now(node::guarded_main(app, argc, argv, [&]() -> int {
     const node::Process p = node::resolve(args);
     std::vector<int> ids;

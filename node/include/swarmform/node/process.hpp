@@ -34,12 +34,15 @@ Process resolve(const ProcessArgs& args);
 NodeOptions node_options(const ProcessArgs& args, const Process& p, agents::Role role, int id);
 
 // Puts the main heap in 2 MiB pages where the kernel offers them on request (transparent huge
-// pages in "madvise" mode, Debian's default), for the processes that plan or simulate. A large
-// plan touches tens of megabytes of fresh memory (its constraints, its search nodes), and on a
-// virtual machine a 4 KiB page fault costs microseconds: obstacles2000 spent a fifth of its
-// time in them. The heap grows once by 256 MiB of address space (memory is used only as it is
-// touched), is marked for huge pages and is kept, not trimmed. A no-op under ASan or without
-// glibc; harmless where the kernel has no huge pages.
+// pages in "madvise" mode, Debian's default), for the processes that plan, simulate or step
+// the swarm. A large plan touches tens of megabytes of fresh memory (its constraints, its
+// search nodes), a step of thousands of robots frees and allocates buffers of hundreds of
+// kilobytes, which glibc would return to the kernel and fault in again, and on a virtual
+// machine a 4 KiB page fault costs microseconds: obstacles2000 spent a fifth of its time in
+// them, and a run of 10,000 robots faulted 69,000 pages (29,000 with this). The heap grows once by
+// 256 MiB of address space (memory is used only as it is touched), is marked for huge pages and is
+// kept, not trimmed. A no-op under ASan or without glibc; harmless where the kernel has no huge
+// pages.
 void use_huge_pages_for_heap();
 
 // Parses, runs `body`, and maps what escapes to exit codes (core/error.hpp), printing the

@@ -104,56 +104,49 @@ static std::optional<double> enumerate_miqp(const DiagonalQp& qp,
   return best;
 }
 
-TEST(Miqp, MatchesEnumerationOfAllDisjunctChoices) {
-  Rng rng(5);
-  int feasible = 0;
-  for (int trial = 0; trial < 150; ++trial) {
+// Random MIQPs of `trials` shapes: n of 2 or 3, two constraints, `d0 + below(dn)` disjunctions
+// of `o0 + below(on)` options each, checked against enumerate_miqp. Returns how many were
+// feasible and how many of those the search branched on (more than two nodes).
+std::pair<int, int> expect_matches_enumeration(Rng& rng, int trials, int d0, int dn, int o0,
+                                               int on) {
+  int feasible = 0, searched = 0;
+  for (int trial = 0; trial < trials; ++trial) {
     const int n = 2 + static_cast<int>(rng.below(2));
     DiagonalQp qp = random_qp(rng, n);
     for (int k = 0; k < 2; ++k) qp.constraints.push_back(random_constraint(rng, n, 3));
-    std::vector<Disjunction> ds(1 + rng.below(3));
+    std::vector<Disjunction> ds(static_cast<std::size_t>(d0) +
+                                rng.below(static_cast<std::uint64_t>(dn)));
     for (auto& d : ds)
-      for (int o = 0; o < 2 + static_cast<int>(rng.below(3)); ++o)
+      for (int o = 0; o < o0 + static_cast<int>(rng.below(static_cast<std::uint64_t>(on))); ++o)
         d.options.push_back(random_constraint(rng, n, 4));
     const auto expected = enumerate_miqp(qp, ds);
     const MiqpResult got = solve_miqp(qp, ds, 100000);
-    ASSERT_EQ(expected.has_value(), got.feasible) << "trial " << trial;
-    if (!got.feasible) continue;
+    EXPECT_EQ(expected.has_value(), got.feasible) << "trial " << trial;
+    if (!got.feasible || !expected) continue;
     ++feasible;
+    searched += got.nodes > 2;
     EXPECT_TRUE(got.proven_optimal);
-    EXPECT_NEAR(got.solution.objective, *expected, 1e-7 * std::max(1.0, std::abs(*expected)));
+    EXPECT_NEAR(got.solution.objective, *expected, 1e-7 * std::max(1.0, std::abs(*expected)))
+        << "trial " << trial;
     for (const auto& d : ds) {
       bool any = false;
       for (const auto& o : d.options) any = any || o.a.dot(got.solution.x) >= o.b - 1e-7;
       EXPECT_TRUE(any);
     }
   }
-  EXPECT_GT(feasible, 50);
+  return {feasible, searched};
+}
+
+TEST(Miqp, MatchesEnumerationOfAllDisjunctChoices) {
+  Rng rng(5);
+  EXPECT_GT(expect_matches_enumeration(rng, 150, 1, 3, 2, 3).first, 50);
 }
 
 // With more disjunctions than branching candidates, so that the search branches on the better
 // of two and prunes a node when one candidate leaves no child.
 TEST(Miqp, ManyDisjunctionsMatchEnumeration) {
   Rng rng(11);
-  int feasible = 0, searched = 0;
-  for (int trial = 0; trial < 60; ++trial) {
-    const int n = 2 + static_cast<int>(rng.below(2));
-    DiagonalQp qp = random_qp(rng, n);
-    for (int k = 0; k < 2; ++k) qp.constraints.push_back(random_constraint(rng, n, 3));
-    std::vector<Disjunction> ds(4 + rng.below(2));
-    for (auto& d : ds)
-      for (int o = 0; o < 2 + static_cast<int>(rng.below(2)); ++o)
-        d.options.push_back(random_constraint(rng, n, 4));
-    const auto expected = enumerate_miqp(qp, ds);
-    const MiqpResult got = solve_miqp(qp, ds, 100000);
-    ASSERT_EQ(expected.has_value(), got.feasible) << "trial " << trial;
-    if (!got.feasible) continue;
-    ++feasible;
-    searched += got.nodes > 2;
-    EXPECT_TRUE(got.proven_optimal);
-    EXPECT_NEAR(got.solution.objective, *expected, 1e-7 * std::max(1.0, std::abs(*expected)))
-        << "trial " << trial;
-  }
+  const auto [feasible, searched] = expect_matches_enumeration(rng, 60, 4, 2, 2, 2);
   EXPECT_GT(feasible, 20);
   EXPECT_GT(searched, 10);  // the trials do branch, beyond a dive straight to the optimum
 }

@@ -2,8 +2,17 @@
 // `swarmform run` writes (to_argv) parses back (add_process_options) to the same arguments.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "swarmform/error.hpp"
 #include "swarmform/node/options.hpp"
+#include "swarmform/node/process.hpp"
 
 namespace swarmform::node {
 namespace {
@@ -84,6 +93,52 @@ TEST(Node, BadChoiceNamesTheOption) {
     EXPECT_EQ(e.field(), "--dds");
     EXPECT_EQ(e.problem(), "'rti': use fastdds or cyclonedds");
   }
+}
+
+// The "THPeligible" line of /proc/self/smaps for the mapping that holds `p` (-1: none).
+int thp_eligible(const void* p) {
+  const auto at = reinterpret_cast<std::uintptr_t>(p);
+  std::ifstream smaps("/proc/self/smaps");
+  std::string line;
+  bool inside = false;
+  while (std::getline(smaps, line)) {
+    std::uintptr_t lo = 0, hi = 0;
+    if (std::sscanf(line.c_str(), "%lx-%lx ", &lo, &hi) == 2 && line.find(':') > line.find('-')) {
+      inside = lo <= at && at < hi;
+      continue;
+    }
+    if (inside && line.rfind("THPeligible:", 0) == 0) return std::atoi(line.c_str() + 12);
+  }
+  return -1;
+}
+
+TEST(Node, TheHeapIsMarkedForHugePagesWhereTheKernelOffersThem) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "a no-op under ASan";
+#else
+  std::ifstream mode("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::stringstream text;
+  text << mode.rdbuf();
+  if (!mode || text.str().find("[never]") != std::string::npos)
+    GTEST_SKIP() << "no transparent huge pages here";
+  use_huge_pages_for_heap();
+  // Blocks below the mmap threshold come from the heap, in the marked range; each still works.
+  std::vector<char*> blocks;
+  for (int k = 0; k < 8; ++k) {
+    auto* b = static_cast<char*>(std::malloc(std::size_t{8} << 20));
+    ASSERT_NE(b, nullptr);
+    std::memset(b, k, std::size_t{8} << 20);
+    blocks.push_back(b);
+  }
+  for (char* b : blocks) EXPECT_EQ(thp_eligible(b + (std::size_t{4} << 20)), 1);
+  for (std::size_t k = 0; k < blocks.size(); ++k) {
+    EXPECT_EQ(blocks[k][12345], static_cast<char>(k));
+    std::free(blocks[k]);
+  }
+  void* large = std::malloc(std::size_t{64} << 20);  // above the threshold: its own mapping
+  ASSERT_NE(large, nullptr);
+  std::free(large);
+#endif
 }
 
 }  // namespace

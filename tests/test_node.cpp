@@ -96,7 +96,7 @@ TEST(Node, BadChoiceNamesTheOption) {
 }
 
 // The "THPeligible" line of /proc/self/smaps for the mapping that holds `p` (-1: none).
-int thp_eligible(const void* p) {
+[[maybe_unused]] int thp_eligible(const void* p) {  // unused under ASan
   const auto at = reinterpret_cast<std::uintptr_t>(p);
   std::ifstream smaps("/proc/self/smaps");
   std::string line;

@@ -201,6 +201,8 @@ std::vector<Vec2> edge_normals(int sides) {
 
 // Objective, separation bound (17), workspace (18) and obstacle disjunctions (16) for the given
 // groups in one joint vector.
+const std::vector<Disk> kNoObstacles;
+
 JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings& settings,
                    bool obstacles = true) {
   const auto n = static_cast<Eigen::Index>(3 * groups.size());
@@ -238,7 +240,7 @@ JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings&
     cs.push_back(constraint(n, {{a, -g.extent.max.x()}, {cx, -1}}, -(ws.max.x() - r)));
     cs.push_back(constraint(n, {{a, g.extent.min.y()}, {cy, 1}}, ws.min.y() + r));
     cs.push_back(constraint(n, {{a, -g.extent.max.y()}, {cy, -1}}, -(ws.max.y() - r)));
-    for (const Disk& o : obstacles ? settings.obstacles : std::vector<Disk>{}) {
+    for (const Disk& o : obstacles ? settings.obstacles : kNoObstacles) {
       // Outside the regular polygon circumscribed about the disk of radius r + r_o: on the far
       // side of at least one edge. sides == 4 is the paper's square (16).
       const double reach = settings.avoid() + o.radius;

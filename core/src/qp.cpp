@@ -645,8 +645,7 @@ MiqpResult solve_miqp(const DiagonalQp& qp, const std::vector<Disjunction>& disj
     factor_of(pool, node.state, parent_factor);
     best_children.clear();
     double best_score = -std::numeric_limits<double>::infinity();
-    const std::vector<long> tried = candidates;
-    for (long d : tried) {
+    for (long d : candidates) {  // nothing below looks for violations again
       children.clear();
       double score = std::numeric_limits<double>::infinity();
       for (int k : pooled[static_cast<std::size_t>(d)].options)

@@ -2,8 +2,13 @@
 // separate state machines over an in-memory bus must reproduce `swarmform sim` exactly.
 #include <gtest/gtest.h>
 
+#include <deque>
+#include <functional>
+
+#include "swarmform/agents/coordinator.hpp"
 #include "swarmform/agents/group_agent.hpp"
 #include "swarmform/agents/in_process.hpp"
+#include "swarmform/agents/robot_agent.hpp"
 #include "swarmform/cells.hpp"
 
 using namespace swarmform;
@@ -30,7 +35,108 @@ void expect_same(const SimResult& a, const SimResult& b) {
   EXPECT_EQ(a.goal, b.goal);
 }
 
+// Every role of a ZZU run (3 group agents, 4 robot agents of 8), each with its own inbox;
+// `hold` keeps back what a sender publishes until release(), as discovery that has not yet
+// found a path would; every published message is logged.
+struct HeldRun {
+  struct Sent {
+    int from;
+    agents::Message m;
+  };
+  explicit HeldRun(const Scenario& s, std::function<bool(int, const agents::Message&)> hold)
+      : hold_(std::move(hold)) {
+    const Points starts = make_starts(s, 1);
+    auto c = std::make_unique<agents::Coordinator>(s, 1, Method::kGrouped, Clock::kLockstep);
+    coordinator = c.get();
+    roles.push_back(std::move(c));
+    for (int g = 0; g < 3; ++g)
+      roles.push_back(
+          std::make_unique<agents::GroupAgent>(s, std::vector<int>{g}, Clock::kLockstep));
+    for (int a = 0; a < 4; ++a) {
+      std::vector<int> ids;
+      Points mine;
+      for (int i = 8 * a; i < 8 * a + 8; ++i) {
+        ids.push_back(i);
+        mine.push_back(starts[static_cast<std::size_t>(i)]);
+      }
+      roles.push_back(std::make_unique<agents::RobotAgent>(s, a, ids, mine, Clock::kLockstep));
+    }
+    inbox.resize(roles.size());
+    for (std::size_t r = 0; r < roles.size(); ++r)
+      for (auto& m : roles[r]->start()) publish(static_cast<int>(r), m);
+  }
+  void publish(int from, const agents::Message& m) {
+    if (std::holds_alternative<agents::Interest>(m)) return;
+    if (hold_ && hold_(from, m)) return held.push_back({from, m});
+    log.push_back({from, m});
+    for (std::size_t r = 0; r < roles.size(); ++r)
+      if (static_cast<int>(r) != from) inbox[r].push_back(m);
+  }
+  // Delivers until nothing moves or the coordinator is done.
+  void settle() {
+    for (bool moved = true; moved && !coordinator->done();) {
+      moved = false;
+      for (std::size_t r = 0; r < roles.size(); ++r) {
+        for (; !inbox[r].empty(); inbox[r].pop_front(), moved = true)
+          for (auto& out : roles[r]->handle(inbox[r].front())) publish(static_cast<int>(r), out);
+        for (auto& out : roles[r]->flush()) publish(static_cast<int>(r), out);
+      }
+    }
+  }
+  void release() {
+    hold_ = nullptr;
+    for (auto& h : std::exchange(held, {})) publish(h.from, h.m);
+  }
+  std::vector<std::unique_ptr<agents::Agent>> roles;
+  agents::Coordinator* coordinator = nullptr;
+  std::vector<std::deque<agents::Message>> inbox;
+  std::vector<Sent> log, held;
+
+ private:
+  std::function<bool(int, const agents::Message&)> hold_;
+};
+
 }  // namespace
+
+TEST(Agents, TheStepsBeginOnlyOnceEveryPathHasCarriedAStepZeroSample) {
+  // Robot agent 3's States{0} copy for group agent 0 is held back: a path not yet found.
+  // Until it comes, no group agent (not only group 0's) commands step 1 and the coordinator
+  // has not begun; then the run is sim's, bit for bit.
+  const Scenario s = scenario("zzu.yaml");
+  auto held_states0 = [](int, const agents::Message& m) {
+    const auto* st = std::get_if<agents::States>(&m);
+    return st && st->step == 0 && st->agent == 3 && st->group == 0;
+  };
+  HeldRun run(s, held_states0);
+  run.settle();
+  ASSERT_FALSE(run.coordinator->done());
+  ASSERT_FALSE(run.held.empty()) << "robot agent 3 never connected";
+  int probes = 0, states0 = 0, verdict0 = 0;
+  for (const auto& [from, m] : run.log) {
+    if (const auto* c = std::get_if<agents::Command>(&m)) {
+      EXPECT_EQ(c->step, 0) << "group " << c->group
+                            << " commanded a step before everyone connected";
+      EXPECT_TRUE(c->goal_index.empty());
+      ++probes;
+    }
+    if (const auto* st = std::get_if<agents::States>(&m)) {
+      EXPECT_EQ(st->step, 0);
+      ++states0;
+    }
+    if (std::holds_alternative<agents::Control>(m))
+      ADD_FAILURE() << "a control before it may start";
+    if (std::holds_alternative<agents::Verdict>(m)) ++verdict0;
+  }
+  EXPECT_EQ(probes, 3);
+  EXPECT_EQ(verdict0, 1);
+  EXPECT_GE(states0, 3);  // robot agents 0-2: a copy per group agent of their robots
+  EXPECT_FALSE(run.coordinator->started_at().has_value());
+  run.release();
+  run.settle();
+  ASSERT_TRUE(run.coordinator->done());
+  EXPECT_TRUE(run.coordinator->started_at().has_value());
+  expect_same(run.coordinator->result(), simulate(s, make_plan(s, 1, Method::kGrouped)));
+}
 
 TEST(Agents, InProcessProtocolReproducesSimBitForBit) {
   const Scenario s = scenario("zzu.yaml");

@@ -30,10 +30,7 @@ const SimResult& Coordinator::result() const {
 
 std::vector<Message> Coordinator::handle(const Message& m) {
   if (const auto* hello = std::get_if<Hello>(&m)) return on_hello(*hello);
-  if (const auto* plan = std::get_if<PlanMsg>(&m)) {
-    on_plan(*plan);
-    return {};
-  }
+  if (const auto* plan = std::get_if<PlanMsg>(&m)) return on_plan(*plan);
   const auto* s = std::get_if<States>(&m);
   // The group agents' copies (`group` names the group agent): together they hold every robot
   // once; cells are for the robot agents.
@@ -48,6 +45,7 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     if (!fresh) it->second = std::min(it->second, s->time_ns);
   }
   if (s->step == step_) lock_.heard[s->agent] += s->robots.size();
+  if (!started_at_) started_at_ = std::chrono::steady_clock::now();  // realtime: a plan is late
   std::vector<Message> out;
   while (!done_ && lock_.states.count(step_) >= n_) {
     lock_.states.take(step_, lock_.after, lock_.goals);
@@ -88,15 +86,18 @@ std::vector<Message> Coordinator::on_hello(const Hello& hello) {
   judge_.emplace(scenario_);
   for (std::size_t i = 0; i < n_; ++i) everyone_.push_back(static_cast<int>(i));
   step_ = 1;
-  started_at_ = std::chrono::steady_clock::now();
   // Realtime: step 1 a little later, when every process has the grouping.
   constexpr std::int64_t kStartDelayNs = 300'000'000;
   const std::int64_t start = clock_ == Clock::kRealtime ? wall_ns() + kStartDelayNs : 0;
-  return {GroupingMsg{plan_.group_of_robot(), starts_, plan_.goal_of_robot(), start}};
+  std::vector<Message> out{
+      GroupingMsg{plan_.group_of_robot(), starts_, plan_.goal_of_robot(), start}};
+  // Lock step: the robot agents connect on it (RobotAgent::connect).
+  if (clock_ == Clock::kLockstep) out.push_back(Verdict{0, false, {}, {}, {}, {}, {}, wall_ns()});
+  return out;
 }
 
-void Coordinator::on_plan(const PlanMsg& plan) {
-  if (step_ == 0) return;  // not from this run: nobody can plan before the grouping
+std::vector<Message> Coordinator::on_plan(const PlanMsg& plan) {
+  if (step_ == 0) return {};  // not from this run: nobody can plan before the grouping
   if (plan.group < 0 || static_cast<std::size_t>(plan.group) >= plan_.groups.size())
     throw std::runtime_error(fmt::format("a plan from group agent {}, but this run has {} group(s)",
                                          plan.group, plan_.groups.size()));
@@ -104,6 +105,12 @@ void Coordinator::on_plan(const PlanMsg& plan) {
     throw std::runtime_error(
         fmt::format("group agent {} planned other goals than the coordinator", plan.group));
   plans_[plan.group] = plan;
+  if (plans_.size() < plan_.groups.size() || started_at_) return {};
+  // Every group agent has planned and, in the lock step, heard every robot (it is connected,
+  // RobotAgent::connect): the steps begin, in the lock step when the group agents hear so.
+  started_at_ = std::chrono::steady_clock::now();
+  if (clock_ == Clock::kLockstep) return {Control{1, false, false, ""}};
+  return {};
 }
 
 std::vector<Message> Coordinator::finish_step(const std::vector<MovingDisk>& after,

@@ -25,6 +25,14 @@ class GroupAgent::Steering {
 
   int group() const { return group_; }
   int last_step() const { return next_ - 1; }
+  PlanMsg plan() const { return {group_, controller_->group().robots, controller_->group().goals}; }
+  // Lock step: the plan, once, when every robot's States{0} is in (it is connected).
+  std::optional<PlanMsg> plan_when_connected() {
+    if (planned_ || !controller_ || lock_.states.count(0) < controller_->group().robots.size())
+      return std::nullopt;
+    planned_ = true;
+    return plan();
+  }
 
   std::vector<Message> on_grouping(const GroupingMsg& g) {
     if (controller_) return {};
@@ -40,17 +48,20 @@ class GroupAgent::Steering {
     controller_.emplace(std::move(mine), ControllerParams::from(scenario_));
     for (const auto& p : g.starts) before_.push_back(MovingDisk{p, Vec2::Zero()});
     before_goals_ = g.starts;
-    std::vector<Message> out{
-        PlanMsg{group_, controller_->group().robots, controller_->group().goals}};
+    // Lock step: a probe first (RobotAgent::connect); step 1 once every robot's States{0} is
+    // in and the coordinator has every group's plan (GroupAgent::flush).
+    if (clock_ == Clock::kLockstep) return {Command{0, group_, {}, host_}};
+    planned_ = true;
+    std::vector<Message> out{plan()};
     out.push_back(command());  // step 1: from the starts
     return out;
   }
 
   // Its robots of a States sample, at `at` in it.
   void on_states(const States& s, const std::vector<std::size_t>& at) {
-    if (s.step == 0 || !controller_) return;
+    if (!controller_) return;
     if (clock_ == Clock::kRealtime) {
-      if (s.step <= live_.latest_step[s.agent]) return;
+      if (s.step == 0 || s.step <= live_.latest_step[s.agent]) return;
       live_.latest_step[s.agent] = s.step;
       if (live_.time_ns.empty()) live_.time_ns.assign(n_, 0), live_.step_of.assign(n_, 0);
       for (std::size_t i : at) {
@@ -135,6 +146,7 @@ class GroupAgent::Steering {
   std::size_t n_;
   std::optional<GroupController> controller_;  // once the grouping is in
   int next_ = 1;                               // the next step to command
+  bool planned_ = false;                       // its plan went out
   std::vector<MovingDisk> before_;             // by robot id; its own robots only
   Points before_goals_;
 
@@ -185,7 +197,7 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
     return out;
   }
   if (const auto* c = std::get_if<Control>(&m)) {
-    if (c->stop) done_ = true;
+    (c->stop ? done_ : go_) = true;
     return out;
   }
   const auto* s = std::get_if<States>(&m);
@@ -225,7 +237,10 @@ std::vector<Message> GroupAgent::flush() {
     for (auto* s : ready) s->add_age(age_, now, scenario_.controller.dt);
     return commands(ready, true);
   }
-  while (!done_) {
+  // Each group's plan once it is connected; step 1 once the coordinator has them all.
+  for (auto& s : groups_)
+    if (auto plan = s->plan_when_connected()) out.push_back(std::move(*plan));
+  while (!done_ && go_) {
     std::vector<Steering*> ready;
     for (auto& s : groups_)
       if (s->ready()) ready.push_back(s.get());

@@ -44,6 +44,11 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
     const auto mine = group_goals_.find(c->group);
     if (mine == group_goals_.end()) return {};
     const GroupGoals& gg = mine->second;
+    if (c->step == 0) {  // lock step: the probe of its group agent, before step 1
+      host_of_[c->group] = c->host;
+      if (clock_ == Clock::kLockstep) lock_.probed.insert(c->group);
+      return connect();
+    }
     if (c->goal_index.size() != gg.slots.size())
       throw std::runtime_error("malformed Command message: one goal per robot of the group");
     for (int j : c->goal_index)
@@ -59,6 +64,7 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
     if (v->robots.size() != v->states.size() || v->robots.size() != v->goals.size())
       throw std::runtime_error("malformed Verdict message");
     if (clock_ == Clock::kLockstep && v->step >= step_ - 1) lock_.verdicts.emplace(v->step, *v);
+    if (clock_ == Clock::kLockstep && v->step == 0) return connect();
     if (clock_ == Clock::kRealtime && v->step > live_.mode_step) {  // judged; stall breaking
       live_.mode_step = v->step;
       live_.mode = v->next;
@@ -115,6 +121,27 @@ std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
   return out;
 }
 
+// Lock step, before step 1: once every group of my robots has sent its probe (Command{0},
+// naming the group agent that hosts it) and the coordinator its Verdict{0}, my robots' starts
+// go to each group agent and each cell as States{0}; a group agent commands step 1 once it has
+// every robot's. Every endpoint a step uses has then been found and has carried a sample, so
+// discovery, which a lost datagram delays by a second with Fast DDS, is over before the
+// steps begin (docs/distributed.md, "Connecting").
+std::vector<Message> RobotAgent::connect() {
+  if (lock_.connected || group_of_.empty() || lock_.probed.size() < group_goals_.size() ||
+      !lock_.verdicts.count(0))
+    return {};
+  lock_.connected = true;
+  lock_.verdicts.erase(0);
+  std::vector<MovingDisk> starts;
+  Points goals;
+  for (int id : robots_) {
+    starts.push_back(before_[static_cast<std::size_t>(id)]);
+    goals.push_back(before_goals_[static_cast<std::size_t>(id)]);
+  }
+  return copies(0, starts, goals, {});
+}
+
 void RobotAgent::on_command(const Command& c) {
   const GroupGoals& gg = group_goals_.at(c.group);
   auto take = [&](Points& goals) {
@@ -123,7 +150,12 @@ void RobotAgent::on_command(const Command& c) {
         goals[static_cast<std::size_t>(gg.slots[j])] =
             gg.goals[static_cast<std::size_t>(c.goal_index[j])];
   };
-  if (clock_ == Clock::kRealtime) return take(live_.goals);
+  if (clock_ == Clock::kRealtime) {  // the newest only: a twin's copy may arrive out of order
+    int& newest = live_.command_step[c.group];
+    if (c.step <= newest) return;
+    newest = c.step;
+    return take(live_.goals);
+  }
   if (c.step < step_ || !lock_.seen_commands.first(c.step, c.group)) return;
   PendingCommands& p = lock_.commands[c.step];
   if (p.groups_heard++ == 0) p.goals = starts_;
@@ -173,9 +205,24 @@ std::vector<Message> RobotAgent::step_mine(const Points& goals, StepMode mode) {
     before_[static_cast<std::size_t>(robots_[j])] = after[j];
     before_goals_[static_cast<std::size_t>(robots_[j])] = goals[j];
   }
+  std::vector<Message> out = copies(step_, after, goals, left);
+  if (cells_.count() > 1 || realtime) {
+    if (auto interest = cells_of_interest(); interest != interest_) {
+      interest_ = std::move(interest);
+      out.push_back(Interest{interest_});
+      if (realtime) read_interest();
+    }
+  }
+  ++step_;
+  return out;
+}
+
+std::vector<Message> RobotAgent::copies(int step, const std::vector<MovingDisk>& after,
+                                        const Points& goals, const std::vector<int>& left) {
   // One copy per group agent of my robots' groups (it and the coordinator read it), one per
   // cell (the robot agents near it), each filled in one pass over my robots. A group whose
   // agent is not known yet (realtime, before its first command) is addressed by its own id.
+  const bool realtime = clock_ == Clock::kRealtime;
   std::map<int, States> by_group, by_cell;
   auto add = [&](States& s, std::size_t j) {
     s.robots.push_back(robots_[j]);
@@ -188,32 +235,28 @@ std::vector<Message> RobotAgent::step_mine(const Points& goals, StepMode mode) {
   for (std::size_t j = 0; j < robots_.size(); ++j) {
     const auto host = host_of_.find(group_of_[j]);
     const int g = host == host_of_.end() ? group_of_[j] : host->second;
-    add(by_group.try_emplace(g, States{step_, agent_, {}, {}, {}, g, -1, now}).first->second, j);
+    add(by_group.try_emplace(g, States{step, agent_, {}, {}, {}, g, -1, now}).first->second, j);
     if (!cells) continue;
     const int c = cells_.cell_of(after[j].position);
     ++mine_per_cell_[static_cast<std::size_t>(c)];
-    add(by_cell.try_emplace(c, States{step_, agent_, {}, {}, {}, -1, c, now}).first->second, j);
-    if (left[j] >= 0)
-      add(by_cell.try_emplace(left[j], States{step_, agent_, {}, {}, {}, -1, left[j], now})
+    add(by_cell.try_emplace(c, States{step, agent_, {}, {}, {}, -1, c, now}).first->second, j);
+    if (!left.empty() && left[j] >= 0)
+      add(by_cell.try_emplace(left[j], States{step, agent_, {}, {}, {}, -1, left[j], now})
               .first->second,
           j);
   }
   std::vector<Message> out;
   for (auto& [g, s] : by_group) out.push_back(std::move(s));
   for (auto& [c, s] : by_cell) out.push_back(std::move(s));
-  if (cells) {
-    if (auto interest = cells_of_interest(); interest != interest_) {
-      interest_ = std::move(interest);
-      out.push_back(Interest{interest_});
-      if (realtime) read_interest();
-    }
-  }
-  ++step_;
   return out;
 }
 
 std::string RobotAgent::waiting_for() const {
   if (group_of_.empty()) return "the grouping";
+  if (clock_ == Clock::kLockstep && !lock_.connected)
+    return fmt::format("connecting: probes of {} of {} group(s){}", lock_.probed.size(),
+                       group_goals_.size(),
+                       lock_.verdicts.count(0) ? "" : ", the verdict on step 0");
   const auto it = lock_.commands.find(step_);
   std::string what =
       fmt::format("step {}: commands of {} of {} group(s)", step_,

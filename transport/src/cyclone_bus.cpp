@@ -249,11 +249,13 @@ class CycloneTopic {
     topic_ = dds_create_topic(participant, Traits<Msg>::desc(), name_.c_str(), nullptr, nullptr);
     check(topic_, fmt::format("create topic {}", name_));
   }
-  // Adds the endpoints asked for that are not there yet. A lossy reader is best effort and
-  // volatile (its writers never wait for it or repeat a sample to it) and keeps one sample
-  // per key.
-  void open(bool read, bool write, bool lossy = false) {
+  // Adds the endpoints asked for that are not there yet, delivering as `d` says (topics.hpp).
+  void open(bool read, bool write, Delivery d = Delivery::kReliable) {
     dds_qos_t* qos = make_qos(TopicOf<Msg>::qos);
+    if (d != Delivery::kReliable) {
+      dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
+      dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+    }
     if (write && writer_ <= 0) {
       writer_ = dds_create_writer(participant_, topic_, qos, nullptr);
       if (dds_instance_handle_t h = 0; writer_ > 0 && dds_get_instance_handle(writer_, &h) >= 0)
@@ -262,11 +264,7 @@ class CycloneTopic {
     if (read && reader_ <= 0) {
       dds_listener_t* listener = dds_create_listener(this);
       dds_lset_data_available(listener, &CycloneTopic::on_data_available);
-      if (lossy) {  // and only the latest sample per key waits: behind, it skips, not lags
-        dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
-        dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
-        dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
-      }
+      if (d == Delivery::kLatest) dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
       reader_ = dds_create_reader(participant_, topic_, qos, listener);  // copies the listener
       dds_delete_listener(listener);
     }

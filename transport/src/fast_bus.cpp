@@ -229,6 +229,12 @@ void common_qos(Q& q, TopicQos t) {
   q.data_sharing().off();  // no /dev/shm
 }
 
+template <class Q>
+void best_effort(Q& q) {
+  q.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+}
+
 // One topic, with a writer and a reader as the process needs them. Fast DDS delivers a
 // writer's samples to the readers of its own participant too; those are dropped here.
 template <class Msg>
@@ -244,10 +250,8 @@ class FastTopic : public dds::DataReaderListener {
     topic_ = p->create_topic(name_, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
     if (!topic_) throw std::runtime_error(fmt::format("Fast DDS: cannot create topic {}", name_));
   }
-  // Adds the endpoints asked for that are not there yet. A lossy reader is best effort and
-  // volatile (its writers never wait for it or repeat a sample to it) and keeps one sample
-  // per key.
-  void open(bool read, bool write, bool lossy = false) {
+  // Adds the endpoints asked for that are not there yet, delivering as `d` says (topics.hpp).
+  void open(bool read, bool write, Delivery d = Delivery::kReliable) {
     if (write && !writer_) {
       dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
       common_qos(wq, TopicOf<Msg>::qos);
@@ -257,6 +261,7 @@ class FastTopic : public dds::DataReaderListener {
       // periodic heartbeat only while samples are unacknowledged (docs/dds-notes.md).
       wq.reliable_writer_qos().times.heartbeatPeriod = Duration_t(0, heartbeat_ns_);
       wq.reliable_writer_qos().times.nackResponseDelay = Duration_t(0, 0);
+      if (d == Delivery::kTwin) best_effort(wq);
       writer_ = pub_->create_datawriter(topic_, wq);
       if (!writer_)
         throw std::runtime_error(fmt::format("Fast DDS: cannot create a writer on {}", name_));
@@ -266,11 +271,8 @@ class FastTopic : public dds::DataReaderListener {
       dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
       common_qos(rq, TopicOf<Msg>::qos);
       rq.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 0);
-      if (lossy) {  // and only the latest sample per key waits: behind, it skips, not lags
-        rq.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
-        rq.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-        rq.history().depth = 1;
-      }
+      if (d != Delivery::kReliable) best_effort(rq);
+      if (d == Delivery::kLatest) rq.history().depth = 1;
       reader_ = sub_->create_datareader(topic_, rq, this, dds::StatusMask::data_available());
       if (!reader_)
         throw std::runtime_error(fmt::format("Fast DDS: cannot create a reader on {}", name_));

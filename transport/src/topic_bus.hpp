@@ -46,21 +46,25 @@ class TopicBus : public DdsBus {
   using DdsBus::DdsBus;
 
   void publish(const agents::Message& m) override {
-    if (!std::holds_alternative<agents::Interest>(m)) count_written(m);
+    const std::size_t bytes = agents::payload_bytes(m);
+    if (!std::holds_alternative<agents::Interest>(m)) count_written(bytes);
     if (const auto* h = std::get_if<agents::Heartbeat>(&m);
         h && h->role == agents::Role::kCoordinator)
       return pulse_ ? pulse_->write(*h)
                     : throw std::logic_error("this process may not write the coordinator's pulse");
     if (const auto* c = std::get_if<agents::Command>(&m))
-      return writable(commands_, c->group, command_topic_name(c->group)).write(*c);
+      return write_step(commands_, twin_commands_, c->group, command_topic_name(c->group), *c,
+                        bytes);
     if (const auto* s = std::get_if<agents::States>(&m)) {
       if (s->group >= 0)
-        return writable(group_states_, s->group, group_states_topic_name(s->group)).write(*s);
-      if (s->cell >= 0) return writable(cells_, s->cell, cell_topic_name(s->cell)).write(*s);
+        return write_step(group_states_, twin_group_states_, s->group,
+                          group_states_topic_name(s->group), *s, bytes);
+      if (s->cell >= 0)
+        return write_step(cells_, twin_cells_, s->cell, cell_topic_name(s->cell), *s, bytes);
     }
     if (const auto* i = std::get_if<agents::Interest>(&m)) {  // never sent: open the readers
       for (int cell : i->cells)
-        attempt([&] { topic(cells_, cell, cell_topic_name(cell)).open(true, false); });
+        attempt([&] { read_step(cells_, twin_cells_, cell, cell_topic_name(cell)); });
       return;
     }
     std::visit(
@@ -76,6 +80,11 @@ class TopicBus : public DdsBus {
           }
         },
         m);
+    if (const auto* v = std::get_if<agents::Verdict>(&m);
+        v && verdict_twin_ && bytes <= kTwinMaxBytes) {
+      verdict_twin_->write(*v);
+      count_written(bytes);
+    }
   }
   std::vector<agents::Message> receive() override {
     auto messages = inbox_.take();
@@ -87,9 +96,10 @@ class TopicBus : public DdsBus {
   void follow_group(int group) override {
     if (role_ == agents::Role::kWatcher)  // best effort: a slow watcher drops, never delays
       return attempt([&] {
-        topic(group_states_, group, group_states_topic_name(group)).open(true, false, true);
+        topic(group_states_, group, group_states_topic_name(group))
+            .open(true, false, Delivery::kLatest);
       });
-    attempt([&] { topic(commands_, group, command_topic_name(group)).open(true, false); });
+    attempt([&] { read_step(commands_, twin_commands_, group, command_topic_name(group)); });
     if (!role_)
       attempt(
           [&] { topic(group_states_, group, group_states_topic_name(group)).open(true, false); });
@@ -102,6 +112,8 @@ class TopicBus : public DdsBus {
   // not grant it.
   template <class Make>
   void open_topics(const BusOptions& o, Make make) {
+    twins_ =
+        o.role && *o.role != agents::Role::kWatcher && twins_on(o.network.address, o.security.on());
     std::apply(
         [&](auto&... t) {
           auto one = [&](auto& topic) {
@@ -114,7 +126,15 @@ class TopicBus : public DdsBus {
               topic = std::move(made);
               // A watcher's verdict reader is best effort, as its states readers.
               topic->open(read, write,
-                          o.role == agents::Role::kWatcher && TopicOf<M>::topic == Topic::kVerdict);
+                          o.role == agents::Role::kWatcher && TopicOf<M>::topic == Topic::kVerdict
+                              ? Delivery::kLatest
+                              : Delivery::kReliable);
+              if constexpr (std::is_same_v<M, agents::Verdict>)
+                if (twins_) {
+                  verdict_twin_ =
+                      make(std::type_identity<M>{}, std::string(TopicOf<M>::name) + kTwinSuffix);
+                  verdict_twin_->open(read, write, Delivery::kTwin);
+                }
             });
           };
           (one(t), ...);
@@ -133,13 +153,16 @@ class TopicBus : public DdsBus {
     if (o.role == agents::Role::kCoordinator || o.role == agents::Role::kWatcher)
       for (int g = 0; g < o.groups; ++g)
         attempt([&] {
-          topic(group_states_, g, group_states_topic_name(g))
-              .open(true, false, o.role == agents::Role::kWatcher);
+          if (o.role == agents::Role::kWatcher)
+            topic(group_states_, g, group_states_topic_name(g))
+                .open(true, false, Delivery::kLatest);
+          else
+            read_step(group_states_, twin_group_states_, g, group_states_topic_name(g));
         });
     if (o.role == agents::Role::kGroupAgent)
       for (int g : o.hosted) {
         topic(commands_, g, command_topic_name(g)).open(false, true);
-        topic(group_states_, g, group_states_topic_name(g)).open(true, false);
+        read_step(group_states_, twin_group_states_, g, group_states_topic_name(g));
       }
   }
   // Endpoints go before the participant: the backend's destructor deletes the participant,
@@ -175,6 +198,23 @@ class TopicBus : public DdsBus {
     }
     return t;
   }
+  // A step sample: to its topic and, with twins on and if it fits a datagram, to its twin.
+  template <class M>
+  void write_step(TopicMap<M>& map, TopicMap<M>& twins, int key, const std::string& name,
+                  const M& msg, std::size_t bytes) {
+    writable(map, key, name).write(msg);
+    if (!twins_ || bytes > kTwinMaxBytes) return;
+    auto& twin = topic(twins, key, name + kTwinSuffix);
+    if (!twin.writes()) twin.open(false, true, Delivery::kTwin);
+    twin.write(msg);
+    count_written(bytes);
+  }
+  // A step topic's reader and, with twins on, its twin's.
+  template <class M>
+  void read_step(TopicMap<M>& map, TopicMap<M>& twins, int key, const std::string& name) {
+    topic(map, key, name).open(true, false);
+    if (twins_) topic(twins, key, name + kTwinSuffix).open(true, false, Delivery::kTwin);
+  }
   std::tuple<std::unique_ptr<TopicT<agents::Config>>, std::unique_ptr<TopicT<agents::Hello>>,
              std::unique_ptr<TopicT<agents::GroupingMsg>>, std::unique_ptr<TopicT<agents::PlanMsg>>,
              std::unique_ptr<TopicT<agents::Control>>, std::unique_ptr<TopicT<agents::States>>,
@@ -184,6 +224,11 @@ class TopicBus : public DdsBus {
   TopicMap<agents::Command> commands_;     // by group
   TopicMap<agents::States> group_states_;  // by group
   TopicMap<agents::States> cells_;         // by cell
+  // Their twins and the verdict's, when twins_ (topics.hpp).
+  bool twins_ = false;
+  TopicMap<agents::Command> twin_commands_;
+  TopicMap<agents::States> twin_group_states_, twin_cells_;
+  std::unique_ptr<TopicT<agents::Verdict>> verdict_twin_;
   std::function<std::unique_ptr<TopicT<agents::Command>>(const std::string&)> make_command_;
   std::function<std::unique_ptr<TopicT<agents::States>>(const std::string&)> make_states_;
 };

@@ -1,6 +1,7 @@
 // Topic names and QoS, the same for both vendors (idl/README.md is the table).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -61,6 +62,23 @@ inline constexpr TopicQos kOnceQos{true, 1};   // config, hello, grouping, plan
 inline constexpr TopicQos kStepQos{true, 64};  // control, command, states, cells, verdict
 inline constexpr TopicQos kBeatQos{true, 1};   // heartbeat, pulse
 inline constexpr int kMaxInstances = 4096;     // Fast DDS's default of 10 drops the 11th key
+// How a topic's endpoints deliver. kReliable: as above. kLatest: a watcher's reader, best
+// effort and volatile, one sample per key (behind, it skips, not lags). kTwin: the best-effort
+// copy of a step topic (below), writer and reader best effort and volatile, kStepQos's depth.
+enum class Delivery { kReliable, kLatest, kTwin };
+
+// Twins (docs/dds-notes.md 9c). A lock step waits for every sample, and a lost datagram of a
+// reliable writer is repeated only after a heartbeat, an ACKNACK and the repair, each of which
+// may be lost too. Off loopback each small step sample (a copy of a large one costs more than
+// its repair) is therefore also written, best effort, to the twin topic "<name>_twin"; a
+// reader reads both and the agents count each (step, sender) once (agents/agent.hpp
+// SeenOnce), so one of the two copies is enough. Loopback loses nothing, and secured runs keep to
+// the topics their permissions name.
+inline constexpr const char* kTwinSuffix = "_twin";
+inline constexpr std::size_t kTwinMaxBytes = 4096;  // payload bytes
+inline bool twins_on(const std::string& address, bool secured) {
+  return !address.starts_with("127.") && !secured;
+}
 // Socket buffers: a step's samples arrive in bursts that overflow the OS default of 208 KiB
 // at scale (loopback drops are retransmitted, late). The kernel caps it at rmem_max/wmem_max.
 inline constexpr std::uint32_t kSocketBufferBytes = 4u << 20;

@@ -46,7 +46,7 @@ class Coordinator : public Agent {
 
  private:
   std::vector<Message> on_hello(const Hello& hello);
-  void on_plan(const PlanMsg& plan);
+  std::vector<Message> on_plan(const PlanMsg& plan);
   // After step_: judge it, tell the robot agents, record it, and stop the run or go on.
   std::vector<Message> finish_step(const std::vector<MovingDisk>& after, const Points& goals);
   Verdict verdict_message(const std::vector<MovingDisk>& after, const Points& goals) const;

@@ -49,7 +49,8 @@ class GroupAgent : public Agent {
   std::vector<int> slot_of_group_;                 // group id -> index into groups_, or -1
   std::vector<int> group_of_;                      // every robot's, once the grouping is in
   std::unique_ptr<ThreadPool> pool_;
-  DataAge age_;  // realtime: of the states each command is made from
+  bool go_ = false;  // lock step: the coordinator said the steps begin (Control, not a stop)
+  DataAge age_;      // realtime: of the states each command is made from
   std::optional<std::chrono::steady_clock::time_point> origin_;
 };
 

@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <unordered_map>
 #include <vector>
 
@@ -80,7 +81,8 @@ class RobotAgent : public Agent {
   std::vector<Message> early_;      // what came before the grouping, handled after it
 
   // Lock step: step k waits for Command{k} of every group of my robots and, from step 2 on,
-  // for the verdict on step k-1 and every neighbour's state after it.
+  // for the verdict on step k-1 and every neighbour's state after it. Before step 1 it
+  // connects (connect()).
   struct PendingCommands {
     Points goals;  // my robots
     std::size_t groups_heard = 0;
@@ -92,8 +94,15 @@ class RobotAgent : public Agent {
     StepStates neighbours;
     std::map<int, std::vector<int>> heard;  // by step: robots heard per cell
     SeenOnce seen_cells;                    // (step, agent * cells + cell)
+    std::set<int> probed;                   // groups whose Command{0} came in
+    bool connected = false;                 // my States{0} went out
   } lock_;
+  std::vector<Message> connect();
   std::vector<Message> try_step();
+  // My robots' States copies after `step` (their states `after` and goals, by slot): one per
+  // group agent of their groups, and one per cell; `left`: realtime, each one's cell before.
+  std::vector<Message> copies(int step, const std::vector<MovingDisk>& after, const Points& goals,
+                              const std::vector<int>& left);
   bool heard_every_neighbour(int step, const Verdict& v) const;
 
   // Realtime: each step when its wall time comes (catching up a few steps a tick when late),
@@ -116,6 +125,7 @@ class RobotAgent : public Agent {
     std::vector<int> steps;                 // by robot id: the step of its state in before_
     std::vector<char> reading;              // by cell: among interest_
     Points goals;
+    std::map<int, int> command_step;  // by group: the step of the command in goals
     std::optional<std::chrono::steady_clock::time_point> origin;  // when step 1 was due
     StepMode mode;      // the stall breaking, as the coordinator last said
     int mode_step = 0;  // the step it last judged

@@ -90,9 +90,9 @@ class DdsBus : public agents::Bus {
 
  protected:
   // Counted on publish (from any thread) and on receive.
-  void count_written(const agents::Message& m) {
+  void count_written(std::size_t payload_bytes) {
     ++written_;
-    bytes_written_ += agents::payload_bytes(m);
+    bytes_written_ += payload_bytes;
   }
   void count_read(const std::vector<agents::Message>& messages) {
     read_ += messages.size();

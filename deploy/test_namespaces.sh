@@ -56,7 +56,9 @@ for n in "${ns[@]:1}"; do
   i=$((i + 1))
 done
 
+zzu=0
 if [ -z "$scenario" ]; then
+  zzu=1
   scenario=$src/scenarios/zzu.yaml
   # Secured, every pair of participants handshakes: fewer, fuller processes (as `run --secure`).
   gpa=1 rpa_b=8 rpa_c=4
@@ -181,4 +183,15 @@ if cmp -s "$work/run/trajectory.csv" "$work/sim/trajectory.csv"; then
   echo "PASS: ${#ns[@]} namespaces, $(grep -c . "$work/run/trajectory.csv") trajectory lines identical to swarmform sim"
 else
   echo "FAIL: the trajectory differs from swarmform sim's"; exit 1
+fi
+# Off loopback and unsecured, ZZU's verdict (one a step, single cell) goes out twice: on its
+# topic and, best effort, on its twin (docs/dds-notes.md 9c); secured, once.
+if [ "$zzu" = 1 ]; then
+  python3 - "$work/run/report.json" "$secure" <<'PY' || exit 1
+import json, sys
+w = json.load(open(sys.argv[1]))["wire"]["roles"]["coordinator"]["samples_written_per_step"]
+twins = sys.argv[2] != "1"
+print(f"twins: the coordinator wrote {w:.2f} samples a step ({'with' if twins else 'without'} twins)")
+sys.exit(0 if (w >= 1.8 if twins else w < 1.5) else 1)
+PY
 fi

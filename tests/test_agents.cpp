@@ -35,16 +35,16 @@ void expect_same(const SimResult& a, const SimResult& b) {
   EXPECT_EQ(a.goal, b.goal);
 }
 
-// Every role of a ZZU run (3 group agents, 4 robot agents of 8), each with its own inbox;
-// `hold` keeps back what a sender publishes until release(), as discovery that has not yet
-// found a path would; every published message is logged.
+// Every role of a ZZU run (the coordinator, 3 group agents, 4 robot agents of 8: roles 0, 1-3,
+// 4-7), each with its own inbox; `hold(from, to, m)` keeps a message from one recipient until
+// release(), as discovery that has not yet found that path would. Every delivery is logged.
 struct HeldRun {
+  using Hold = std::function<bool(int, int, const agents::Message&)>;
   struct Sent {
-    int from;
+    int from, to;
     agents::Message m;
   };
-  explicit HeldRun(const Scenario& s, std::function<bool(int, const agents::Message&)> hold)
-      : hold_(std::move(hold)) {
+  HeldRun(const Scenario& s, Hold hold) : hold_(std::move(hold)) {
     const Points starts = make_starts(s, 1);
     auto c = std::make_unique<agents::Coordinator>(s, 1, Method::kGrouped, Clock::kLockstep);
     coordinator = c.get();
@@ -67,10 +67,15 @@ struct HeldRun {
   }
   void publish(int from, const agents::Message& m) {
     if (std::holds_alternative<agents::Interest>(m)) return;
-    if (hold_ && hold_(from, m)) return held.push_back({from, m});
-    log.push_back({from, m});
-    for (std::size_t r = 0; r < roles.size(); ++r)
-      if (static_cast<int>(r) != from) inbox[r].push_back(m);
+    for (int to = 0; to < static_cast<int>(roles.size()); ++to) {
+      if (to == from) continue;
+      if (hold_ && hold_(from, to, m)) {
+        held.push_back({from, to, m});
+        continue;
+      }
+      log.push_back({from, to, m});
+      inbox[static_cast<std::size_t>(to)].push_back(m);
+    }
   }
   // Delivers until nothing moves or the coordinator is done.
   void settle() {
@@ -85,7 +90,10 @@ struct HeldRun {
   }
   void release() {
     hold_ = nullptr;
-    for (auto& h : std::exchange(held, {})) publish(h.from, h.m);
+    for (auto& h : std::exchange(held, {})) {
+      log.push_back(h);
+      inbox[static_cast<std::size_t>(h.to)].push_back(h.m);
+    }
   }
   std::vector<std::unique_ptr<agents::Agent>> roles;
   agents::Coordinator* coordinator = nullptr;
@@ -93,49 +101,65 @@ struct HeldRun {
   std::vector<Sent> log, held;
 
  private:
-  std::function<bool(int, const agents::Message&)> hold_;
+  Hold hold_;
 };
+
+bool is_states0(const agents::Message& m, int agent) {
+  const auto* st = std::get_if<agents::States>(&m);
+  return st && st->step == 0 && st->agent == agent;
+}
 
 }  // namespace
 
 TEST(Agents, TheStepsBeginOnlyOnceEveryPathHasCarriedAStepZeroSample) {
-  // Robot agent 3's States{0} copy for group agent 0 is held back: a path not yet found.
-  // Until it comes, no group agent (not only group 0's) commands step 1 and the coordinator
-  // has not begun; then the run is sim's, bit for bit.
+  // One path of step 0 held back at a time. Until it comes, no group agent (not only the one
+  // on that path) commands step 1 and the coordinator has not begun; then the run is sim's,
+  // bit for bit.
   const Scenario s = scenario("zzu.yaml");
-  auto held_states0 = [](int, const agents::Message& m) {
-    const auto* st = std::get_if<agents::States>(&m);
-    return st && st->step == 0 && st->agent == 3 && st->group == 0;
+  const SimResult sim = simulate(s, make_plan(s, 1, Method::kGrouped));
+  const std::vector<std::pair<const char*, HeldRun::Hold>> paths = {
+      {"robot agent 3 -> group agent 0",
+       [](int, int to, const agents::Message& m) { return to == 1 && is_states0(m, 3); }},
+      {"robot agent 3 -> the coordinator",
+       [](int, int to, const agents::Message& m) { return to == 0 && is_states0(m, 3); }},
+      {"group agent 1 -> robot agent 2 (its probe)",
+       [](int from, int to, const agents::Message& m) {
+         return from == 2 && to == 6 && std::holds_alternative<agents::Command>(m);
+       }},
+      {"the coordinator -> robot agent 1 (its verdict)",
+       [](int, int to, const agents::Message& m) {
+         return to == 5 && std::holds_alternative<agents::Verdict>(m);
+       }},
+      {"the coordinator -> group agent 2 (its control)",
+       [](int, int to, const agents::Message& m) {
+         return to == 3 && std::holds_alternative<agents::Control>(m);
+       }},
   };
-  HeldRun run(s, held_states0);
-  run.settle();
-  ASSERT_FALSE(run.coordinator->done());
-  ASSERT_FALSE(run.held.empty()) << "robot agent 3 never connected";
-  int probes = 0, states0 = 0, verdict0 = 0;
-  for (const auto& [from, m] : run.log) {
-    if (const auto* c = std::get_if<agents::Command>(&m)) {
-      EXPECT_EQ(c->step, 0) << "group " << c->group
-                            << " commanded a step before everyone connected";
-      EXPECT_TRUE(c->goal_index.empty());
-      ++probes;
+  for (const auto& [name, hold] : paths) {
+    SCOPED_TRACE(name);
+    HeldRun run(s, hold);
+    run.settle();
+    ASSERT_FALSE(run.coordinator->done());
+    ASSERT_FALSE(run.held.empty()) << "nothing went on that path";
+    for (const auto& sent : run.log) {
+      if (const auto* c = std::get_if<agents::Command>(&sent.m)) {
+        EXPECT_EQ(c->step, 0) << "group " << c->group << " commanded a step before all connected";
+        EXPECT_TRUE(c->goal_index.empty());
+      }
+      if (const auto* st = std::get_if<agents::States>(&sent.m)) {
+        EXPECT_EQ(st->step, 0) << "robot agent " << st->agent << " stepped";
+      }
+      if (const auto* c = std::get_if<agents::Control>(&sent.m)) {
+        EXPECT_EQ(c->step, 0) << "the coordinator began before all connected";
+      }
     }
-    if (const auto* st = std::get_if<agents::States>(&m)) {
-      EXPECT_EQ(st->step, 0);
-      ++states0;
-    }
-    if (std::holds_alternative<agents::Control>(m))
-      ADD_FAILURE() << "a control before it may start";
-    if (std::holds_alternative<agents::Verdict>(m)) ++verdict0;
+    EXPECT_FALSE(run.coordinator->started_at().has_value());
+    run.release();
+    run.settle();
+    ASSERT_TRUE(run.coordinator->done());
+    EXPECT_TRUE(run.coordinator->started_at().has_value());
+    expect_same(run.coordinator->result(), sim);
   }
-  EXPECT_EQ(probes, 3);
-  EXPECT_EQ(verdict0, 1);
-  EXPECT_GE(states0, 3);  // robot agents 0-2: a copy per group agent of their robots
-  EXPECT_FALSE(run.coordinator->started_at().has_value());
-  run.release();
-  run.settle();
-  ASSERT_TRUE(run.coordinator->done());
-  EXPECT_TRUE(run.coordinator->started_at().has_value());
-  expect_same(run.coordinator->result(), simulate(s, make_plan(s, 1, Method::kGrouped)));
 }
 
 TEST(Agents, InProcessProtocolReproducesSimBitForBit) {

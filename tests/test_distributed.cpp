@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
@@ -46,6 +47,10 @@ void expect_same_as_sim(const std::string& dds, int domain, const std::string& e
   EXPECT_TRUE(got == want) << "the distributed trajectory differs from swarmform sim's";
   EXPECT_TRUE(fs::exists(dir / "player.html"));
   EXPECT_EQ(processes_on_domain(domain), 0) << "processes left behind";
+  // Loopback loses nothing: one copy of each verdict, no twin (docs/dds-notes.md 9c;
+  // deploy/test_namespaces.sh checks the twins off loopback).
+  const auto report = nlohmann::json::parse(read(dir / "report.json"));
+  EXPECT_LT(report["wire"]["roles"]["coordinator"]["samples_written_per_step"].get<double>(), 1.5);
 }
 
 TEST(Distributed, FastDdsRunIsBitIdenticalToSim) {

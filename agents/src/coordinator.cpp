@@ -35,9 +35,14 @@ std::vector<Message> Coordinator::handle(const Message& m) {
   // The group agents' copies (`group` names the group agent): together they hold every robot
   // once; cells are for the robot agents.
   if (!s || s->group < 0 || s->cell >= 0) return {};
-  if (step_ == 0 || done_ || s->step == 0) return {};
+  if (step_ == 0 || done_) return {};
   check_states(*s, n_);
   const int sender = s->agent * static_cast<int>(plan_.groups.size()) + s->group;
+  if (s->step == 0) {  // lock step: connecting (RobotAgent::connect)
+    if (clock_ != Clock::kLockstep || started_at_ || !lock_.seen.first(0, sender)) return {};
+    connected_ += s->robots.size();
+    return maybe_start();
+  }
   if (s->step < step_ || !lock_.seen.first(s->step, sender)) return {};
   lock_.states.add(s->step, s->robots, s->states, s->goals);
   if (clock_ == Clock::kRealtime && s->time_ns > 0) {
@@ -91,8 +96,12 @@ std::vector<Message> Coordinator::on_hello(const Hello& hello) {
   const std::int64_t start = clock_ == Clock::kRealtime ? wall_ns() + kStartDelayNs : 0;
   std::vector<Message> out{
       GroupingMsg{plan_.group_of_robot(), starts_, plan_.goal_of_robot(), start}};
-  // Lock step: the robot agents connect on it (RobotAgent::connect).
-  if (clock_ == Clock::kLockstep) out.push_back(Verdict{0, false, {}, {}, {}, {}, {}, wall_ns()});
+  // Lock step: samples of step 0 on the verdict's and the control's paths, which the robot
+  // agents and the group agents wait for to connect (RobotAgent::connect).
+  if (clock_ == Clock::kLockstep) {
+    out.push_back(Verdict{0, false, {}, {}, {}, {}, {}, wall_ns()});
+    out.push_back(Control{0, false, false, ""});
+  }
   return out;
 }
 
@@ -105,9 +114,14 @@ std::vector<Message> Coordinator::on_plan(const PlanMsg& plan) {
     throw std::runtime_error(
         fmt::format("group agent {} planned other goals than the coordinator", plan.group));
   plans_[plan.group] = plan;
-  if (plans_.size() < plan_.groups.size() || started_at_) return {};
-  // Every group agent has planned and, in the lock step, heard every robot (it is connected,
-  // RobotAgent::connect): the steps begin, in the lock step when the group agents hear so.
+  return maybe_start();
+}
+
+std::vector<Message> Coordinator::maybe_start() {
+  if (started_at_ || plans_.size() < plan_.groups.size()) return {};
+  if (clock_ == Clock::kLockstep && connected_ < n_) return {};
+  // Every path a step uses has carried a sample: the steps begin (in the lock step when the
+  // group agents hear so).
   started_at_ = std::chrono::steady_clock::now();
   if (clock_ == Clock::kLockstep) return {Control{1, false, false, ""}};
   return {};
@@ -180,7 +194,10 @@ std::string Coordinator::waiting_for() const {
     return fmt::format("a Hello from {} robot(s): {}{}", count, missing, count > 8 ? ", ..." : "");
   }
   std::string missing;
+  if (clock_ == Clock::kLockstep && !started_at_ && connected_ < n_)
+    missing = fmt::format("connecting: no States{{0}} yet of {} of {} robots", n_ - connected_, n_);
   for (const auto& [agent, robots] : agents_) {
+    if (clock_ == Clock::kLockstep && !started_at_) break;  // none before step 1
     const auto it = lock_.heard.find(agent);
     if (it == lock_.heard.end() || it->second < robots.size())
       missing += fmt::format("{}robot agent {}", missing.empty() ? "" : ", ", agent);

@@ -197,7 +197,7 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
     return out;
   }
   if (const auto* c = std::get_if<Control>(&m)) {
-    (c->stop ? done_ : go_) = true;
+    (c->stop ? done_ : c->step == 0 ? control0_ : go_) = true;
     return out;
   }
   const auto* s = std::get_if<States>(&m);
@@ -237,9 +237,11 @@ std::vector<Message> GroupAgent::flush() {
     for (auto* s : ready) s->add_age(age_, now, scenario_.controller.dt);
     return commands(ready, true);
   }
-  // Each group's plan once it is connected; step 1 once the coordinator has them all.
+  // Each group's plan once it and the coordinator's control are connected; step 1 once the
+  // coordinator has them all.
   for (auto& s : groups_)
-    if (auto plan = s->plan_when_connected()) out.push_back(std::move(*plan));
+    if (auto plan = control0_ ? s->plan_when_connected() : std::nullopt)
+      out.push_back(std::move(*plan));
   while (!done_ && go_) {
     std::vector<Steering*> ready;
     for (auto& s : groups_)

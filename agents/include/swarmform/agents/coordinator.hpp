@@ -47,6 +47,9 @@ class Coordinator : public Agent {
  private:
   std::vector<Message> on_hello(const Hello& hello);
   std::vector<Message> on_plan(const PlanMsg& plan);
+  // Lock step: the go (Control, step 1, no stop) once every group agent's plan and every
+  // robot's States{0} are in; realtime: the start once every plan is in.
+  std::vector<Message> maybe_start();
   // After step_: judge it, tell the robot agents, record it, and stop the run or go on.
   std::vector<Message> finish_step(const std::vector<MovingDisk>& after, const Points& goals);
   Verdict verdict_message(const std::vector<MovingDisk>& after, const Points& goals) const;
@@ -65,6 +68,7 @@ class Coordinator : public Agent {
   // The run.
   Plan plan_;
   std::map<int, PlanMsg> plans_;  // group agents that reported their plan
+  std::size_t connected_ = 0;     // lock step: robots whose States{0} came in
   int step_ = 0;
   std::optional<std::chrono::steady_clock::time_point> started_at_;
   std::optional<StepJudge> judge_;

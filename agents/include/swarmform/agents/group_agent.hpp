@@ -49,8 +49,9 @@ class GroupAgent : public Agent {
   std::vector<int> slot_of_group_;                 // group id -> index into groups_, or -1
   std::vector<int> group_of_;                      // every robot's, once the grouping is in
   std::unique_ptr<ThreadPool> pool_;
-  bool go_ = false;  // lock step: the coordinator said the steps begin (Control, not a stop)
-  DataAge age_;      // realtime: of the states each command is made from
+  // Lock step: the coordinator's Control of step 0 came (connecting), and its go (step 1).
+  bool control0_ = false, go_ = false;
+  DataAge age_;  // realtime: of the states each command is made from
   std::optional<std::chrono::steady_clock::time_point> origin_;
 };
 

@@ -525,6 +525,7 @@ PlanProcesses plan_processes_of(const launch::LaunchPlan& plan, const LaunchOpti
     common.threads = h.threads;
     common.peers = peers;
     common.security = plan.security;
+    common.twins = plan.twins;
     common.host_name = h.name;
     if (h.coordinator) {
       node::ProcessArgs a = common;

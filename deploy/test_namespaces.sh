@@ -12,6 +12,7 @@
 #   text in a capture of the traffic between the hosts. WATCH=1: a watcher on host a
 #   (`swarmform watch --plan PLAN --host a`) must see the run to its end, every process of
 #   every host in its table.
+#   TWINS=on|off: the plan's `twins` (default auto: on, as these hosts are not loopback).
 #   default: ZZU on 3 namespaces; with a scenario, its groups are dealt out to ROBOT_HOSTS
 #   robot hosts in turn (from `swarmform plan`), so each host holds whole groups, and each host
 #   runs one process per role: one group agent hosts every group, one robot agent per host
@@ -92,7 +93,8 @@ for h, robots in enumerate(hosts):
           f"robots: {sorted(robots)}, robots_per_agent: {len(robots)}}}")
 PY
 fi
-loss=${LOSS:-0} partition=${PARTITION:-} lost=${LOST:-0} secure=${SECURE:-0}
+loss=${LOSS:-0} partition=${PARTITION:-} lost=${LOST:-0} secure=${SECURE:-0} twins=${TWINS:-auto}
+[ "$twins" = auto ] || echo "twins: $twins" >> "$work/plan.yaml"
 if [ "$secure" = 1 ]; then  # DDS-Security: a key set for the plan, and the wire watched
   "$cli" keys "$work/keys" --plan "$work/plan.yaml" > /dev/null
   echo "security: $work/keys" >> "$work/plan.yaml"
@@ -185,12 +187,12 @@ else
   echo "FAIL: the trajectory differs from swarmform sim's"; exit 1
 fi
 # Off loopback and unsecured, ZZU's verdict (one a step, single cell) goes out twice: on its
-# topic and, best effort, on its twin (docs/dds-notes.md 9c); secured, once.
+# topic and, best effort, on its twin (docs/dds-notes.md 9c); secured or `twins: off`, once.
 if [ "$zzu" = 1 ]; then
-  python3 - "$work/run/report.json" "$secure" <<'PY' || exit 1
+  python3 - "$work/run/report.json" "$secure" "$twins" <<'PY' || exit 1
 import json, sys
 w = json.load(open(sys.argv[1]))["wire"]["roles"]["coordinator"]["samples_written_per_step"]
-twins = sys.argv[2] != "1"
+twins = sys.argv[2] != "1" and sys.argv[3] != "off"
 print(f"twins: the coordinator wrote {w:.2f} samples a step ({'with' if twins else 'without'} twins)")
 sys.exit(0 if (w >= 1.8 if twins else w < 1.5) else 1)
 PY

@@ -104,6 +104,13 @@ foreach(loss 50 200)
     math(EXPR SWARMFORM_NS_DOMAIN "${SWARMFORM_NS_DOMAIN} + 1")
   endforeach()
 endforeach()
+# `twins: off` (docs/dds-notes.md 9c): one copy of each sample, and still sim's run at 5 % loss.
+add_test(NAME Deploy.Loss5PercentWithoutTwins_cyclonedds
+         COMMAND ${CMAKE_COMMAND} -E env LOSS=50 TWINS=off
+                 ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/loss_50_no_twins 128 cyclonedds)
+set_tests_properties(Deploy.Loss5PercentWithoutTwins_cyclonedds PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
+                     SKIP_RETURN_CODE 77)
 add_test(NAME Deploy.PartitionOfOneSecondHeals
          COMMAND ${CMAKE_COMMAND} -E env PARTITION=1
                  ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform>

@@ -24,6 +24,7 @@ inline constexpr int kRealtimeStopped = 124;
 inline constexpr int kRealtime500 = 125;
 inline constexpr int kRealtimeOverload = 126;
 inline constexpr int kRealtimeDense = 127;
+// 128: Deploy.Loss5PercentWithoutTwins_cyclonedds; 130-139: the other Deploy.* (CMakeLists.txt)
 inline constexpr int kSecureCyclone = 140;
 inline constexpr int kSecureFast = 141;
 inline constexpr int kSecurePlainControl = 143;

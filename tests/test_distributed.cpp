@@ -200,6 +200,9 @@ TEST(Distributed, BadConfigurationIsExitCode2WithTheField) {
       {bin("robot_agent") + " --scenario " + zzu + " --robots x", "--robots"},
       {bin("robot_agent") + " --scenario " + zzu + " --robots 1 --threads 0", "--threads"},
       {bin("robot_agent") + " --scenario " + zzu + " --robots 1 --lost-after 0.1", "--lost-after"},
+      {bin("robot_agent") + " --scenario " + zzu + " --robots 1 --twins maybe", "--twins"},
+      {bin("group_agent") + " --scenario " + zzu + " --group 1 --twins on --security /tmp",
+       "--twins"},
   };
   for (const auto& c : cases) {
     const Result r = shell(c.cmd);

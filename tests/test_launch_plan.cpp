@@ -67,6 +67,7 @@ TEST_F(LaunchPlanTest, GoodPlanLoadsTypedWithItsScenario) {
   EXPECT_EQ(p.spec.dds, VendorMix::kMixed);
   EXPECT_EQ(p.spec.clock, Clock::kRealtime);
   EXPECT_EQ(p.spec.domain, 9);
+  EXPECT_EQ(p.twins, Twins::kAuto);  // not given
   ASSERT_EQ(p.hosts.size(), 2u);
   EXPECT_EQ(p.hosts[0].name, "base");
   EXPECT_TRUE(p.hosts[0].coordinator);
@@ -109,6 +110,8 @@ TEST_F(LaunchPlanTest, BadPlansNameFileFieldAndLine) {
       {plan("dds: foo"), "dds", "'foo': use cyclonedds, fastdds or mixed", 2},
       {plan("method: best"), "method", "'best': use grouped or whole", 2},
       {plan("clock: wall"), "clock", "'wall': use lockstep or realtime", 2},
+      {plan("twins: maybe"), "twins", "'maybe': use auto, on or off", 2},
+      {plan("twins: on\nsecurity: ."), "twins", "a secured run has no twins", 2},
       {plan("domain: 300"), "domain", "domain 300: must be 0..232", 2},
       {plan("seed: -1"), "seed", "must be between 0 and", 2},
       {plan("", kBase, rack + "10.0.0.256, robots: 0-4}"), "hosts[1].address",

@@ -18,6 +18,7 @@ template Method parse_enum<Method>(std::string_view, const std::string&, const s
 template Clock parse_enum<Clock>(std::string_view, const std::string&, const std::string&);
 template Vendor parse_enum<Vendor>(std::string_view, const std::string&, const std::string&);
 template VendorMix parse_enum<VendorMix>(std::string_view, const std::string&, const std::string&);
+template Twins parse_enum<Twins>(std::string_view, const std::string&, const std::string&);
 
 int group_count(const Scenario& scenario, Method method) {
   return method == Method::kWhole ? 1 : static_cast<int>(scenario.patterns.size());

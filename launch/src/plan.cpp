@@ -73,8 +73,8 @@ LaunchPlan load_plan(const std::string& path) {
   const YamlReader r(path, std::filesystem::path(path).parent_path());
   const YAML::Node root = YamlReader::load(text.str(), path);  // const: lookups never insert
   r.map(root, "",
-        {"scenario", "seed", "method", "dds", "clock", "domain", "trajectory_every", "security",
-         "hosts"});
+        {"scenario", "seed", "method", "dds", "clock", "domain", "trajectory_every", "twins",
+         "security", "hosts"});
 
   LaunchPlan plan;
   plan.file = path;
@@ -86,6 +86,7 @@ LaunchPlan load_plan(const std::string& path) {
     plan.trajectory_every =
         static_cast<int>(r.integer(root["trajectory_every"], "trajectory_every", 1, 1000000000));
   if (root["method"]) plan.spec.method = r.choice<Method>(root["method"], "method");
+  if (root["twins"]) plan.twins = r.choice<Twins>(root["twins"], "twins");
   if (root["dds"]) plan.spec.dds = r.choice<VendorMix>(root["dds"], "dds");
   if (root["clock"]) plan.spec.clock = r.choice<Clock>(root["clock"], "clock");
   if (const YAML::Node d = root["domain"]) {
@@ -102,6 +103,9 @@ LaunchPlan load_plan(const std::string& path) {
              fmt::format("'{}' is not a folder (make one with `swarmform keys DIR --plan {}`)",
                          plan.security, path));
   }
+  if (plan.twins == Twins::kOn && !plan.security.empty())
+    r.fail("twins", root["twins"],
+           "on: a secured run has no twins (its permissions name the topics it uses)");
   if (!std::filesystem::is_regular_file(plan.scenario_file))
     r.fail("scenario", scenario,
            fmt::format("'{}' is not a file (relative names are read from the plan's folder)",

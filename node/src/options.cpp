@@ -38,6 +38,9 @@ void add_process_options(CLI::App& app, ProcessArgs& a, Role role) {
   add_enum_option(app, "--dds", a.dds, "this process's DDS");
   app.add_option("--domain", a.domain, fmt::format("DDS domain id, 0..{}", kMaxDomain));
   add_network_options(app, a.address, a.peers, a.max_participants);
+  add_enum_option(app, "--twins", a.twins,
+                  "best-effort twin copies of small step samples, against lost datagrams "
+                  "(auto: off loopback, unsecured)");
   app.add_option("--lost-after", a.lost_after_s,
                  "seconds of silence after which a peer is lost (default 2)");
   app.add_option("--start-timeout", a.start_timeout_s,
@@ -99,6 +102,7 @@ std::vector<std::string> to_argv(const std::string& program, const ProcessArgs& 
                              fmt::format("{}", a.start_timeout_s)};
   if (a.seed) v.insert(v.end(), {"--seed", std::to_string(*a.seed)});
   if (!a.peers.empty()) v.insert(v.end(), {"--peers", join(a.peers)});
+  if (a.twins != Twins::kAuto) v.insert(v.end(), {"--twins", std::string(to_string(a.twins))});
   if (!a.stats.empty()) v.insert(v.end(), {"--stats", a.stats});
   if (!a.security.empty()) v.insert(v.end(), {"--security", a.security});
   if (!a.identity.empty()) v.insert(v.end(), {"--identity", a.identity});

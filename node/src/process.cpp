@@ -58,6 +58,10 @@ Process resolve(const ProcessArgs& a) {
   p.network.address = a.address;
   p.network.peers = a.peers.empty() ? std::vector<std::string>{a.address} : a.peers;
   p.network.max_participants_per_host = a.max_participants;
+  p.network.twins = a.twins;
+  if (a.twins == Twins::kOn && !a.security.empty())
+    throw InputError("command line", "--twins",
+                     "on: a secured run has no twins (its permissions name the topics it uses)");
   if (auto why = network_problem(p.network); !why.empty())
     throw InputError("command line", "--address, --peers or --max-participants", why);
   if (!(a.lost_after_s >= 0.5 && a.lost_after_s <= 600))

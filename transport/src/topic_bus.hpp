@@ -112,8 +112,7 @@ class TopicBus : public DdsBus {
   // not grant it.
   template <class Make>
   void open_topics(const BusOptions& o, Make make) {
-    twins_ =
-        o.role && *o.role != agents::Role::kWatcher && twins_on(o.network.address, o.security.on());
+    twins_ = o.role && *o.role != agents::Role::kWatcher && twins_on(o.network, o.security.on());
     std::apply(
         [&](auto&... t) {
           auto one = [&](auto& topic) {

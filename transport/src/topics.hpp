@@ -7,6 +7,7 @@
 #include <string>
 
 #include "swarmform/agents/messages.hpp"
+#include "swarmform/run_spec.hpp"
 
 namespace swarmform::transport {
 
@@ -76,8 +77,9 @@ enum class Delivery { kReliable, kLatest, kTwin };
 // the topics their permissions name.
 inline constexpr const char* kTwinSuffix = "_twin";
 inline constexpr std::size_t kTwinMaxBytes = 4096;  // payload bytes
-inline bool twins_on(const std::string& address, bool secured) {
-  return !address.starts_with("127.") && !secured;
+inline bool twins_on(const NetworkSpec& n, bool secured) {
+  if (secured || n.twins == Twins::kOff) return false;
+  return n.twins == Twins::kOn || !n.address.starts_with("127.");
 }
 // Socket buffers: a step's samples arrive in bursts that overflow the OS default of 208 KiB
 // at scale (loopback drops are retransmitted, late). The kernel caps it at rmem_max/wmem_max.

@@ -22,6 +22,9 @@ enum class Clock { kLockstep, kRealtime };
 enum class Vendor { kFastDds, kCycloneDds };
 // A run's: every process on one vendor, or alternating between the two.
 enum class VendorMix { kCycloneDds, kFastDds, kMixed };
+// Twin best-effort copies of small step samples (docs/dds-notes.md 9c): auto writes them off
+// loopback, where datagrams get lost; on everywhere; off nowhere. Secured runs have none.
+enum class Twins { kAuto, kOn, kOff };
 
 // The names of each enum's values, in the order of the enum.
 template <class E>
@@ -41,6 +44,10 @@ struct EnumNames<Vendor> {
 template <>
 struct EnumNames<VendorMix> {
   static constexpr std::array<std::string_view, 3> names{"cyclonedds", "fastdds", "mixed"};
+};
+template <>
+struct EnumNames<Twins> {
+  static constexpr std::array<std::string_view, 3> names{"auto", "on", "off"};
 };
 
 // Only for the enums above (EnumNames<E> defined), so no other to_string() is shadowed.
@@ -117,6 +124,7 @@ struct NetworkSpec {
   std::string address = "127.0.0.1";               // the only interface DDS uses
   std::vector<std::string> peers = {"127.0.0.1"};  // unicast discovery; no multicast ever
   int max_participants_per_host = 100;             // participant indices probed per peer
+  Twins twins = Twins::kAuto;
 };
 // "" if fine, else the problem, naming the setting ("address '10.0.0.300': not an IPv4 ...").
 std::string network_problem(const NetworkSpec& network);

@@ -28,7 +28,8 @@ struct LaunchPlan {
   std::string scenario_file;  // resolved against the plan's folder
   Scenario scenario;          // loaded and validated once, here
   std::optional<std::uint64_t> seed;
-  int trajectory_every = 0;  // 0: by size (core/sim.hpp)
+  int trajectory_every = 0;    // 0: by size (core/sim.hpp)
+  Twins twins = Twins::kAuto;  // every process's --twins
   RunSpec spec;  // method, clock, dds (default cyclonedds, the fastest here: docs/results.md)
   std::vector<HostPlan> hosts;
   // DDS-Security key set (`swarmform keys --plan`), resolved against the plan's folder; "":

@@ -38,6 +38,7 @@ struct ProcessArgs {
   std::string address = "127.0.0.1";
   std::vector<std::string> peers;  // empty: the address itself
   int max_participants = 100;
+  Twins twins = Twins::kAuto;
   double lost_after_s = 2.0;
   double start_timeout_s = 30.0;
   // DDS-Security: the key set (`swarmform keys`; "" runs unsecured) and the identity in it

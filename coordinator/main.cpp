@@ -48,10 +48,12 @@ int main(int argc, char** argv) {
     }
     const auto end = std::chrono::steady_clock::now();
     const double wall = std::chrono::duration<double>(end - t0).count();
-    // How long until the steps began (discovery, grouping, planning), and the step rate.
-    const double startup =
-        std::chrono::duration<double>(coordinator.started_at().value_or(end) - t0).count();
-    const double stepping = wall - startup;
+    // How long until the steps began (discovery, grouping, planning, connecting), and the rate
+    // of the steps alone: from then to the last step's verdict, without the end's handshake.
+    const auto started = coordinator.started_at().value_or(end);
+    const double startup = std::chrono::duration<double>(started - t0).count();
+    const double stepping =
+        std::chrono::duration<double>(coordinator.stopped_at().value_or(end) - started).count();
     const int steps = coordinator.result().steps;
     const double rate = stepping > 0 ? steps / stepping : 0.0;
     fmt::print("distributed run: startup {:.2f} s, {:.0f} steps/s\n", startup, rate);

@@ -154,6 +154,7 @@ std::vector<Message> Coordinator::finish_step(const std::vector<MovingDisk>& aft
   }
   done_ = true;
   recorder_->finish();
+  stopped_at_ = std::chrono::steady_clock::now();  // with the bookkeeping, as `sim` counts it
   end_run(result_, current_, verdict_, scenario_.controller.dt);
   Control stop;
   stop.step = step_ + 1;

@@ -42,6 +42,8 @@ class Coordinator : public Agent {
   int step() const { return step_; }  // the step it waits for; 0 before the grouping
   // When the steps began: everything before is discovery, grouping and planning.
   std::optional<std::chrono::steady_clock::time_point> started_at() const { return started_at_; }
+  // When the last step was judged: the steps are over (the end's handshake follows).
+  std::optional<std::chrono::steady_clock::time_point> stopped_at() const { return stopped_at_; }
   int at_goal_count() const { return verdict_.at_goal_count; }
 
  private:
@@ -70,7 +72,7 @@ class Coordinator : public Agent {
   std::map<int, PlanMsg> plans_;  // group agents that reported their plan
   std::size_t connected_ = 0;     // lock step: robots whose States{0} came in
   int step_ = 0;
-  std::optional<std::chrono::steady_clock::time_point> started_at_;
+  std::optional<std::chrono::steady_clock::time_point> started_at_, stopped_at_;
   std::optional<StepJudge> judge_;
   CellGrid cells_;
   std::vector<int> everyone_;        // 0..n-1: a single-cell verdict names every robot

@@ -226,7 +226,14 @@ std::string utc(Clock::time_point t, const char* format) {
 
 // ------------------------------------------------------------------ documents
 
-// Every topic of every domain rule: authenticated, access-controlled, encrypted.
+// Every topic of every domain rule: authenticated, access-controlled, encrypted. Each RTPS
+// message is encrypted and authenticated with its sender's key (rtps_protection), each payload
+// with its writer's, which only the readers access control admits get; the submessages'
+// metadata is not encrypted a second time (metadata_protection NONE): inside an encrypted
+// message it adds nothing against an outsider; against an insider (a participant of the run)
+// it would hide submessage headers and guard a writer's heartbeats and gaps from participants
+// that do not read it, where an insider with a robot agent's permissions can already write
+// states. It cost a sixth of the secured rate (docs/dds-notes.md 9b).
 std::string governance_xml(int domain) {
   return fmt::format(R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
@@ -245,7 +252,7 @@ std::string governance_xml(int domain) {
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <metadata_protection_kind>NONE</metadata_protection_kind>
           <data_protection_kind>ENCRYPT</data_protection_kind>
         </topic_rule>
       </topic_access_rules>

@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 runs=${1:-3}
 work=$(mktemp -d /tmp/swarmform_bench_loss.XXXXXX)
 trap 'rm -rf "$work"' EXIT
-declare -A rates codes
+declare -A rates codes startups
 for ((r = 0; r < runs; r++)); do
   for dds in cyclonedds fastdds mixed; do
     for loss in 0 50 200; do
@@ -17,11 +17,12 @@ for ((r = 0; r < runs; r++)); do
         && code=0 || code=$?
       rate=$(echo "$out" | grep -oE 'startup [0-9.]+ s, [0-9]+ steps/s' | grep -oE '[0-9]+ steps/s' | grep -oE '[0-9]+' || echo 0)
       rates[$dds,$loss]+="$rate "
+      startups[$dds,$loss]+="$(echo "$out" | grep -oE 'startup [0-9.]+ s' | grep -oE '[0-9.]+' || echo 0) "
       codes[$dds,$loss]+="$code "
     done
   done
 done
-median() { tr ' ' '\n' | grep . | sort -n | awk '{a[NR]=$1} END {print (NR ? a[int((NR + 1) / 2)] : 0)}'; }
+median() { tr ' ' '\n' | grep . | sort -g | awk '{a[NR]=$1} END {print (NR ? a[int((NR + 1) / 2)] : 0)}'; }
 printf '%-11s %16s %24s %24s\n' vendor "no loss" "5 % loss" "20 % loss"
 for dds in cyclonedds fastdds mixed; do
   base=$(echo "${rates[$dds,0]}" | median)
@@ -32,4 +33,11 @@ for dds in cyclonedds fastdds mixed; do
     line+=$(printf ' %8s (%s x, exit %s)' "$m" "$ratio" "$(echo "${codes[$dds,$loss]}" | xargs | tr ' ' ',')")
   done
   echo "$line"
+done
+# The lock step connects before its steps (docs/distributed.md), so discovery under loss is in
+# the startup, not in the rate: the startups, median per cell, in seconds.
+printf '%-11s %16s %24s %24s\n' startup "no loss" "5 % loss" "20 % loss"
+for dds in cyclonedds fastdds mixed; do
+  printf '%-11s %14s s %22s s %22s s\n' "$dds" "$(echo "${startups[$dds,0]}" | median)" \
+    "$(echo "${startups[$dds,50]}" | median)" "$(echo "${startups[$dds,200]}" | median)"
 done

@@ -35,27 +35,30 @@ void expect_same(const SimResult& a, const SimResult& b) {
   EXPECT_EQ(a.goal, b.goal);
 }
 
-// Every role of a ZZU run (the coordinator, 3 group agents, 4 robot agents of 8: roles 0, 1-3,
-// 4-7), each with its own inbox; `hold(from, to, m)` keeps a message from one recipient until
-// release(), as discovery that has not yet found that path would. Every delivery is logged.
+// Every role of a run (role 0 the coordinator, 1..G a group agent per group, then robot agents
+// of `per_agent` robots), each with its own inbox; `hold(from, to, m)` keeps a message from one
+// recipient until release(), as discovery that has not yet found that path would; `twice`
+// delivers every message again once the inboxes are empty (as a twin's copy or a replayed
+// history may come). Every delivery is logged.
 struct HeldRun {
   using Hold = std::function<bool(int, int, const agents::Message&)>;
   struct Sent {
     int from, to;
     agents::Message m;
   };
-  HeldRun(const Scenario& s, Hold hold) : hold_(std::move(hold)) {
+  HeldRun(const Scenario& s, Hold hold, int per_agent = 8, bool twice = false)
+      : twice_(twice), hold_(std::move(hold)) {
     const Points starts = make_starts(s, 1);
     auto c = std::make_unique<agents::Coordinator>(s, 1, Method::kGrouped, Clock::kLockstep);
     coordinator = c.get();
     roles.push_back(std::move(c));
-    for (int g = 0; g < 3; ++g)
+    for (int g = 0; g < group_count(s, Method::kGrouped); ++g)
       roles.push_back(
           std::make_unique<agents::GroupAgent>(s, std::vector<int>{g}, Clock::kLockstep));
-    for (int a = 0; a < 4; ++a) {
+    for (int a = 0; a * per_agent < s.robots.count; ++a) {
       std::vector<int> ids;
       Points mine;
-      for (int i = 8 * a; i < 8 * a + 8; ++i) {
+      for (int i = per_agent * a; i < std::min(s.robots.count, per_agent * a + per_agent); ++i) {
         ids.push_back(i);
         mine.push_back(starts[static_cast<std::size_t>(i)]);
       }
@@ -75,6 +78,7 @@ struct HeldRun {
       }
       log.push_back({from, to, m});
       inbox[static_cast<std::size_t>(to)].push_back(m);
+      if (twice_) again_.push_back({from, to, m});
     }
   }
   // Delivers until nothing moves or the coordinator is done.
@@ -85,6 +89,11 @@ struct HeldRun {
         for (; !inbox[r].empty(); inbox[r].pop_front(), moved = true)
           for (auto& out : roles[r]->handle(inbox[r].front())) publish(static_cast<int>(r), out);
         for (auto& out : roles[r]->flush()) publish(static_cast<int>(r), out);
+      }
+      if (!moved && !again_.empty()) {
+        for (auto& a : std::exchange(again_, {}))
+          inbox[static_cast<std::size_t>(a.to)].push_back(std::move(a.m));
+        moved = true;
       }
     }
   }
@@ -101,12 +110,31 @@ struct HeldRun {
   std::vector<Sent> log, held;
 
  private:
+  bool twice_;
+  std::vector<Sent> again_;
   Hold hold_;
 };
 
 bool is_states0(const agents::Message& m, int agent) {
   const auto* st = std::get_if<agents::States>(&m);
   return st && st->step == 0 && st->agent == agent;
+}
+
+// Nothing of step 1 or later went out: no command, state or go.
+void expect_not_begun(const HeldRun& run) {
+  for (const auto& sent : run.log) {
+    if (const auto* c = std::get_if<agents::Command>(&sent.m)) {
+      EXPECT_EQ(c->step, 0) << "group " << c->group << " commanded a step before all connected";
+      EXPECT_TRUE(c->goal_index.empty());
+    }
+    if (const auto* st = std::get_if<agents::States>(&sent.m)) {
+      EXPECT_EQ(st->step, 0) << "robot agent " << st->agent << " stepped";
+    }
+    if (const auto* c = std::get_if<agents::Control>(&sent.m)) {
+      EXPECT_EQ(c->step, 0) << "the coordinator began before all connected";
+    }
+  }
+  EXPECT_FALSE(run.coordinator->started_at().has_value());
 }
 
 }  // namespace
@@ -141,25 +169,44 @@ TEST(Agents, TheStepsBeginOnlyOnceEveryPathHasCarriedAStepZeroSample) {
     run.settle();
     ASSERT_FALSE(run.coordinator->done());
     ASSERT_FALSE(run.held.empty()) << "nothing went on that path";
-    for (const auto& sent : run.log) {
-      if (const auto* c = std::get_if<agents::Command>(&sent.m)) {
-        EXPECT_EQ(c->step, 0) << "group " << c->group << " commanded a step before all connected";
-        EXPECT_TRUE(c->goal_index.empty());
-      }
-      if (const auto* st = std::get_if<agents::States>(&sent.m)) {
-        EXPECT_EQ(st->step, 0) << "robot agent " << st->agent << " stepped";
-      }
-      if (const auto* c = std::get_if<agents::Control>(&sent.m)) {
-        EXPECT_EQ(c->step, 0) << "the coordinator began before all connected";
-      }
-    }
-    EXPECT_FALSE(run.coordinator->started_at().has_value());
+    expect_not_begun(run);
     run.release();
     run.settle();
     ASSERT_TRUE(run.coordinator->done());
     EXPECT_TRUE(run.coordinator->started_at().has_value());
     expect_same(run.coordinator->result(), sim);
   }
+}
+
+TEST(Agents, WithCellsTheNeighboursPathsConnectToo) {
+  // 600 robots in cells, 4 robot agents of 150: robot agent 3's step-0 cell copies held back
+  // from the other robot agents. Until they come nobody begins; then sim's run. Every message is
+  // then delivered twice too, the second copy late: still sim's run.
+  Scenario s = scenario("tests/uncc600_short.yaml");
+  s.controller.max_steps = 25;
+  ASSERT_GT(CellGrid(s, step_reach(ControllerParams::from(s))).count(), 1);
+  const SimResult sim = simulate(s, make_plan(s, 1, Method::kGrouped));
+  const int groups = group_count(s, Method::kGrouped);
+  const int agent3 = groups + 4;
+  HeldRun run(
+      s,
+      [&](int from, int to, const agents::Message& m) {
+        const auto* st = std::get_if<agents::States>(&m);
+        return from == agent3 && to > groups && st && st->step == 0 && st->cell >= 0;
+      },
+      150);
+  run.settle();
+  ASSERT_FALSE(run.held.empty()) << "robot agent 3 sent no cell copy";
+  ASSERT_FALSE(run.coordinator->done()) << run.held.size() << " held; roles " << run.roles.size();
+  expect_not_begun(run);
+  run.release();
+  run.settle();
+  ASSERT_TRUE(run.coordinator->done());
+  expect_same(run.coordinator->result(), sim);
+  HeldRun twice(s, nullptr, 150, true);
+  twice.settle();
+  ASSERT_TRUE(twice.coordinator->done());
+  expect_same(twice.coordinator->result(), sim);
 }
 
 TEST(Agents, InProcessProtocolReproducesSimBitForBit) {

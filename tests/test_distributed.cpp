@@ -47,10 +47,16 @@ void expect_same_as_sim(const std::string& dds, int domain, const std::string& e
   EXPECT_TRUE(got == want) << "the distributed trajectory differs from swarmform sim's";
   EXPECT_TRUE(fs::exists(dir / "player.html"));
   EXPECT_EQ(processes_on_domain(domain), 0) << "processes left behind";
-  // Loopback loses nothing: one copy of each verdict, no twin (docs/dds-notes.md 9c;
-  // deploy/test_namespaces.sh checks the twins off loopback).
+  // Loopback loses nothing: one copy of each sample, no twin (docs/dds-notes.md 9c;
+  // deploy/test_namespaces.sh checks the twins off loopback). Each robot agent reads every
+  // robot's 52-byte state about once a step (the single-cell verdict).
   const auto report = nlohmann::json::parse(read(dir / "report.json"));
-  EXPECT_LT(report["wire"]["roles"]["coordinator"]["samples_written_per_step"].get<double>(), 1.5);
+  const auto& roles = report["wire"]["roles"];
+  EXPECT_LT(roles["coordinator"]["samples_written_per_step"].get<double>(), 1.5);
+  const double robots = static_cast<double>(report["robots"].size());
+  EXPECT_LT(roles["robot agent"]["bytes_read_per_step"].get<double>() /
+                (52 * robots * roles["robot agent"]["processes"].get<double>()),
+            1.5);
 }
 
 TEST(Distributed, FastDdsRunIsBitIdenticalToSim) {

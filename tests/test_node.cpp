@@ -39,6 +39,7 @@ void expect_same(const ProcessArgs& x, const ProcessArgs& y) {
   EXPECT_EQ(x.address, y.address);
   EXPECT_EQ(x.peers, y.peers);
   EXPECT_EQ(x.max_participants, y.max_participants);
+  EXPECT_EQ(x.twins, y.twins);
   EXPECT_EQ(x.lost_after_s, y.lost_after_s);
   EXPECT_EQ(x.start_timeout_s, y.start_timeout_s);
   EXPECT_EQ(x.stats, y.stats);
@@ -61,6 +62,7 @@ TEST(Node, WrittenArgumentsParseBackForEveryRole) {
   a.address = "10.1.0.2";
   a.peers = {"10.1.0.1", "10.1.0.2"};
   a.max_participants = 40;
+  a.twins = Twins::kOff;
   a.lost_after_s = 2.5;
   a.start_timeout_s = 12;
   a.stats = "/tmp/logs/x.stats.json";

@@ -98,10 +98,17 @@ std::vector<Message> Coordinator::on_hello(const Hello& hello) {
       GroupingMsg{plan_.group_of_robot(), starts_, plan_.goal_of_robot(), start}};
   // Lock step: samples of step 0 on the verdict's and the control's paths, which the robot
   // agents and the group agents wait for to connect (RobotAgent::connect).
+  // With cells, Verdict{0} counts the robots of each at the start, as every verdict does.
   if (clock_ == Clock::kLockstep) {
-    out.push_back(Verdict{0, false, {}, {}, {}, {}, {}, wall_ns()});
+    Verdict v0{0, false, {}, {}, {}, {}, {}, wall_ns()};
+    if (cells_.count() > 1) {
+      v0.cell_counts.assign(static_cast<std::size_t>(cells_.count()), 0);
+      for (const auto& p : starts_) ++v0.cell_counts[static_cast<std::size_t>(cells_.cell_of(p))];
+    }
+    out.push_back(std::move(v0));
     out.push_back(Control{0, false, false, ""});
   }
+  start_ns_ = start;
   return out;
 }
 
@@ -121,9 +128,10 @@ std::vector<Message> Coordinator::maybe_start() {
   if (started_at_ || plans_.size() < plan_.groups.size()) return {};
   if (clock_ == Clock::kLockstep && connected_ < n_) return {};
   // Every path a step uses has carried a sample: the steps begin (in the lock step when the
-  // group agents hear so).
+  // group agents hear so). Realtime: at the time the grouping named for step 1.
   started_at_ = std::chrono::steady_clock::now();
   if (clock_ == Clock::kLockstep) return {Control{1, false, false, ""}};
+  *started_at_ += std::chrono::nanoseconds(std::max<std::int64_t>(0, start_ns_ - wall_ns()));
   return {};
 }
 

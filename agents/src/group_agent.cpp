@@ -26,6 +26,7 @@ class GroupAgent::Steering {
   int group() const { return group_; }
   int last_step() const { return next_ - 1; }
   PlanMsg plan() const { return {group_, controller_->group().robots, controller_->group().goals}; }
+  bool planned() const { return planned_; }
   // Lock step: the plan, once, when every robot's States{0} is in (it is connected).
   std::optional<PlanMsg> plan_when_connected() {
     if (planned_ || !controller_ || lock_.states.count(0) < controller_->group().robots.size())
@@ -276,6 +277,12 @@ std::string GroupAgent::waiting_for() const {
   const Steering* behind = groups_.front().get();
   for (const auto& s : groups_)
     if (s->last_step() < behind->last_step()) behind = s.get();
+  if (clock_ == Clock::kLockstep && !go_ && !group_of_.empty()) {
+    if (!control0_) return "connecting: the coordinator's Control{0}";
+    for (const auto& s : groups_)
+      if (!s->planned()) return "connecting: " + s->waiting_for();
+    return "connecting: the coordinator's go";
+  }
   return behind->waiting_for();
 }
 

@@ -47,7 +47,7 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
     if (c->step == 0) {  // lock step: the probe of its group agent, before step 1
       host_of_[c->group] = c->host;
       if (clock_ == Clock::kLockstep) lock_.probed.insert(c->group);
-      return connect();
+      return clock_ == Clock::kLockstep ? connect() : std::vector<Message>{};
     }
     if (c->goal_index.size() != gg.slots.size())
       throw std::runtime_error("malformed Command message: one goal per robot of the group");
@@ -63,14 +63,18 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
   } else if (const auto* v = std::get_if<Verdict>(&m)) {
     if (v->robots.size() != v->states.size() || v->robots.size() != v->goals.size())
       throw std::runtime_error("malformed Verdict message");
-    if (clock_ == Clock::kLockstep && v->step >= step_ - 1) lock_.verdicts.emplace(v->step, *v);
-    if (clock_ == Clock::kLockstep && v->step == 0) return connect();
+    // Verdict{0}, while connecting only: a copy that comes later would never be taken out.
+    if (clock_ == Clock::kLockstep && v->step >= step_ - 1 && (v->step > 0 || !lock_.connected))
+      lock_.verdicts.emplace(v->step, *v);
     if (clock_ == Clock::kRealtime && v->step > live_.mode_step) {  // judged; stall breaking
       live_.mode_step = v->step;
       live_.mode = v->next;
     }
   }
-  return clock_ == Clock::kLockstep ? try_step() : std::vector<Message>{};
+  if (clock_ != Clock::kLockstep) return {};
+  std::vector<Message> out = connect();
+  for (auto& o : try_step()) out.push_back(std::move(o));
+  return out;
 }
 
 std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
@@ -108,6 +112,7 @@ std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
                    std::chrono::nanoseconds(g.start_ns > 0 ? g.start_ns - wall_ns() : 0);
     live_.heard.resize(n_);
     live_.latest.assign(n_, -1);
+    live_.gone.assign(n_, -1);
     live_.steps.assign(n_, -1);
     read_interest();
     for (std::size_t i = 0; i < n_; ++i)
@@ -123,23 +128,33 @@ std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
 
 // Lock step, before step 1: once every group of my robots has sent its probe (Command{0},
 // naming the group agent that hosts it) and the coordinator its Verdict{0}, my robots' starts
-// go to each group agent and each cell as States{0}; a group agent commands step 1 once it has
-// every robot's. Every endpoint a step uses has then been found and has carried a sample, so
-// discovery, which a lost datagram delays by a second with Fast DDS, is over before the
+// go to each cell as States{0}; once every neighbour's have come (the counts are in
+// Verdict{0}), to each group agent. A group agent sends its plan once it has every robot's,
+// and the coordinator gives the go with every plan and every robot's. Every path a step uses
+// has then carried a sample (only cells that robots enter later are found during the steps),
+// so discovery, which a lost datagram delays by a second with Fast DDS, is over before the
 // steps begin (docs/distributed.md, "Connecting").
 std::vector<Message> RobotAgent::connect() {
-  if (lock_.connected || group_of_.empty() || lock_.probed.size() < group_goals_.size() ||
-      !lock_.verdicts.count(0))
-    return {};
-  lock_.connected = true;
-  lock_.verdicts.erase(0);
-  std::vector<MovingDisk> starts;
-  Points goals;
-  for (int id : robots_) {
-    starts.push_back(before_[static_cast<std::size_t>(id)]);
-    goals.push_back(before_goals_[static_cast<std::size_t>(id)]);
+  if (lock_.connected || group_of_.empty() || lock_.probed.size() < group_goals_.size()) return {};
+  const auto v0 = lock_.verdicts.find(0);
+  if (v0 == lock_.verdicts.end()) return {};
+  std::vector<Message> out;
+  if (!lock_.cells_sent) {
+    lock_.cells_sent = true;
+    std::vector<MovingDisk> starts;
+    Points goals;
+    for (int id : robots_) {
+      starts.push_back(before_[static_cast<std::size_t>(id)]);
+      goals.push_back(before_goals_[static_cast<std::size_t>(id)]);
+    }
+    for (auto& m : copies(0, starts, goals, {}))
+      (std::get<States>(m).cell >= 0 ? out : lock_.group_copies).push_back(std::move(m));
   }
-  return copies(0, starts, goals, {});
+  if (!heard_every_neighbour(0, v0->second)) return out;
+  lock_.connected = true;
+  lock_.verdicts.erase(v0);
+  for (auto& m : std::exchange(lock_.group_copies, {})) out.push_back(std::move(m));
+  return out;
 }
 
 void RobotAgent::on_command(const Command& c) {
@@ -348,11 +363,14 @@ void RobotAgent::take_latest(const States& s) {
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const auto id = static_cast<std::size_t>(s.robots[i]);
     if (slot_.count(s.robots[i]) || s.step <= live_.latest[id] - kHistory) continue;
+    // A state from before it left (a twin's copy may arrive after the newer one): not a ghost.
+    if (s.step <= live_.gone[id]) continue;
     // Its newest state is in a cell this agent does not read: it has gone, and will be heard
     // again when it comes back into one.
     if (s.step >= live_.latest[id] &&
         !live_.reading[static_cast<std::size_t>(cells_.cell_of(s.states[i].position))]) {
       live_.latest[id] = -1;
+      live_.gone[id] = s.step;
       live_.heard[id].clear();
       continue;
     }

@@ -71,6 +71,7 @@ class Coordinator : public Agent {
   Plan plan_;
   std::map<int, PlanMsg> plans_;  // group agents that reported their plan
   std::size_t connected_ = 0;     // lock step: robots whose States{0} came in
+  std::int64_t start_ns_ = 0;     // realtime: when step 1 is due (wall_ns())
   int step_ = 0;
   std::optional<std::chrono::steady_clock::time_point> started_at_, stopped_at_;
   std::optional<StepJudge> judge_;

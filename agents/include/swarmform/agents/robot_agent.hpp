@@ -95,7 +95,9 @@ class RobotAgent : public Agent {
     std::map<int, std::vector<int>> heard;  // by step: robots heard per cell
     SeenOnce seen_cells;                    // (step, agent * cells + cell)
     std::set<int> probed;                   // groups whose Command{0} came in
-    bool connected = false;                 // my States{0} went out
+    bool cells_sent = false;                // my States{0} went to the cells
+    std::vector<Message> group_copies;      // and wait for the neighbours' to go to the groups
+    bool connected = false;                 // they went
   } lock_;
   std::vector<Message> connect();
   std::vector<Message> try_step();
@@ -122,6 +124,7 @@ class RobotAgent : public Agent {
   struct Realtime {
     std::vector<std::vector<Heard>> heard;  // by robot id: by step % kHistory, or empty
     std::vector<int> latest;                // by robot id: its latest step heard, -1 none
+    std::vector<int> gone;                  // by robot id: the step it was heard leaving, or -1
     std::vector<int> steps;                 // by robot id: the step of its state in before_
     std::vector<char> reading;              // by cell: among interest_
     Points goals;

@@ -147,7 +147,11 @@ TEST(LiveView, ASingleCellLockStepIsWatchedFromTheVerdicts) {
   v.robots = s.robots;
   v.states = s.states;
   v.goals = s.goals;
-  view.take({run.grouping, v}, t);
+  // The lock step's connecting samples (States{0}, Verdict{0}) are not steps: nothing seen yet.
+  a::Verdict v0;
+  view.take({run.grouping, states(0, range(0, run.robots), 0.25, 0, 1), v0}, t);
+  EXPECT_EQ(view.make_frame(t), nullptr) << "no step yet, so no frame";
+  view.take({v}, t);
   const nlohmann::json j = frame_json(*view.make_frame(t));
   EXPECT_EQ(j["step"], 4);
   EXPECT_EQ(j["seen"], run.robots);

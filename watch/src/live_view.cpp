@@ -117,7 +117,9 @@ void LiveView::take_config(const agents::Config& c) {
 void LiveView::take_states(int step, const std::vector<int>& robots,
                            const std::vector<MovingDisk>& states, const Points& goals,
                            std::int64_t time_ns, Clock::time_point now) {
-  if (robots.empty()) return;
+  // Step 0 is the lock step connecting (docs/distributed.md): the starts, which the grouping
+  // gave already; the run, its clock and its latency begin with step 1.
+  if (robots.empty() || step == 0) return;
   size_for(static_cast<std::size_t>(*std::max_element(robots.begin(), robots.end())) + 1);
   if (step > step_) {
     step_ = step;

@@ -240,9 +240,9 @@ std::vector<Message> GroupAgent::flush() {
   }
   // Each group's plan once it and the coordinator's control are connected; step 1 once the
   // coordinator has them all.
-  for (auto& s : groups_)
-    if (auto plan = control0_ ? s->plan_when_connected() : std::nullopt)
-      out.push_back(std::move(*plan));
+  if (control0_)
+    for (auto& s : groups_)
+      if (auto plan = s->plan_when_connected()) out.push_back(std::move(*plan));
   while (!done_ && go_) {
     std::vector<Steering*> ready;
     for (auto& s : groups_)

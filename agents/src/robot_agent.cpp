@@ -44,18 +44,17 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
     const auto mine = group_goals_.find(c->group);
     if (mine == group_goals_.end()) return {};
     const GroupGoals& gg = mine->second;
-    if (c->step == 0) {  // lock step: the probe of its group agent, before step 1
-      host_of_[c->group] = c->host;
-      if (clock_ == Clock::kLockstep) lock_.probed.insert(c->group);
-      return clock_ == Clock::kLockstep ? connect() : std::vector<Message>{};
-    }
-    if (c->goal_index.size() != gg.slots.size())
-      throw std::runtime_error("malformed Command message: one goal per robot of the group");
-    for (int j : c->goal_index)
-      if (j < 0 || static_cast<std::size_t>(j) >= gg.goals.size())
-        throw std::runtime_error("malformed Command message: no such goal");
     host_of_[c->group] = c->host;
-    on_command(*c);
+    if (c->step == 0) {  // lock step: the probe of its group agent, before step 1 (connect())
+      if (clock_ == Clock::kLockstep) lock_.probed.insert(c->group);
+    } else {
+      if (c->goal_index.size() != gg.slots.size())
+        throw std::runtime_error("malformed Command message: one goal per robot of the group");
+      for (int j : c->goal_index)
+        if (j < 0 || static_cast<std::size_t>(j) >= gg.goals.size())
+          throw std::runtime_error("malformed Command message: no such goal");
+      on_command(*c);
+    }
   } else if (const auto* s = std::get_if<States>(&m)) {
     if (s->cell < 0 || s->agent == agent_) return {};  // copies for others; my own
     check_states(*s, n_);

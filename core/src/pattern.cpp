@@ -199,9 +199,10 @@ std::vector<Vec2> edge_normals(int sides) {
   return normals;
 }
 
+const std::vector<Disk> kNoObstacles;
+
 // Objective, separation bound (17), workspace (18) and obstacle disjunctions (16) for the given
 // groups in one joint vector.
-const std::vector<Disk> kNoObstacles;
 
 JointProblem build(const std::vector<GroupModel>& groups, const PatternSettings& settings,
                    bool obstacles = true) {

@@ -80,11 +80,8 @@ class TopicBus : public DdsBus {
           }
         },
         m);
-    if (const auto* v = std::get_if<agents::Verdict>(&m);
-        v && verdict_twin_ && bytes <= kTwinMaxBytes) {
-      verdict_twin_->write(*v);
-      count_written(bytes);
-    }
+    if (const auto* v = std::get_if<agents::Verdict>(&m); v && verdict_twin_)
+      to_twin(*verdict_twin_, *v, bytes);
   }
   std::vector<agents::Message> receive() override {
     auto messages = inbox_.take();
@@ -205,6 +202,12 @@ class TopicBus : public DdsBus {
     if (!twins_ || bytes > kTwinMaxBytes) return;
     auto& twin = topic(twins, key, name + kTwinSuffix);
     if (!twin.writes()) twin.open(false, true, Delivery::kTwin);
+    to_twin(twin, msg, bytes);
+  }
+  // The best-effort copy, if the sample is small enough to be worth one (topics.hpp).
+  template <class M>
+  void to_twin(TopicT<M>& twin, const M& msg, std::size_t bytes) {
+    if (bytes > kTwinMaxBytes) return;
     twin.write(msg);
     count_written(bytes);
   }

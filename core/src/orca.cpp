@@ -665,25 +665,31 @@ void NeighborGrid::near(std::size_t self, double range, int max_count, double ke
     const double mx = me.x(), my = me.y();
     double bound = bound_sq;
     std::size_t n = count;
+    const Vec2* const p = pos;
+    const int* const it = item;
+    const int me_local = me_id;
+    Found* const b = best;
+    const std::size_t full = wanted;
+    const double keep = keep_sq;
     for (int k = start; k < end; ++k) {
-      const double ex = pos[k].x() - mx, ey = pos[k].y() - my;
+      const double ex = p[k].x() - mx, ey = p[k].y() - my;
       const double d = ex * ex + ey * ey;
       if (d > bound) continue;
-      const int id = item[k];
-      if (id == me_id) continue;
+      const int id = it[k];
+      if (id == me_local) continue;
       const Found f{d, id};
-      if (n == wanted) {
-        if (wanted == 0 || !(f < best[n - 1])) {
-          if (d <= keep_sq) kept.push_back(f);
+      if (n == full) {
+        if (full == 0 || !(f < b[n - 1])) {
+          if (d <= keep) kept.push_back(f);
           continue;
         }
-        if (best[n - 1].first <= keep_sq) kept.push_back(best[n - 1]);
+        if (b[n - 1].first <= keep) kept.push_back(b[n - 1]);
         --n;
       }
       std::size_t at = n;
-      for (; at > 0 && f < best[at - 1]; --at) best[at] = best[at - 1];
-      best[at] = f;
-      if (++n == wanted) bound = std::max(keep_sq, best[n - 1].first);
+      for (; at > 0 && f < b[at - 1]; --at) b[at] = b[at - 1];
+      b[at] = f;
+      if (++n == full) bound = std::max(keep, b[n - 1].first);
     }
     bound_sq = bound;
     count = n;
@@ -691,6 +697,7 @@ void NeighborGrid::near(std::size_t self, double range, int max_count, double ke
   auto gap = [&](double lo, double v) {  // from v to the cell [lo, lo + cell)
     return v < lo ? lo - v : (v > lo + cell_ ? v - lo - cell_ : 0.0);
   };
+  int pending_start = 0, pending_end = 0;  // cells visited, not yet scanned
   auto visit = [&](long x, long y) {
     if (x < 0 || x >= nx_ || y < 0 || y >= ny_) return;
     // Skip a cell whose every point is beyond the bound (border cells hold the robots beyond
@@ -702,10 +709,19 @@ void NeighborGrid::near(std::size_t self, double range, int max_count, double ke
     if (dx * dx + dy * dy > bound_sq) return;
     const long key = x * ny_ + y;
     int start, end;
-    if (!dense_.empty())  // the common case, without a call
-      scan(dense_[static_cast<std::size_t>(key)], dense_[static_cast<std::size_t>(key) + 1]);
-    else if (find_hashed(key, &start, &end))
-      scan(start, end);
+    if (!dense_.empty()) {  // the common case, without a call
+      start = dense_[static_cast<std::size_t>(key)];
+      end = dense_[static_cast<std::size_t>(key) + 1];
+    } else if (!find_hashed(key, &start, &end)) {
+      return;
+    }
+    if (start == end) return;
+    // Cells laid out one after the other (a column's, in the dense layout) make one scan.
+    if (start != pending_end) {
+      scan(pending_start, pending_end);
+      pending_start = start;
+    }
+    pending_end = end;
   };
   for (long ring = 0; ring <= reach; ++ring) {
     for (long x = cx - ring; x <= cx + ring; ++x) {
@@ -716,6 +732,8 @@ void NeighborGrid::near(std::size_t self, double range, int max_count, double ke
         visit(x, cy + ring);
       }
     }
+    scan(pending_start, pending_end);
+    pending_start = pending_end = 0;
     // Every robot not seen yet is at least `ring` cells away.
     const double done = static_cast<double>(ring) * cell_, done_sq = done * done;
     if (done_sq >= range_sq) break;

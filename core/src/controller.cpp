@@ -104,10 +104,12 @@ Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const std::vecto
   const double dist = to_goal.norm();
   if (dist == 0) return Vec2::Zero();
   const double clearance = params.orca.radius;
+  // heading() without obstacles is to_goal / dist, bit for bit.
   const Vec2 direction =
-      params.steer_around ? heading(position, goal, obstacles, clearance,
-                                    2 * params.orca.max_speed * params.orca.obstacle_time_horizon)
-                          : Vec2(to_goal / dist);
+      params.steer_around && !obstacles.empty()
+          ? heading(position, goal, obstacles, clearance,
+                    2 * params.orca.max_speed * params.orca.obstacle_time_horizon)
+          : Vec2(to_goal / dist);
   const double gain = std::max(params.gain_distance, params.orca.max_speed * time_left);
   return params.orca.max_speed * std::min(1.0, dist / gain) * direction;
 }

@@ -204,8 +204,10 @@ Relative relative(const Vec2& pos, const Vec2& vel, const Vec2& other_pos, const
   return r;
 }
 
-Line orca_line(const Relative& rel, const Vec2& vel, double combined_radius, double contact_radius,
-               double inv_horizon, double inv_dt, double responsibility) {
+inline __attribute__((always_inline)) Line orca_line(const Relative& rel, const Vec2& vel,
+                                                     double combined_radius, double contact_radius,
+                                                     double inv_horizon, double inv_dt,
+                                                     double responsibility) {
   if (rel.dist_sq <= contact_radius * contact_radius)
     combined_radius = contact_radius;
   else
@@ -258,16 +260,29 @@ bool redundant(const Line& line, const VelocityLens& lens) {
 
 }  // namespace
 
+namespace {
+// The same as d.norm() <= limit, bit for bit, with the square root only where the squares
+// are too close to tell (a rounded square root is within half an ulp).
+bool norm_within(const Vec2& d, double limit) {
+  const double sq = d.squaredNorm(), limit_sq = limit * limit;
+  if (limit >= 0 && limit_sq > 1e-280) {  // else (negative, NaN, tiny): the plain test
+    if (sq < limit_sq * (1 - 1e-14)) return true;
+    if (sq > limit_sq * (1 + 1e-14)) return false;
+  }
+  return d.norm() <= limit;
+}
+}  // namespace
+
 bool VelocityLens::contains(const Vec2& v, double tol) const {
-  return (v - center_a).norm() <= radius_a + tol && (v - center_b).norm() <= radius_b + tol;
+  return norm_within(v - center_a, radius_a + tol) && norm_within(v - center_b, radius_b + tol);
 }
 
 Vec2 VelocityLens::project(const Vec2& v) const {
   if (contains(v, 0)) return v;
   const Vec2 pa = project_to_disk(v, center_a, radius_a);
-  if ((pa - center_b).norm() <= radius_b) return pa;
+  if (norm_within(pa - center_b, radius_b)) return pa;
   const Vec2 pb = project_to_disk(v, center_b, radius_b);
-  if ((pb - center_a).norm() <= radius_a) return pb;
+  if (norm_within(pb - center_a, radius_a)) return pb;
   Vec2 corners[2];
   if (circle_crossings(*this, corners) == 0) return pb;  // cannot happen for a non-empty lens
   return (corners[0] - v).squaredNorm() <= (corners[1] - v).squaredNorm() ? corners[0] : corners[1];
@@ -651,7 +666,7 @@ void NeighborGrid::near(std::size_t self, double range, int max_count, double ke
   // cells still worth a visit. Those pushed out but within keep_range go to `kept`.
   using Found = std::pair<double, int>;
   thread_local std::vector<Found> best_buffer, kept_buffer;
-  best_buffer.resize(std::max<std::size_t>(best_buffer.size(), wanted));
+  if (best_buffer.size() < wanted) best_buffer.resize(wanted);
   Found* const best = best_buffer.data();
   std::vector<Found>& kept = kept_buffer;
   kept.clear();
@@ -718,7 +733,7 @@ void NeighborGrid::near(std::size_t self, double range, int max_count, double ke
     if (start == end) return;
     // Cells laid out one after the other (a column's, in the dense layout) make one scan.
     if (start != pending_end) {
-      scan(pending_start, pending_end);
+      if (pending_end != pending_start) scan(pending_start, pending_end);
       pending_start = start;
     }
     pending_end = end;
@@ -732,7 +747,7 @@ void NeighborGrid::near(std::size_t self, double range, int max_count, double ke
         visit(x, cy + ring);
       }
     }
-    scan(pending_start, pending_end);
+    if (pending_end != pending_start) scan(pending_start, pending_end);
     pending_start = pending_end = 0;
     // Every robot not seen yet is at least `ring` cells away.
     const double done = static_cast<double>(ring) * cell_, done_sq = done * done;
@@ -740,10 +755,13 @@ void NeighborGrid::near(std::size_t self, double range, int max_count, double ke
     if (count == wanted && done_sq > keep_sq && (wanted == 0 || best[count - 1].first < done_sq))
       break;
   }
-  out->clear();
-  for (std::size_t k = 0; k < count; ++k) out->push_back(best[k].second);
-  std::sort(kept.begin(), kept.end());  // all after the list's last: the order stays (d, id)
-  for (const Found& f : kept) out->push_back(f.second);
+  out->resize(count + kept.size());
+  int* const ids = out->data();
+  for (std::size_t k = 0; k < count; ++k) ids[k] = best[k].second;
+  if (!kept.empty()) {
+    std::sort(kept.begin(), kept.end());  // all after the list's last: the order stays (d, id)
+    for (std::size_t k = 0; k < kept.size(); ++k) ids[count + k] = kept[k].second;
+  }
 }
 
 }  // namespace swarmform

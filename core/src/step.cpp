@@ -96,7 +96,11 @@ std::vector<MovingDisk> step_robots(const std::vector<int>& ids, const Points& g
     return (in.before[id].position - in.before_goals[id]).norm() <= p.goal_tolerance;
   };
   // Each known robot's avoidance radius, from the goal it held in the last step.
-  std::vector<double> avoidance(in.before.size());
+  // The caller's thread's, kept across steps; named through this reference, since the pool's
+  // threads would see their own instances of a thread_local.
+  thread_local std::vector<double> avoidance_memory;
+  std::vector<double>& avoidance = avoidance_memory;
+  avoidance.assign(in.before.size(), 0.0);
   for (int id : in.known) {
     const auto i = static_cast<std::size_t>(id);
     avoidance[i] = avoidance_radius((in.before[i].position - in.before_goals[i]).norm(), p);

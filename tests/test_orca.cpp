@@ -58,6 +58,30 @@ TEST(VelocityLens, ProjectionMatchesBruteForce) {
   }
 }
 
+// contains() compares squares first; its answer must be the plain norm test's, bit for bit,
+// most of all on the boundary, where the programs put their answers.
+TEST(VelocityLens, ContainsIsThePlainNormTestOnAndNearTheBoundary) {
+  Rng rng(7);
+  int on_boundary = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const VelocityLens lens{
+        Vec2(rng.uniform(-1, 1), rng.uniform(-1, 1)), std::exp(rng.uniform(-30, 5)),
+        Vec2(rng.uniform(-1, 1), rng.uniform(-1, 1)), std::exp(rng.uniform(-30, 5))};
+    const Vec2& c = trial % 2 ? lens.center_a : lens.center_b;
+    const double r = trial % 2 ? lens.radius_a : lens.radius_b;
+    const double angle = rng.uniform(0, 6.283185307179586);
+    Vec2 v = c + r * Vec2(std::cos(angle), std::sin(angle));
+    for (int k = static_cast<int>(rng.below(8)); k > 0; --k)  // a few ulps either way
+      v.x() = std::nextafter(v.x(), rng.below(2) ? 1e300 : -1e300);
+    const double tol = trial % 3 == 0 ? 0.0 : (trial % 3 == 1 ? 1e-12 : 1e-9);
+    const bool plain = (v - lens.center_a).norm() <= lens.radius_a + tol &&
+                       (v - lens.center_b).norm() <= lens.radius_b + tol;
+    ASSERT_EQ(lens.contains(v, tol), plain) << trial;
+    on_boundary += (v - c).norm() == r + tol;
+  }
+  EXPECT_GT(on_boundary, 100);  // the exact ties were tried, not only near misses
+}
+
 TEST(Orca, AloneTakesTheNearestAllowedVelocity) {
   const OrcaParams p = params();
   std::vector<MovingDisk> robots{{Vec2(0, 0), Vec2(1, 0)}};

@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(OpenSSL REQUIRED)  # test_crypto_cache computes its expectations with libcrypto
 include(GoogleTest)
 
 # One executable per tests/test_*.cpp, mirroring the modules; each links only the library it
@@ -6,6 +7,7 @@ include(GoogleTest)
 # the programs, so they link no library of ours.
 set(SWARMFORM_TEST_LIBS_test_agents swarmform_agents)
 set(SWARMFORM_TEST_LIBS_test_transport swarmform_transport)
+set(SWARMFORM_TEST_LIBS_test_crypto_cache swarmform_transport OpenSSL::Crypto)
 set(SWARMFORM_TEST_LIBS_test_launch_plan swarmform_launch)
 set(SWARMFORM_TEST_LIBS_test_layout swarmform_launch)
 set(SWARMFORM_TEST_LIBS_test_node swarmform_node)

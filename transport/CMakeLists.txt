@@ -31,7 +31,16 @@ add_library(swarmform_keystore STATIC src/keystore.cpp)
 target_include_directories(swarmform_keystore PUBLIC include PRIVATE src)
 target_link_libraries(swarmform_keystore PUBLIC swarmform_agents PRIVATE OpenSSL::Crypto fmt::fmt)
 
-add_library(swarmform_transport STATIC src/bus.cpp src/fast_bus.cpp src/cyclone_bus.cpp)
+add_library(swarmform_transport STATIC src/bus.cpp src/fast_bus.cpp src/cyclone_bus.cpp
+                                       src/crypto_cache.cpp)
 target_include_directories(swarmform_transport PUBLIC include PRIVATE src)
 target_link_libraries(swarmform_transport PUBLIC swarmform_agents swarmform_keystore
-                      PRIVATE swarmform_fast_types swarmform_cyclone_types CycloneDDS::ddsc Threads::Threads)
+                      PRIVATE swarmform_fast_types swarmform_cyclone_types CycloneDDS::ddsc Threads::Threads
+                              OpenSSL::Crypto ${CMAKE_DL_LIBS})
+# src/crypto_cache.cpp: programs export its four OpenSSL functions, so that the DDS libraries'
+# calls bind to them (also the Cyclone DDS plugins, which are loaded later).
+target_link_options(swarmform_transport INTERFACE
+                    "LINKER:--export-dynamic-symbol=EVP_PKEY_new_mac_key"
+                    "LINKER:--export-dynamic-symbol=EVP_aes_128_gcm"
+                    "LINKER:--export-dynamic-symbol=EVP_aes_256_gcm"
+                    "LINKER:--export-dynamic-symbol=EVP_sha256")

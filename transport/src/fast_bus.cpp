@@ -25,6 +25,7 @@
 #include "backends.hpp"
 #include "inbox.hpp"
 #include "swarmPubSubTypes.h"
+#include "swarmform/transport/crypto_cache.hpp"
 #include "swarmform/transport/keystore.hpp"
 #include "topic_bus.hpp"
 #include "topics.hpp"
@@ -327,6 +328,7 @@ Locator_t locator(const std::string& address) {
 // DDS-Security with the builtin plugins (docs/security-research.md 3). Without the auth
 // plugin property Fast DDS runs unsecured and says nothing, so FastBus checks the GUID.
 void add_security(dds::DomainParticipantQos& q, const SecuritySpec& s) {
+  enable_crypto_caches();  // its plugin makes key objects per message (crypto_cache.hpp)
   const IdentityFiles f = identity_files(s.dir, s.identity, Vendor::kFastDds);
   auto uri = [](const std::string& path) { return "file://" + path; };  // the only form read
   auto& p = q.properties().properties();

@@ -22,7 +22,9 @@ class CellGrid {
   // Cells at least `reach` wide (so a robot's neighbours are in the cells around it), about
   // kRobotsPerCell robots each on average, at most kMaxPerAxis along an axis.
   CellGrid(const Scenario& scenario, double reach);
-  static constexpr int kRobotsPerCell = 100;
+  // 400, not 100: a cell sample costs more than its bytes (four namespaces, 2,000 robots: 245
+  // against 188 steps/s for about the same bytes; 30 a cell: 176; docs/results.md).
+  static constexpr int kRobotsPerCell = 400;
   static constexpr int kMaxPerAxis = 32;
 
   int count() const { return nx_ * ny_; }

@@ -113,7 +113,8 @@ TEST(CryptoCache, SameValuesFromSharedObjectsOnceEnabled) {
   EVP_PKEY_free(k2);
   EVP_PKEY_free(other);
   // More keys than the table holds: the first is evicted, and the caller's reference lives on.
-  for (int s = 3; s < 3 + 100; ++s) EXPECT_EQ(session_key(key_of(s), text), hmac_reference(key_of(s), text));
+  for (int s = 3; s < 3 + 100; ++s)
+    EXPECT_EQ(session_key(key_of(s), text), hmac_reference(key_of(s), text));
   EXPECT_EQ(hmac_with(k1, text), before);
   EVP_PKEY_free(k1);
   EXPECT_EQ(session_key(a, text), before);

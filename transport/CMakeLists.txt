@@ -37,10 +37,11 @@ target_include_directories(swarmform_transport PUBLIC include PRIVATE src)
 target_link_libraries(swarmform_transport PUBLIC swarmform_agents swarmform_keystore
                       PRIVATE swarmform_fast_types swarmform_cyclone_types CycloneDDS::ddsc Threads::Threads
                               OpenSSL::Crypto ${CMAKE_DL_LIBS})
-# src/crypto_cache.cpp: programs export its four OpenSSL functions, so that the DDS libraries'
+# src/crypto_cache.cpp: programs export its OpenSSL functions, so that the DDS libraries'
 # calls bind to them (also the Cyclone DDS plugins, which are loaded later).
 target_link_options(swarmform_transport INTERFACE
                     "LINKER:--export-dynamic-symbol=EVP_PKEY_new_mac_key"
                     "LINKER:--export-dynamic-symbol=EVP_aes_128_gcm"
                     "LINKER:--export-dynamic-symbol=EVP_aes_256_gcm"
-                    "LINKER:--export-dynamic-symbol=EVP_sha256")
+                    "LINKER:--export-dynamic-symbol=EVP_sha256"
+                    "LINKER:--export-dynamic-symbol=EVP_DigestSignInit")

@@ -15,6 +15,7 @@ namespace {
 using MacKeyFn = EVP_PKEY* (*)(int, ENGINE*, const unsigned char*, int);
 using CipherFn = const EVP_CIPHER* (*)();
 using DigestFn = const EVP_MD* (*)();
+using SignInitFn = int (*)(EVP_MD_CTX*, EVP_PKEY_CTX**, const EVP_MD*, ENGINE*, EVP_PKEY*);
 
 // libcrypto's own definitions, the next ones after this program's in the lookup order.
 template <class Fn>
@@ -35,6 +36,7 @@ struct MacKey {
   int type = 0, length = 0;
   std::array<unsigned char, 64> bytes{};
   EVP_PKEY* key = nullptr;
+  EVP_MD_CTX* signing = nullptr;  // EVP_DigestSignInit(SHA-256, key) done once, copied after
 };
 constexpr std::size_t kMacKeys = 64;
 std::mutex mac_mutex;
@@ -66,6 +68,8 @@ EVP_PKEY* EVP_PKEY_new_mac_key(int type, ENGINE* engine, const unsigned char* ke
     MacKey& slot = mac_keys[mac_next];
     mac_next = (mac_next + 1) % kMacKeys;
     evicted = slot.key;
+    EVP_MD_CTX_free(slot.signing);
+    slot.signing = nullptr;
     OPENSSL_cleanse(slot.bytes.data(), slot.bytes.size());
     slot.type = type;
     slot.length = keylen;
@@ -74,6 +78,37 @@ EVP_PKEY* EVP_PKEY_new_mac_key(int type, ENGINE* engine, const unsigned char* ke
   }
   EVP_PKEY_free(evicted);  // the table's reference; a caller may still hold its own
   return made;
+}
+
+// For a cached MAC key and SHA-256, a copy of a context initialised once: the same state as a
+// fresh initialisation, without the lookup of the HMAC signature each time.
+int EVP_DigestSignInit(EVP_MD_CTX* ctx, EVP_PKEY_CTX** pctx, const EVP_MD* type, ENGINE* engine,
+                       EVP_PKEY* pkey) {
+  static const SignInitFn init = real<SignInitFn>("EVP_DigestSignInit");
+  if (!enabled.load(std::memory_order_acquire) || pctx || engine || !pkey || !ctx || type != sha256)
+    return init(ctx, pctx, type, engine, pkey);
+  {
+    const std::lock_guard lock(mac_mutex);
+    for (const MacKey& k : mac_keys)
+      if (k.key == pkey && k.signing) return EVP_MD_CTX_copy_ex(ctx, k.signing);
+  }
+  EVP_MD_CTX* made = EVP_MD_CTX_new();
+  if (!made || init(made, nullptr, type, nullptr, pkey) != 1) {
+    EVP_MD_CTX_free(made);
+    return init(ctx, pctx, type, engine, pkey);
+  }
+  const int copied = EVP_MD_CTX_copy_ex(ctx, made);
+  {
+    const std::lock_guard lock(mac_mutex);
+    for (MacKey& k : mac_keys)
+      if (k.key == pkey && !k.signing) {
+        k.signing = made;
+        made = nullptr;
+        break;
+      }
+  }
+  EVP_MD_CTX_free(made);  // not a cached key, or another thread was first
+  return copied;
 }
 
 const EVP_CIPHER* EVP_aes_128_gcm() {

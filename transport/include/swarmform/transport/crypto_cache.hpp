@@ -1,17 +1,18 @@
-// Caches in front of three OpenSSL 3 calls that Fast DDS 2.9's builtin crypto plugin makes for
+// Caches in front of the OpenSSL 3 calls that Fast DDS 2.9's builtin crypto plugin makes for
 // every secured message (docs/dds-notes.md 9b, "Per-message key objects"). Written here
 // because no library offers it: the plugin is the vendor's, and OpenSSL 3 made these calls
 // slow (a provider lookup each time).
 //
-// This module defines EVP_PKEY_new_mac_key, EVP_aes_128_gcm and EVP_aes_256_gcm. Programs
-// linking it export them (CMake: the transport's link options), so the dynamic linker binds
-// every library's calls, the DDS plugins' included, to these. Until enable_crypto_caches() they
-// only forward to libcrypto's own; after it:
+// This module defines EVP_PKEY_new_mac_key, EVP_DigestSignInit, EVP_sha256, EVP_aes_128_gcm
+// and EVP_aes_256_gcm. Programs linking it export them (CMake: the transport's link options),
+// so the dynamic linker binds every library's calls, the DDS plugins' included, to these.
+// Until enable_crypto_caches() they only forward to libcrypto's own; after it:
 // - EVP_PKEY_new_mac_key returns a further reference to the key object made earlier for the
 //   same type and key bytes (the plugin makes one for each message it decodes, from the same
 //   master key, and frees it after one HMAC);
-// - EVP_aes_*_gcm return ciphers fetched once, so initialising a cipher context no longer
-//   looks the algorithm up by name.
+// - EVP_DigestSignInit with such a key and SHA-256 copies a context initialised once for it;
+// - EVP_sha256 and EVP_aes_*_gcm return algorithms fetched once, so initialising a context
+//   no longer looks them up by name.
 // The values computed are the same; only the objects are shared.
 #pragma once
 

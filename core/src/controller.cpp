@@ -63,12 +63,12 @@ double avoidance_radius(double distance_to_goal, const ControllerParams& params)
 
 namespace {
 
-// The unit direction from `p` to `goal`, or past the first obstacle in the way.
-Vec2 heading(const Vec2& p, const Vec2& goal, const std::vector<Disk>& obstacles, double clearance,
-             double lookahead) {
-  const Vec2 to_goal = goal - p;
+// The unit direction from `p` to `goal` (`to_goal` = goal - p, `dist` its length), or past
+// the first obstacle in the way.
+Vec2 heading(const Vec2& p, const Vec2& goal, const Vec2& to_goal, double dist,
+             const std::vector<Disk>& obstacles, double clearance, double lookahead) {
   const double length_sq = to_goal.squaredNorm();
-  const Vec2 straight = to_goal / std::sqrt(length_sq);
+  const Vec2 straight = to_goal / dist;
   const Disk* first = nullptr;
   double first_t = 2;
   for (const Disk& o : obstacles) {
@@ -104,12 +104,11 @@ Vec2 preferred_velocity(const Vec2& position, const Vec2& goal, const std::vecto
   const double dist = to_goal.norm();
   if (dist == 0) return Vec2::Zero();
   const double clearance = params.orca.radius;
-  // heading() without obstacles is to_goal / dist, bit for bit.
+  const bool steer = params.steer_around && !obstacles.empty();  // else nothing to steer past
   const Vec2 direction =
-      params.steer_around && !obstacles.empty()
-          ? heading(position, goal, obstacles, clearance,
-                    2 * params.orca.max_speed * params.orca.obstacle_time_horizon)
-          : Vec2(to_goal / dist);
+      steer ? heading(position, goal, to_goal, dist, obstacles, clearance,
+                      2 * params.orca.max_speed * params.orca.obstacle_time_horizon)
+            : Vec2(to_goal / dist);
   const double gain = std::max(params.gain_distance, params.orca.max_speed * time_left);
   return params.orca.max_speed * std::min(1.0, dist / gain) * direction;
 }

@@ -258,9 +258,6 @@ bool redundant(const Line& line, const VelocityLens& lens) {
          det(line.direction, line.point - lens.center_b) <= -(lens.radius_b + 1e-9);
 }
 
-}  // namespace
-
-namespace {
 // The same as d.norm() <= limit, bit for bit, with the square root only where the squares
 // are too close to tell (a rounded square root is within half an ulp).
 bool norm_within(const Vec2& d, double limit) {
@@ -271,6 +268,7 @@ bool norm_within(const Vec2& d, double limit) {
   }
   return d.norm() <= limit;
 }
+
 }  // namespace
 
 bool VelocityLens::contains(const Vec2& v, double tol) const {

@@ -1,6 +1,7 @@
 // A participant that should not be there (tests/test_security.cpp): it joins a run's domain
 // with no credentials, or with an identity of its own that has a robot agent's permissions,
-// tries to read every group's states and to stop the run and command its robots until SIGTERM,
+// tries to read every group's states and to stop the run and command its robots (on each
+// group's topic and on each group agent's to each robot agent) until SIGTERM,
 // and says in JSON what it read and what DDS refused it.
 #include <fmt/format.h>
 
@@ -26,12 +27,13 @@ int main(int argc, char** argv) {
   CLI::App app{"swarmform test intruder", "intruder"};
   std::string dds = "cyclonedds", enroll, security, report;
   bool read_only = false;
-  int domain = 0, groups = 3, cells = 64;
+  int domain = 0, groups = 3, cells = 64, agents = 8;
   double seconds = 120;
   app.add_option("--dds", dds);
   app.add_option("--domain", domain);
   app.add_option("--groups", groups);
   app.add_option("--cells", cells);
+  app.add_option("--agents", agents, "robot agents 0 to this - 1: it commands each directly too");
   app.add_option("--seconds", seconds, "at most this long; SIGTERM ends it earlier (and reports)");
   app.add_option("--enroll", enroll,
                  "make itself an identity with a robot agent's permissions in this key set (with "
@@ -71,8 +73,11 @@ int main(int argc, char** argv) {
       };
       if (!read_only) {
         attempt(agents::Control{step, true, false, "stopped by an intruder"});
-        for (int g = 0; g < groups; ++g)
-          attempt(agents::Command{step, g, std::vector<int>(64, 0), 0});
+        for (int g = 0; g < groups; ++g) {
+          attempt(agents::Command{step, g, std::vector<int>(64, 0), g, -1, {}});
+          for (int a = 0; a < agents && step <= 5; ++a)  // as group agent g to robot agent a
+            attempt(agents::Command{step, g, std::vector<int>(8, 0), g, a, {g}});
+        }
       }
       for (const auto& m : bus->receive()) {
         ++messages;

@@ -4,6 +4,7 @@
 
 #include <deque>
 #include <functional>
+#include <map>
 
 #include "swarmform/agents/coordinator.hpp"
 #include "swarmform/agents/group_agent.hpp"
@@ -35,10 +36,10 @@ void expect_same(const SimResult& a, const SimResult& b) {
   EXPECT_EQ(a.goal, b.goal);
 }
 
-// Every role of a run (role 0 the coordinator, 1..G a group agent per group, then robot agents
-// of `per_agent` robots), each with its own inbox; `hold(from, to, m)` keeps a message from one
-// recipient until release(), as discovery that has not yet found that path would; `twice`
-// delivers every message again once the inboxes are empty (as a twin's copy or a replayed
+// Every role of a run (role 0 the coordinator, then group agents of `groups_per_agent` groups,
+// then robot agents of `per_agent` robots), each with its own inbox; `hold(from, to, m)` keeps a
+// message from one recipient until release(), as discovery that has not yet found that path would;
+// `twice` delivers every message again once the inboxes are empty (as a twin's copy or a replayed
 // history may come). Every delivery is logged.
 struct HeldRun {
   using Hold = std::function<bool(int, int, const agents::Message&)>;
@@ -46,15 +47,20 @@ struct HeldRun {
     int from, to;
     agents::Message m;
   };
-  HeldRun(const Scenario& s, Hold hold, int per_agent = 8, bool twice = false)
+  HeldRun(const Scenario& s, Hold hold, int per_agent = 8, bool twice = false,
+          int groups_per_agent = 1)
       : twice_(twice), hold_(std::move(hold)) {
     const Points starts = make_starts(s, 1);
     auto c = std::make_unique<agents::Coordinator>(s, 1, Method::kGrouped, Clock::kLockstep);
     coordinator = c.get();
     roles.push_back(std::move(c));
-    for (int g = 0; g < group_count(s, Method::kGrouped); ++g)
-      roles.push_back(
-          std::make_unique<agents::GroupAgent>(s, std::vector<int>{g}, Clock::kLockstep));
+    const int groups = group_count(s, Method::kGrouped);
+    for (int first = 0; first < groups; first += groups_per_agent) {
+      std::vector<int> hosted;
+      for (int g = first; g < std::min(groups, first + groups_per_agent); ++g) hosted.push_back(g);
+      roles.push_back(std::make_unique<agents::GroupAgent>(s, hosted, Clock::kLockstep));
+    }
+    first_robot_agent = static_cast<int>(roles.size());
     for (int a = 0; a * per_agent < s.robots.count; ++a) {
       std::vector<int> ids;
       Points mine;
@@ -106,6 +112,7 @@ struct HeldRun {
   }
   std::vector<std::unique_ptr<agents::Agent>> roles;
   agents::Coordinator* coordinator = nullptr;
+  int first_robot_agent = 0;  // the role of robot agent 0; robot agent a is role this + a
   std::vector<std::deque<agents::Message>> inbox;
   std::vector<Sent> log, held;
 
@@ -150,9 +157,15 @@ TEST(Agents, TheStepsBeginOnlyOnceEveryPathHasCarriedAStepZeroSample) {
        [](int, int to, const agents::Message& m) { return to == 1 && is_states0(m, 3); }},
       {"robot agent 3 -> the coordinator",
        [](int, int to, const agents::Message& m) { return to == 0 && is_states0(m, 3); }},
-      {"group agent 1 -> robot agent 2 (its probe)",
+      {"group agent 1 -> robot agent 2 (the probe on group 1's topic)",
        [](int from, int to, const agents::Message& m) {
-         return from == 2 && to == 6 && std::holds_alternative<agents::Command>(m);
+         const auto* c = std::get_if<agents::Command>(&m);
+         return from == 2 && to == 6 && c && c->agent < 0;
+       }},
+      {"group agent 1 -> each of its robot agents (the probe on the topic to it)",
+       [](int from, int to, const agents::Message& m) {
+         const auto* c = std::get_if<agents::Command>(&m);
+         return from == 2 && c && c->agent >= 0 && to == 4 + c->agent;  // roles 4-7
        }},
       {"the coordinator -> robot agent 1 (its verdict)",
        [](int, int to, const agents::Message& m) {
@@ -176,6 +189,76 @@ TEST(Agents, TheStepsBeginOnlyOnceEveryPathHasCarriedAStepZeroSample) {
     EXPECT_TRUE(run.coordinator->started_at().has_value());
     expect_same(run.coordinator->result(), sim);
   }
+}
+
+TEST(Agents, ARobotAgentIsSentOneCommandAStepByEachGroupAgent) {
+  // ZZU's three groups on one group agent, robot agents of 16 robots in several groups each:
+  // every step each robot agent is sent one command, with the goals of exactly its robots, on
+  // the topic to it (none on a group's); and the run is sim's.
+  const Scenario s = scenario("zzu.yaml");
+  const SimResult sim = simulate(s, make_plan(s, 1, Method::kGrouped));
+  HeldRun run(s, nullptr, 16, false, 4);
+  run.settle();
+  ASSERT_TRUE(run.coordinator->done());
+  expect_same(run.coordinator->result(), sim);
+  std::map<std::pair<int, int>, int> samples, goals;  // by (step, robot agent)
+  std::size_t most_groups = 0;
+  for (const auto& sent : run.log) {
+    const auto* c = std::get_if<agents::Command>(&sent.m);
+    if (!c || c->step == 0) continue;
+    ASSERT_GE(c->agent, 0) << "step " << c->step << ": group " << c->group << "'s topic";
+    if (sent.to != run.first_robot_agent + c->agent) continue;  // the others drop it
+    ++samples[{c->step, c->agent}];
+    goals[{c->step, c->agent}] += static_cast<int>(c->goal_index.size());
+    most_groups = std::max(most_groups, c->groups.size());
+  }
+  EXPECT_GT(most_groups, 1u) << "no robot agent has robots of two groups: the test tests nothing";
+  for (int step = 1; step <= sim.steps; ++step)
+    for (int agent = 0; agent < 2; ++agent) {
+      const std::pair<int, int> key{step, agent};
+      EXPECT_EQ(samples[key], 1) << "step " << step << ", robot agent " << agent;
+      EXPECT_EQ(goals[key], 16) << "step " << step << ", robot agent " << agent;
+    }
+}
+
+TEST(Agents, ARobotAgentTakesGoalsOnlyFromTheGroupAgentHostingTheGroup) {
+  // Robot agent 0 hosts robots 0 (group 0, on group agent 0) and 1 (group 1, on group agent 1).
+  const Scenario s = scenario("zzu.yaml");
+  const auto n = static_cast<std::size_t>(s.robots.count);
+  const Points starts = make_starts(s, 1);
+  agents::GroupingMsg g{{}, starts, starts, 0, std::vector<int>(n, 0)};
+  for (std::size_t i = 0; i < n; ++i) g.group_of.push_back(static_cast<int>(i % 4));
+  auto agent = [&] {
+    auto a = std::make_unique<agents::RobotAgent>(s, 0, std::vector<int>{0, 1},
+                                                  Points{starts[0], starts[1]}, Clock::kLockstep);
+    a->handle(g);
+    for (int group : {0, 1}) {
+      const auto out = a->handle(agents::Command{0, group, {}, group, -1, {}});
+      // It reads that group agent's topic to it from now on.
+      EXPECT_EQ(out.size(), 1u);
+      if (!out.empty()) {
+        EXPECT_EQ(std::get<agents::Interest>(out[0]).hosts, std::vector<int>{group});
+      }
+    }
+    return a;
+  };
+  auto a = agent();
+  EXPECT_NO_THROW(a->handle(agents::Command{1, 0, {3}, 0, 0, {0}}));
+  EXPECT_NO_THROW(a->handle(agents::Command{1, 0, {3}, 0, 7, {2}})) << "to another agent";
+  try {
+    a->handle(agents::Command{1, 0, {3}, 0, 0, {1}});
+    ADD_FAILURE() << "group agent 0 commanded group 1";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("group agent 0 sends goals for group 1"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(agent()->handle(agents::Command{1, 1, {3, 0}, 1, 0, {1}}), std::runtime_error)
+      << "two goals for one robot";
+  EXPECT_THROW(agent()->handle(agents::Command{1, 1, {8}, 1, 0, {1}}), std::runtime_error)
+      << "group 1 has 8 goals";
+  EXPECT_THROW(agent()->handle(agents::Command{0, 1, {}, 3, -1, {}}), std::runtime_error)
+      << "a second host for group 1";
 }
 
 TEST(Agents, WithCellsTheNeighboursPathsConnectToo) {

@@ -23,9 +23,14 @@ std::vector<a::Message> samples() {
   return {
       a::Config{"zzu", "name: zzu\n", 42ull << 33, Method::kWhole, Clock::kRealtime, ""},
       a::Hello{3, {5, 6}, {{1.5, -2}, {3, 4.25}}},
-      a::GroupingMsg{
-          {0, 1, 1}, {{0, 0}, {1, 1}, {2, 2}}, {{3, 3}, {4, 4}, {5, 5}}, 1765800000123456789},
-      a::PlanMsg{1, {1, 2}, {{7, 8}, {9, 10}}}, c, a::Command{9, 2, {4, 0, 2}, 1},
+      a::GroupingMsg{{0, 1, 1},
+                     {{0, 0}, {1, 1}, {2, 2}},
+                     {{3, 3}, {4, 4}, {5, 5}},
+                     1765800000123456789,
+                     {4, 4, 7}},
+      a::PlanMsg{1, {1, 2}, {{7, 8}, {9, 10}}}, c, a::Command{9, 2, {4, 0, 2}, 1, -1, {}},
+      // A group agent's command to one robot agent: its own topic.
+      a::Command{10, 5, {1, 3, 0}, 5, 7, {5, 6}},
       // The three copies of a robot agent's states: the coordinator's, group 2's, cell 3's.
       a::States{11,
                 3,
@@ -61,7 +66,7 @@ bool same(const a::Message& x, const a::Message& y) {
           return l.agent == r.agent && l.robots == r.robots && l.starts == r.starts;
         else if constexpr (std::is_same_v<T, a::GroupingMsg>)
           return l.group_of == r.group_of && l.starts == r.starts && l.goals == r.goals &&
-                 l.start_ns == r.start_ns;
+                 l.start_ns == r.start_ns && l.agent_of == r.agent_of;
         else if constexpr (std::is_same_v<T, a::PlanMsg>)
           return l.group == r.group && l.robots == r.robots && l.goals == r.goals;
         else if constexpr (std::is_same_v<T, a::Control>)
@@ -69,7 +74,7 @@ bool same(const a::Message& x, const a::Message& y) {
                  l.failure == r.failure;
         else if constexpr (std::is_same_v<T, a::Command>)
           return l.step == r.step && l.group == r.group && l.goal_index == r.goal_index &&
-                 l.host == r.host;
+                 l.host == r.host && l.agent == r.agent && l.groups == r.groups;
         else if constexpr (std::is_same_v<T, a::Verdict>)
           return l.step == r.step && l.last == r.last && l.next.breaking == r.next.breaking &&
                  l.next.stalls == r.next.stalls && l.cell_counts == r.cell_counts &&
@@ -109,8 +114,9 @@ BusOptions options(Vendor vendor, int domain, NetworkSpec network = {}) {
 void expect_carried(Vendor from_vendor, Vendor to_vendor, int domain) {
   auto from = open_bus(options(from_vendor, domain));
   auto to = open_bus(options(to_vendor, domain));
-  to->follow_group(2);            // commands and group states have a topic per group
-  to->publish(a::Interest{{3}});  // cells too: this opens the reader
+  to->follow_group(2);  // commands and group states have a topic per group
+  // Cells and the commands from group agent 5 to robot agent 7 too: this opens the readers.
+  to->publish(a::Interest{{3}, {5}, 7});
   const auto sent = samples();
   for (std::size_t i = 0; i + 1 < sent.size(); ++i) from->publish(sent[i]);
   std::vector<a::Message> got;

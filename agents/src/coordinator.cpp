@@ -94,8 +94,11 @@ std::vector<Message> Coordinator::on_hello(const Hello& hello) {
   // Realtime: step 1 a little later, when every process has the grouping.
   constexpr std::int64_t kStartDelayNs = 300'000'000;
   const std::int64_t start = clock_ == Clock::kRealtime ? wall_ns() + kStartDelayNs : 0;
-  std::vector<Message> out{
-      GroupingMsg{plan_.group_of_robot(), starts_, plan_.goal_of_robot(), start}};
+  std::vector<int> agent_of(n_, -1);
+  for (const auto& [agent, robots] : agents_)
+    for (int id : robots) agent_of[static_cast<std::size_t>(id)] = agent;
+  std::vector<Message> out{GroupingMsg{plan_.group_of_robot(), starts_, plan_.goal_of_robot(),
+                                       start, std::move(agent_of)}};
   // Lock step: samples of step 0 on the verdict's and the control's paths, which the robot
   // agents and the group agents wait for to connect (RobotAgent::connect).
   // With cells, Verdict{0} counts the robots of each at the start, as every verdict does.

@@ -6,6 +6,7 @@
 #include <climits>
 #include <map>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <utility>
 
@@ -24,6 +25,7 @@ class GroupAgent::Steering {
         n_(static_cast<std::size_t>(scenario.robots.count)) {}
 
   int group() const { return group_; }
+  const std::vector<int>& robots() const { return controller_->group().robots; }
   int last_step() const { return next_ - 1; }
   PlanMsg plan() const { return {group_, controller_->group().robots, controller_->group().goals}; }
   bool planned() const { return planned_; }
@@ -188,13 +190,25 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
     const auto n = static_cast<std::size_t>(scenario_.robots.count);
     if (g->starts.size() != n || g->group_of.size() != n || g->goals.size() != n)
       throw std::runtime_error("malformed Grouping message");
+    if (clock_ == Clock::kLockstep &&
+        (g->agent_of.size() != n ||
+         std::any_of(g->agent_of.begin(), g->agent_of.end(), [](int a) { return a < 0; })))
+      throw std::runtime_error("malformed Grouping message: no robot agent for each robot");
     group_of_ = g->group_of;
+    agent_of_ = g->agent_of;
     if (clock_ == Clock::kRealtime && g->start_ns > 0)
       origin_ = std::chrono::steady_clock::now() +
                 std::chrono::nanoseconds(g->start_ns - wall_ns()) +
                 std::chrono::microseconds(static_cast<long>(scenario_.controller.dt * 0.8e6));
     for (auto& s : groups_)
       for (auto& o : s->on_grouping(*g)) out.push_back(std::move(o));
+    // Lock step: a probe on the path to each robot agent of my robots too (RobotAgent::connect).
+    if (clock_ == Clock::kLockstep) {
+      std::set<int> agents;
+      for (const auto& s : groups_)
+        for (int id : s->robots()) agents.insert(agent_of_[static_cast<std::size_t>(id)]);
+      for (int a : agents) out.push_back(Command{0, id_, {}, id_, a, {}});
+    }
     return out;
   }
   if (const auto* c = std::get_if<Control>(&m)) {
@@ -255,14 +269,31 @@ std::vector<Message> GroupAgent::flush() {
 }
 
 std::vector<Message> GroupAgent::commands(const std::vector<Steering*>& ready, bool fresh) {
-  std::vector<Message> out(ready.size());
+  std::vector<Command> each(ready.size());
   auto one = [&](std::size_t k) {
-    out[k] = fresh ? ready[k]->command_fresh() : ready[k]->command();
+    each[k] = fresh ? ready[k]->command_fresh() : ready[k]->command();
   };
   if (pool_)
     pool_->parallel_for(ready.size(), one);
   else
     for (std::size_t k = 0; k < ready.size(); ++k) one(k);
+  if (clock_ == Clock::kRealtime) return {each.begin(), each.end()};
+  // Lock step: one sample per robot agent and step for all the groups it is in, in group
+  // order, its robots of each in ascending id order.
+  std::map<std::pair<int, int>, Command> to;  // (step, robot agent)
+  for (std::size_t k = 0; k < ready.size(); ++k) {
+    const Command& c = each[k];
+    const std::vector<int>& robots = ready[k]->robots();
+    for (std::size_t j = 0; j < robots.size(); ++j) {
+      const int a = agent_of_[static_cast<std::size_t>(robots[j])];
+      auto [it, added] = to.try_emplace({c.step, a}, Command{c.step, id_, {}, id_, a, {}});
+      Command& mine = it->second;
+      if (mine.groups.empty() || mine.groups.back() != c.group) mine.groups.push_back(c.group);
+      mine.goal_index.push_back(c.goal_index[j]);
+    }
+  }
+  std::vector<Message> out;
+  for (auto& [key, c] : to) out.push_back(std::move(c));
   return out;
 }
 

@@ -49,13 +49,14 @@ std::size_t payload_bytes(const Message& m) {
         else if constexpr (std::is_same_v<T, Hello>)
           return kInt + ints(x.robots) + points(x.starts);
         else if constexpr (std::is_same_v<T, GroupingMsg>)
-          return kInt + ints(x.group_of) + points(x.starts) + points(x.goals) + 8;
+          return kInt + ints(x.group_of) + points(x.starts) + points(x.goals) + 8 +
+                 ints(x.agent_of);
         else if constexpr (std::is_same_v<T, PlanMsg>)
           return kInt + ints(x.robots) + points(x.goals);
         else if constexpr (std::is_same_v<T, Control>)
           return 2 * kInt + 2 + text(x.failure);
         else if constexpr (std::is_same_v<T, Command>)
-          return 3 * kInt + ints(x.goal_index);
+          return 4 * kInt + ints(x.goal_index) + ints(x.groups);
         else if constexpr (std::is_same_v<T, States>)
           return 4 * kInt + 8 + ints(x.robots) + motions(x.states) + points(x.goals);
         else if constexpr (std::is_same_v<T, Heartbeat>)

@@ -40,20 +40,36 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
     early_.push_back(m);
     return {};
   }
+  std::vector<Message> out;
   if (const auto* c = std::get_if<Command>(&m)) {
-    const auto mine = group_goals_.find(c->group);
-    if (mine == group_goals_.end()) return {};
-    const GroupGoals& gg = mine->second;
-    host_of_[c->group] = c->host;
-    if (c->step == 0) {  // lock step: the probe of its group agent, before step 1 (connect())
-      if (clock_ == Clock::kLockstep) lock_.probed.insert(c->group);
+    if (c->agent >= 0) {  // to one robot agent (lock step)
+      if (c->agent != agent_ || clock_ != Clock::kLockstep) return {};
+      if (c->step == 0)  // the probe of that path (connect())
+        lock_.probed_hosts.insert(c->host);
+      else
+        on_my_command(*c);
     } else {
-      if (c->goal_index.size() != gg.slots.size())
-        throw std::runtime_error("malformed Command message: one goal per robot of the group");
-      for (int j : c->goal_index)
-        if (j < 0 || static_cast<std::size_t>(j) >= gg.goals.size())
-          throw std::runtime_error("malformed Command message: no such goal");
-      on_command(*c);
+      const auto mine = group_goals_.find(c->group);
+      if (mine == group_goals_.end()) return {};
+      const GroupGoals& gg = mine->second;
+      const auto [host, added] = host_of_.try_emplace(c->group, c->host);
+      if (!added && host->second != c->host)
+        throw std::runtime_error(fmt::format("group {} has two group agents, {} and {}", c->group,
+                                             host->second, c->host));
+      if (c->step == 0) {  // lock step: the probe of its group agent, before step 1 (connect())
+        // From now on, that agent's commands to this one.
+        if (clock_ == Clock::kLockstep) {
+          lock_.probed.insert(c->group);
+          if (lock_.hosts.insert(c->host).second) out.push_back(Interest{{}, {c->host}, agent_});
+        }
+      } else {
+        if (c->goal_index.size() != gg.slots.size())
+          throw std::runtime_error("malformed Command message: one goal per robot of the group");
+        for (int j : c->goal_index)
+          if (j < 0 || static_cast<std::size_t>(j) >= gg.goals.size())
+            throw std::runtime_error("malformed Command message: no such goal");
+        on_command(*c);
+      }
     }
   } else if (const auto* s = std::get_if<States>(&m)) {
     if (s->cell < 0 || s->agent == agent_) return {};  // copies for others; my own
@@ -70,16 +86,23 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
       live_.mode = v->next;
     }
   }
-  if (clock_ != Clock::kLockstep) return {};
-  std::vector<Message> out = connect();
+  if (clock_ != Clock::kLockstep) return out;
+  for (auto& o : connect()) out.push_back(std::move(o));
   for (auto& o : try_step()) out.push_back(std::move(o));
   return out;
 }
 
 std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
   if (!group_of_.empty()) return {};
-  if (g.group_of.size() != n_ || g.starts.size() != n_ || g.goals.size() != n_)
+  if (g.group_of.size() != n_ || g.starts.size() != n_ || g.goals.size() != n_ ||
+      (clock_ == Clock::kLockstep && g.agent_of.size() != n_))
     throw std::runtime_error("malformed Grouping message");
+  if (clock_ == Clock::kLockstep)
+    for (int id : robots_)
+      if (const int a = g.agent_of[static_cast<std::size_t>(id)]; a != agent_)
+        throw std::runtime_error(fmt::format(
+            "the grouping gives robot {} to robot agent {}, but robot agent {} hosts it", id, a,
+            agent_));
   for (std::size_t j = 0; j < robots_.size(); ++j) {
     const auto id = static_cast<std::size_t>(robots_[j]);
     live_.goals[j] = g.goals[id];  // realtime: the plan's goals until the first command
@@ -92,6 +115,7 @@ std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
     GroupGoals& gg = mine->second;
     const auto it = slot_.find(static_cast<int>(i));
     gg.slots.push_back(it == slot_.end() ? -1 : static_cast<int>(it->second));
+    if (it != slot_.end()) gg.mine.push_back(static_cast<int>(it->second));
     gg.goals.push_back(g.goals[i]);
   }
   // Step 1 starts from the starts, which the grouping gives for every robot.
@@ -135,6 +159,8 @@ std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
 // steps begin (docs/distributed.md, "Connecting").
 std::vector<Message> RobotAgent::connect() {
   if (lock_.connected || group_of_.empty() || lock_.probed.size() < group_goals_.size()) return {};
+  for (int h : lock_.hosts)  // and each of their agents' on its path to this one
+    if (!lock_.probed_hosts.count(h)) return {};
   const auto v0 = lock_.verdicts.find(0);
   if (v0 == lock_.verdicts.end()) return {};
   std::vector<Message> out;
@@ -174,6 +200,40 @@ void RobotAgent::on_command(const Command& c) {
   PendingCommands& p = lock_.commands[c.step];
   if (p.groups_heard++ == 0) p.goals = starts_;
   take(p.goals);
+}
+
+// Lock step: the goals of my robots of the groups a group agent commands at once.
+void RobotAgent::on_my_command(const Command& c) {
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < c.groups.size(); ++k) {
+    const auto mine = group_goals_.find(c.groups[k]);
+    const auto host = host_of_.find(c.groups[k]);
+    if (mine == group_goals_.end() || host == host_of_.end() || host->second != c.host ||
+        (k > 0 && c.groups[k] <= c.groups[k - 1]))
+      throw std::runtime_error(
+          fmt::format("malformed Command message: group agent {} sends goals for group {}", c.host,
+                      c.groups[k]));
+    count += mine->second.mine.size();
+  }
+  if (c.goal_index.size() != count)
+    throw std::runtime_error("malformed Command message: one goal per robot of its groups");
+  if (c.step < step_) return;
+  std::size_t at = 0;
+  for (int g : c.groups) {
+    const GroupGoals& gg = group_goals_.at(g);
+    const bool first = lock_.seen_commands.first(c.step, g);  // a twin's copy: once
+    PendingCommands* p = nullptr;
+    if (first) {
+      p = &lock_.commands[c.step];
+      if (p->groups_heard++ == 0) p->goals = starts_;
+    }
+    for (int slot : gg.mine) {
+      const int j = c.goal_index[at++];
+      if (j < 0 || static_cast<std::size_t>(j) >= gg.goals.size())
+        throw std::runtime_error("malformed Command message: no such goal");
+      if (p) p->goals[static_cast<std::size_t>(slot)] = gg.goals[static_cast<std::size_t>(j)];
+    }
+  }
 }
 
 void RobotAgent::on_neighbours(const States& s) {
@@ -268,8 +328,9 @@ std::vector<Message> RobotAgent::copies(int step, const std::vector<MovingDisk>&
 std::string RobotAgent::waiting_for() const {
   if (group_of_.empty()) return "the grouping";
   if (clock_ == Clock::kLockstep && !lock_.connected)
-    return fmt::format("connecting: probes of {} of {} group(s){}", lock_.probed.size(),
-                       group_goals_.size(),
+    return fmt::format("connecting: probes of {} of {} group(s) and of {} of {} group agent(s){}",
+                       lock_.probed.size(), group_goals_.size(), lock_.probed_hosts.size(),
+                       lock_.hosts.size(),
                        lock_.verdicts.count(0) ? "" : ", the verdict on step 0");
   const auto it = lock_.commands.find(step_);
   std::string what =

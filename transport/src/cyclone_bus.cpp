@@ -104,9 +104,10 @@ void to_wire(const a::GroupingMsg& m, swarmform_wire_Grouping& o, Scratch& s) {
   lend(o.starts, m.starts, s);
   lend(o.goals, m.goals, s);
   o.start_ns = m.start_ns;
+  lend(o.agent_of, m.agent_of, s);
 }
 a::GroupingMsg from_wire(const swarmform_wire_Grouping& o) {
-  return {ints(o.group_of), points(o.starts), points(o.goals), o.start_ns};
+  return {ints(o.group_of), points(o.starts), points(o.goals), o.start_ns, ints(o.agent_of)};
 }
 
 void to_wire(const a::PlanMsg& m, swarmform_wire_GroupPlan& o, Scratch& s) {
@@ -139,9 +140,11 @@ void to_wire(const a::Command& m, swarmform_wire_Command& o, Scratch& s) {
   o.step = m.step;
   lend(o.goal_index, m.goal_index, s);
   o.host = m.host;
+  o.agent = m.agent;
+  lend(o.groups, m.groups, s);
 }
 a::Command from_wire(const swarmform_wire_Command& o) {
-  return {o.step, o.group, ints(o.goal_index), o.host};
+  return {o.step, o.group, ints(o.goal_index), o.host, o.agent, ints(o.groups)};
 }
 
 void to_wire(const a::States& m, swarmform_wire_RobotStates& o, Scratch& s) {

@@ -88,9 +88,10 @@ void to_wire(const a::GroupingMsg& m, w::Grouping& o) {
   o.starts(wire(m.starts));
   o.goals(wire(m.goals));
   o.start_ns(m.start_ns);
+  o.agent_of(m.agent_of);
 }
 a::GroupingMsg from_wire(const w::Grouping& o) {
-  return {o.group_of(), plain(o.starts()), plain(o.goals()), o.start_ns()};
+  return {o.group_of(), plain(o.starts()), plain(o.goals()), o.start_ns(), o.agent_of()};
 }
 
 void to_wire(const a::PlanMsg& m, w::GroupPlan& o) {
@@ -138,9 +139,11 @@ void to_wire(const a::Command& m, w::Command& o) {
   o.step(m.step);
   o.goal_index(m.goal_index);
   o.host(m.host);
+  o.agent(m.agent);
+  o.groups(m.groups);
 }
 a::Command from_wire(const w::Command& o) {
-  return {o.step(), o.group(), o.goal_index(), o.host()};
+  return {o.step(), o.group(), o.goal_index(), o.host(), o.agent(), o.groups()};
 }
 
 void to_wire(const a::States& m, w::RobotStates& o) {

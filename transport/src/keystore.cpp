@@ -20,6 +20,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -281,6 +282,10 @@ Grants grants_of(const IdentitySpec& id) {
         g.publish.push_back(command_topic_name(group));
         g.subscribe.push_back(group_states_topic_name(group));
       }
+      // Its commands to each robot agent: the topics named by its id, its first group.
+      if (!id.groups.empty())
+        g.publish.push_back(
+            command_topic_name(*std::min_element(id.groups.begin(), id.groups.end())) + "_*");
       return g;
     }
     case agents::Role::kRobotAgent:

@@ -1,11 +1,13 @@
 // What both backends' buses share: which topic each message goes to, the topics a role
-// opens, one command topic per group, and the inbox. A backend supplies its topic type
+// opens, the command topics (one per group, one per group agent and robot agent), and the
+// inbox. A backend supplies its topic type
 // (a template over the message, with open(read, write), writes() and write(message)) and
 // how to make one.
 #pragma once
 
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -52,9 +54,13 @@ class TopicBus : public DdsBus {
         h && h->role == agents::Role::kCoordinator)
       return pulse_ ? pulse_->write(*h)
                     : throw std::logic_error("this process may not write the coordinator's pulse");
-    if (const auto* c = std::get_if<agents::Command>(&m))
+    if (const auto* c = std::get_if<agents::Command>(&m)) {
+      if (c->agent >= 0)
+        return write_step(direct_commands_, twin_direct_commands_, path_key(c->host, c->agent),
+                          command_topic_name(c->host, c->agent), *c, bytes);
       return write_step(commands_, twin_commands_, c->group, command_topic_name(c->group), *c,
                         bytes);
+    }
     if (const auto* s = std::get_if<agents::States>(&m)) {
       if (s->group >= 0)
         return write_step(group_states_, twin_group_states_, s->group,
@@ -65,6 +71,11 @@ class TopicBus : public DdsBus {
     if (const auto* i = std::get_if<agents::Interest>(&m)) {  // never sent: open the readers
       for (int cell : i->cells)
         attempt([&] { read_step(cells_, twin_cells_, cell, cell_topic_name(cell)); });
+      for (int host : i->hosts)
+        attempt([&] {
+          read_step(direct_commands_, twin_direct_commands_, path_key(host, i->agent),
+                    command_topic_name(host, i->agent));
+        });
       return;
     }
     std::visit(
@@ -167,10 +178,14 @@ class TopicBus : public DdsBus {
 
  private:
   template <class M>
-  using TopicMap = std::map<int, std::unique_ptr<TopicT<M>>>;
+  using TopicMap = std::map<std::int64_t, std::unique_ptr<TopicT<M>>>;
+  // A group agent's path to a robot agent, as a key of direct_commands_.
+  static std::int64_t path_key(int host, int agent) {
+    return (static_cast<std::int64_t>(host) << 32) | static_cast<std::uint32_t>(agent);
+  }
   // The topic of a group's commands, a group's states or a cell, made when first needed.
   template <class M>
-  TopicT<M>& topic(TopicMap<M>& map, int key, const std::string& name) {
+  TopicT<M>& topic(TopicMap<M>& map, std::int64_t key, const std::string& name) {
     auto& t = map[key];
     if (!t) {
       if constexpr (std::is_same_v<M, agents::Command>)
@@ -180,15 +195,18 @@ class TopicBus : public DdsBus {
     }
     return *t;
   }
-  // The same, with a writer. A group agent's own command writer is opened with the bus; a
-  // robot agent opens writers for its groups' states and its cells as it needs them; a
-  // process with no role (tests, tools) writes anything.
+  // The same, with a writer. A group agent's own groups' command writers are opened with the
+  // bus, those to robot agents as it needs them; a robot agent opens writers for its groups'
+  // states and its cells as it needs them; a process with no role (tests, tools) writes
+  // anything.
   template <class M>
-  TopicT<M>& writable(TopicMap<M>& map, int key, const std::string& name) {
+  TopicT<M>& writable(TopicMap<M>& map, std::int64_t key, const std::string& name) {
     auto& t = topic(map, key, name);
     if (!t.writes()) {
       const bool may_open =
-          !role_ || (std::is_same_v<M, agents::States> && role_ == agents::Role::kRobotAgent);
+          !role_ || (std::is_same_v<M, agents::States> && role_ == agents::Role::kRobotAgent) ||
+          (std::is_same_v<M, agents::Command> && role_ == agents::Role::kGroupAgent &&
+           static_cast<const void*>(&map) == &direct_commands_);
       if (!may_open) throw std::logic_error(fmt::format("this process does not write {}", name));
       t.open(false, true);
     }
@@ -196,7 +214,7 @@ class TopicBus : public DdsBus {
   }
   // A step sample: to its topic and, with twins on and if it fits a datagram, to its twin.
   template <class M>
-  void write_step(TopicMap<M>& map, TopicMap<M>& twins, int key, const std::string& name,
+  void write_step(TopicMap<M>& map, TopicMap<M>& twins, std::int64_t key, const std::string& name,
                   const M& msg, std::size_t bytes) {
     writable(map, key, name).write(msg);
     if (!twins_ || bytes > kTwinMaxBytes) return;
@@ -213,7 +231,7 @@ class TopicBus : public DdsBus {
   }
   // A step topic's reader and, with twins on, its twin's.
   template <class M>
-  void read_step(TopicMap<M>& map, TopicMap<M>& twins, int key, const std::string& name) {
+  void read_step(TopicMap<M>& map, TopicMap<M>& twins, std::int64_t key, const std::string& name) {
     topic(map, key, name).open(true, false);
     if (twins_) topic(twins, key, name + kTwinSuffix).open(true, false, Delivery::kTwin);
   }
@@ -223,12 +241,13 @@ class TopicBus : public DdsBus {
              std::unique_ptr<TopicT<agents::Verdict>>, std::unique_ptr<TopicT<agents::Heartbeat>>>
       topics_;
   std::unique_ptr<TopicT<agents::Heartbeat>> pulse_;
-  TopicMap<agents::Command> commands_;     // by group
-  TopicMap<agents::States> group_states_;  // by group
-  TopicMap<agents::States> cells_;         // by cell
+  TopicMap<agents::Command> commands_;         // by group
+  TopicMap<agents::Command> direct_commands_;  // by path_key: a group agent's to a robot agent
+  TopicMap<agents::States> group_states_;      // by group
+  TopicMap<agents::States> cells_;             // by cell
   // Their twins and the verdict's, when twins_ (topics.hpp).
   bool twins_ = false;
-  TopicMap<agents::Command> twin_commands_;
+  TopicMap<agents::Command> twin_commands_, twin_direct_commands_;
   TopicMap<agents::States> twin_group_states_, twin_cells_;
   std::unique_ptr<TopicT<agents::Verdict>> verdict_twin_;
   std::function<std::unique_ptr<TopicT<agents::Command>>(const std::string&)> make_command_;

@@ -41,6 +41,10 @@ inline constexpr const char* kCommandTopic = "swarmform_command";  // + "_<group
 inline std::string command_topic_name(int group) {
   return std::string(kCommandTopic) + "_" + std::to_string(group);
 }
+// A group agent's commands to one robot agent (lock step, agents/messages.hpp Command).
+inline std::string command_topic_name(int host, int agent) {
+  return command_topic_name(host) + "_" + std::to_string(agent);
+}
 inline constexpr const char* kStatesTopic = "swarmform_states";  // unrouted: tools only
 inline std::string group_states_topic_name(int group) {
   return std::string(kStatesTopic) + "_" + std::to_string(group);

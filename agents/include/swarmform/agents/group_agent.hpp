@@ -40,7 +40,8 @@ class GroupAgent : public Agent {
 
  private:
   class Steering;  // one group
-  // Each ready group's command, in parallel; `fresh`: from a new step of all its robots.
+  // Each ready group's command, assigned in parallel; `fresh`: from a new step of all its
+  // robots. Realtime: one per group; lock step: one per robot agent of their robots.
   std::vector<Message> commands(const std::vector<Steering*>& ready, bool fresh = false);
   const Scenario& scenario_;
   Clock clock_;
@@ -48,6 +49,7 @@ class GroupAgent : public Agent {
   std::vector<std::unique_ptr<Steering>> groups_;  // ascending group ids
   std::vector<int> slot_of_group_;                 // group id -> index into groups_, or -1
   std::vector<int> group_of_;                      // every robot's, once the grouping is in
+  std::vector<int> agent_of_;                      // every robot's robot agent (lock step)
   std::unique_ptr<ThreadPool> pool_;
   // Lock step: the coordinator's Control of step 0 came (connecting), and its go (step 1).
   bool control0_ = false, go_ = false;

@@ -40,6 +40,8 @@ struct Hello {
 // Coordinator -> all: the group of every robot, every start, and every robot's goal in the
 // plan (by robot id). The coordinator solves the layout once, since the rule that keeps
 // letters apart couples every group; each group agent then steers its own.
+// `agent_of`: the robot agent hosting each robot (from the Hellos), so that a group agent
+// sends each robot agent one command for all its robots of the agent's groups.
 // `start_ns`: realtime runs, the wall time (wall_ns()) at which step 1 is due in every process,
 // so that all take step k at the same time.
 struct GroupingMsg {
@@ -47,6 +49,7 @@ struct GroupingMsg {
   Points starts;
   Points goals;
   std::int64_t start_ns = 0;
+  std::vector<int> agent_of = {};
 };
 
 // Group agent -> coordinator: its group is planned; its goals in the order of its robots.
@@ -65,17 +68,25 @@ struct Control {
   std::string failure;  // set when the run is stopped because something went wrong
 };
 
-// Group agent -> the robot agents of its group: the goal each of its robots holds for
-// `step` (each robot computes its own preferred velocity from it), as an index into the
-// group's goals, for the group's robots in ascending id order (both follow from the
+// Group agent -> robot agents: the goal each robot holds for `step` (each robot computes its
+// own preferred velocity from it), as an index into its group's goals (both follow from the
 // grouping: 4 bytes a robot instead of 20). `host` is the group agent that sends it (its id,
 // its first group): robot agents send that agent one States copy for all their robots of its
-// groups.
+// groups. Two forms (docs/distributed.md):
+// - `agent` < 0, on the group's own topic: the goals of `group`'s robots in ascending id order.
+//   Realtime, every command; lock step, only the probe of step 0 (no goals), which tells the
+//   robot agents of the group its host.
+// - `agent` >= 0, lock step, on the topic from `host` to robot agent `agent`: for each group
+//   of `groups` (ascending), the goals of that agent's robots of it in ascending id order; one
+//   sample for all the groups the host commands at once, instead of one a group. Step 0: the
+//   probe of that path, no groups. `group` is `host` (the topic's one key).
 struct Command {
   int step = 0;
   int group = 0;
   std::vector<int> goal_index;
   int host = 0;
+  int agent = -1;
+  std::vector<int> groups = {};
 };
 
 // Robot agent -> the states of its robots after `step`, and the goal each headed for during
@@ -110,9 +121,12 @@ struct Verdict {
   std::int64_t time_ns = 0;  // when it was sent (wall_ns()): a watcher's latency
 };
 
-// Robot agent -> its own bus, never sent: the cells whose states it needs from now on.
+// Robot agent -> its own bus, never sent: the cells whose states it needs from now on, and
+// the group agents whose commands to it (robot agent `agent`) it reads from now on.
 struct Interest {
   std::vector<int> cells;
+  std::vector<int> hosts = {};
+  int agent = -1;
 };
 
 // Every process -> all, several times a second: it is alive. See node/loop.hpp. A watcher

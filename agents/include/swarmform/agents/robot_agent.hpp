@@ -42,7 +42,8 @@ class RobotAgent : public Agent {
 
  private:
   std::vector<Message> on_grouping(const GroupingMsg& g);
-  void on_command(const Command& c);
+  void on_command(const Command& c);     // a group's (realtime)
+  void on_my_command(const Command& c);  // to this agent, for some of its groups (lock step)
   void on_neighbours(const States& s);
   // Step step_ of my robots from before_ (valid for known_) and the goals of my robots;
   // returns what it sends: its states to the coordinator, to its groups and to its cells.
@@ -66,6 +67,7 @@ class RobotAgent : public Agent {
   // ascending id order (-1: not mine), and its goals, which a command indexes.
   struct GroupGoals {
     std::vector<int> slots;
+    std::vector<int> mine;  // the slots of my robots of it, in ascending id order
     Points goals;
   };
   std::map<int, GroupGoals> group_goals_;
@@ -95,6 +97,8 @@ class RobotAgent : public Agent {
     std::map<int, std::vector<int>> heard;  // by step: robots heard per cell
     SeenOnce seen_cells;                    // (step, agent * cells + cell)
     std::set<int> probed;                   // groups whose Command{0} came in
+    std::set<int> hosts;                    // their group agents
+    std::set<int> probed_hosts;             // whose Command{0} to this agent came in
     bool cells_sent = false;                // my States{0} went to the cells
     std::vector<Message> group_copies;      // and wait for the neighbours' to go to the groups
     bool connected = false;                 // they went

@@ -1,6 +1,7 @@
 // DDS-Security: key sets the openssl command accepts, bad files refused naming them, secure runs
 // of each vendor identical to sim with intruders on the domain, and no scenario text on the
 // wire.
+#include <fnmatch.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -90,6 +91,9 @@ TEST(Keystore, PermissionsGrantOnlyTheRolesTopics) {
   EXPECT_NE(group_pub.find("<topic>swarmform_command_0</topic>"), std::string::npos);
   EXPECT_NE(group_pub.find("<topic>swarmform_command_1</topic>"), std::string::npos);
   EXPECT_EQ(group_pub.find("swarmform_command_2"), std::string::npos) << group_pub;
+  // Its commands to robot agents: the topics named by its id (its first group) only.
+  EXPECT_NE(group_pub.find("<topic>swarmform_command_0_*</topic>"), std::string::npos);
+  EXPECT_EQ(group_pub.find("swarmform_command_1_"), std::string::npos) << group_pub;
   EXPECT_EQ(group_pub.find("swarmform_control"), std::string::npos);
   const std::string robot_pub = section("robot_agent_0", "publish");
   for (const char* t : {"swarmform_control", "swarmform_config", "swarmform_grouping",
@@ -100,6 +104,35 @@ TEST(Keystore, PermissionsGrantOnlyTheRolesTopics) {
   EXPECT_NE(coord_pub.find("<topic>swarmform_control</topic>"), std::string::npos);
   EXPECT_EQ(coord_pub.find("swarmform_command"), std::string::npos);
   EXPECT_EQ(coord_pub.find("swarmform_states"), std::string::npos);
+}
+
+TEST(Keystore, PayloadsAreEncryptedTwiceOnTheTopicsARobotAgentMayNotRead) {
+  // Every RTPS message is encrypted; a payload again with its writer's key where a robot
+  // agent's key could not read it anyway: the group agents' and the coordinator's inputs.
+  const std::string xml = read(key_set("governance") / "governance.xml");
+  EXPECT_NE(xml.find("<rtps_protection_kind>ENCRYPT</rtps_protection_kind>"), std::string::npos);
+  EXPECT_NE(xml.find("<discovery_protection_kind>ENCRYPT</discovery_protection_kind>"),
+            std::string::npos);
+  std::vector<std::pair<std::string, std::string>> rules;  // expression, data protection
+  for (std::size_t at = 0; (at = xml.find("<topic_rule>", at)) != std::string::npos; ++at) {
+    auto inner = [&](const std::string& tag) {
+      const auto a = xml.find("<" + tag + ">", at) + tag.size() + 2;
+      return xml.substr(a, xml.find("</" + tag + ">", a) - a);
+    };
+    rules.emplace_back(inner("topic_expression"), inner("data_protection_kind"));
+  }
+  auto protection = [&](const std::string& topic) {  // the first rule that matches
+    for (const auto& [expression, data] : rules)
+      if (::fnmatch(expression.c_str(), topic.c_str(), 0) == 0) return data;
+    return std::string("no rule");
+  };
+  for (const char* t : {"swarmform_states_3", "swarmform_states", "swarmform_hello",
+                        "swarmform_plan", "swarmform_heartbeat", "some_other_topic"})
+    EXPECT_EQ(protection(t), "ENCRYPT") << t;
+  for (const char* t :
+       {"swarmform_command_2", "swarmform_command_0_5", "swarmform_cell_12", "swarmform_verdict",
+        "swarmform_config", "swarmform_grouping", "swarmform_control", "swarmform_pulse"})
+    EXPECT_EQ(protection(t), "NONE") << t;
 }
 
 TEST(Keystore, CycloneCertificatesHaveTheSmallerGuidPrefix) {

@@ -227,43 +227,6 @@ std::string utc(Clock::time_point t, const char* format) {
 
 // ------------------------------------------------------------------ documents
 
-// Every topic of every domain rule: authenticated, access-controlled, encrypted. Each RTPS
-// message is encrypted and authenticated with its sender's key (rtps_protection), each payload
-// with its writer's, which only the readers access control admits get; the submessages'
-// metadata is not encrypted a second time (metadata_protection NONE): inside an encrypted
-// message it adds nothing against an outsider; against an insider (a participant of the run)
-// it would hide submessage headers and guard a writer's heartbeats and gaps from participants
-// that do not read it, where an insider with a robot agent's permissions can already write
-// states. It cost a sixth of the secured rate (docs/dds-notes.md 9b).
-std::string governance_xml(int domain) {
-  return fmt::format(R"(<?xml version="1.0" encoding="UTF-8"?>
-<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
-  <domain_access_rules>
-    <domain_rule>
-      <domains><id>{}</id></domains>
-      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
-      <enable_join_access_control>true</enable_join_access_control>
-      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
-      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>ENCRYPT</rtps_protection_kind>
-      <topic_access_rules>
-        <topic_rule>
-          <topic_expression>*</topic_expression>
-          <enable_discovery_protection>true</enable_discovery_protection>
-          <enable_liveliness_protection>true</enable_liveliness_protection>
-          <enable_read_access_control>true</enable_read_access_control>
-          <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>NONE</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
-        </topic_rule>
-      </topic_access_rules>
-    </domain_rule>
-  </domain_access_rules>
-</dds>
-)",
-                     domain);
-}
-
 struct Grants {
   std::vector<std::string> publish, subscribe;
 };
@@ -298,6 +261,57 @@ Grants grants_of(const IdentitySpec& id) {
                kHeartbeatTopic, kPulseTopic, states}};
   }
   return {};
+}
+
+// Every topic of every domain rule: authenticated, access-controlled, encrypted. Each RTPS
+// message is encrypted and authenticated with its sender's key (rtps_protection); the
+// submessages' metadata is not encrypted a second time (metadata_protection NONE): inside an
+// encrypted message it adds nothing against an outsider; against an insider (a participant of
+// the run) it would hide submessage headers and guard a writer's heartbeats and gaps from
+// participants that do not read it, where an insider with a robot agent's permissions can
+// already write states. It cost a sixth of the secured rate (docs/dds-notes.md 9b).
+// Each payload is encrypted again with its writer's key, which only the readers access
+// control admits get (data_protection), on every topic a robot agent may not read: a
+// participant of the run that sniffs cannot read the group agents' and the coordinator's
+// inputs. The topics every robot agent may read (config, grouping, control, verdict, pulse,
+// commands, cells) are not: a stolen robot-agent key reads them as a reader anyway, and the
+// second pass cost Fast DDS a sixth of its secured rate (docs/dds-notes.md 9b).
+std::string governance_xml(int domain) {
+  std::string rules;
+  auto rule = [&](const std::string& expression, const char* data) {
+    rules += fmt::format(R"(        <topic_rule>
+          <topic_expression>{}</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>NONE</metadata_protection_kind>
+          <data_protection_kind>{}</data_protection_kind>
+        </topic_rule>
+)",
+                         expression, data);
+  };
+  // The first rule whose expression matches a topic is its rule.
+  for (const auto& topic : grants_of({"", agents::Role::kRobotAgent, {}}).subscribe)
+    rule(topic, "NONE");
+  rule("*", "ENCRYPT");
+  return fmt::format(R"(<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
+  <domain_access_rules>
+    <domain_rule>
+      <domains><id>{}</id></domains>
+      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
+      <enable_join_access_control>true</enable_join_access_control>
+      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
+      <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
+      <rtps_protection_kind>ENCRYPT</rtps_protection_kind>
+      <topic_access_rules>
+{}      </topic_access_rules>
+    </domain_rule>
+  </domain_access_rules>
+</dds>
+)",
+                     domain, rules);
 }
 
 std::string topics_xml(const std::vector<std::string>& topics) {

@@ -1,5 +1,6 @@
 // Caches in front of the OpenSSL 3 calls that Fast DDS 2.9's builtin crypto plugin makes for
-// every secured message (docs/dds-notes.md 9b, "Per-message key objects"). Written here
+// every secured message, and of the ciphers Cyclone DDS 0.10's initialises a context with for
+// every message (docs/dds-notes.md 9b, "Per-message key objects"). Written here
 // because no library offers it: the plugin is the vendor's, and OpenSSL 3 made these calls
 // slow (a provider lookup each time).
 //

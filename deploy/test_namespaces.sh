@@ -188,9 +188,10 @@ else
 fi
 # Off loopback and unsecured, every ZZU step sample goes out twice: on its topic and, best
 # effort, on its twin (docs/dds-notes.md 9c); secured or `twins: off`, once. Each robot's
-# 52-byte state reaches the coordinator once a copy (its group agent's copy) and every robot
-# agent once a copy (the single-cell verdict), so the bytes they read a step are about 1 or 2
-# times robots x 52 per process: the twins' readers are checked, not only their writers.
+# state reaches the coordinator once a copy (its group agent's copy: 40 bytes, the goal by its
+# index) and every robot agent once a copy (the single-cell verdict: 52 bytes, the goal's
+# point), so the bytes they read a step are about 1 or 2 times robots x 40 or 52 per process:
+# the twins' readers are checked, not only their writers.
 if [ "$zzu" = 1 ]; then
   python3 - "$work/run/report.json" "$secure" "$twins" <<'PY' || exit 1
 import json, sys
@@ -198,7 +199,7 @@ report = json.load(open(sys.argv[1]))
 roles, n = report["wire"]["roles"], len(report["robots"])
 twins = sys.argv[2] != "1" and sys.argv[3] != "off"
 w = roles["coordinator"]["samples_written_per_step"]
-c = roles["coordinator"]["bytes_read_per_step"] / (52 * n)
+c = roles["coordinator"]["bytes_read_per_step"] / (40 * n)
 r = roles["robot agent"]["bytes_read_per_step"] / (52 * n * roles["robot agent"]["processes"])
 print(f"twins: the coordinator wrote {w:.2f} samples a step and read {c:.2f} x the robots' "
       f"states, each robot agent {r:.2f} x ({'with' if twins else 'without'} twins)")

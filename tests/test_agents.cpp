@@ -2,11 +2,13 @@
 // separate state machines over an in-memory bus must reproduce `swarmform sim` exactly.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <deque>
 #include <functional>
 #include <map>
 
 #include "swarmform/agents/coordinator.hpp"
+#include "swarmform/agents/goal_book.hpp"
 #include "swarmform/agents/group_agent.hpp"
 #include "swarmform/agents/in_process.hpp"
 #include "swarmform/agents/robot_agent.hpp"
@@ -259,6 +261,34 @@ TEST(Agents, ARobotAgentTakesGoalsOnlyFromTheGroupAgentHostingTheGroup) {
       << "group 1 has 8 goals";
   EXPECT_THROW(agent()->handle(agents::Command{0, 1, {}, 3, -1, {}}), std::runtime_error)
       << "a second host for group 1";
+}
+
+TEST(GoalBook, StatesNameGoalsByIndexAndGetTheSamePointsBack) {
+  // Robots 0-5 in groups 0 and 1 (0, 2, 4 and 1, 3, 5); -0.0 and 0.0 are different goals.
+  const std::vector<int> group_of = {0, 1, 0, 1, 0, 1};
+  const Points goals = {{1, 2}, {-0.0, 7}, {3, 4}, {0.0, 7}, {5.5, 1e-300}, {9, 9}};
+  const agents::GoalBook book(group_of, goals);
+  agents::States s{3, 1, {4, 1, 0}, std::vector<MovingDisk>(3), {goals[2], goals[3], goals[4]}};
+  const Points sent = s.goals;
+  book.compact(s);
+  EXPECT_TRUE(s.goals.empty());
+  // Robot 4 heads for group 0's second goal (robot 2's), 1 for group 1's second, 0 for the third.
+  EXPECT_EQ(s.goal_index, (std::vector<int>{1, 1, 2}));
+  const Points back = book.goals_of(s);
+  ASSERT_EQ(back.size(), sent.size());
+  for (std::size_t i = 0; i < back.size(); ++i) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(back[i].x()), std::bit_cast<std::uint64_t>(sent[i].x()));
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(back[i].y()), std::bit_cast<std::uint64_t>(sent[i].y()));
+  }
+  // A goal that is none of its group's (robot 1 heading for group 0's): the points stay.
+  agents::States other{3, 1, {1}, std::vector<MovingDisk>(1), {goals[0]}};
+  book.compact(other);
+  EXPECT_TRUE(other.goal_index.empty());
+  EXPECT_EQ(book.goals_of(other), Points{goals[0]});
+  // An index past its group's goals is refused, not read.
+  agents::States bad{3, 1, {1}, std::vector<MovingDisk>(1), {}};
+  bad.goal_index = {3};
+  EXPECT_THROW(book.goals_of(bad), std::runtime_error);
 }
 
 TEST(Agents, WithCellsTheNeighboursPathsConnectToo) {

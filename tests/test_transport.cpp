@@ -42,6 +42,8 @@ std::vector<a::Message> samples() {
                 1765800000987654321},
       a::States{12, 3, {5}, {MovingDisk{{1, 2}, {3, 4}}}, {{7, 8}}, 2, -1},
       a::States{13, 3, {6}, {MovingDisk{{-1, -2}, {1e-300, 0.1}}}, {{9, 10}}, -1, 3},
+      // Goals by index (agents/goal_book.hpp).
+      a::States{15, 3, {5, 6}, std::vector<MovingDisk>(2), {}, 4, -1, 0, {7, 0}},
       a::Verdict{14,
                  true,
                  StepMode{true, 5},
@@ -85,7 +87,7 @@ bool same(const a::Message& x, const a::Message& y) {
         else if constexpr (std::is_same_v<T, a::States>) {
           if (l.step != r.step || l.agent != r.agent || l.robots != r.robots ||
               l.states.size() != r.states.size() || l.goals != r.goals || l.group != r.group ||
-              l.cell != r.cell || l.time_ns != r.time_ns)
+              l.cell != r.cell || l.time_ns != r.time_ns || l.goal_index != r.goal_index)
             return false;
           for (std::size_t i = 0; i < l.states.size(); ++i)
             if (l.states[i].position != r.states[i].position ||
@@ -115,6 +117,7 @@ void expect_carried(Vendor from_vendor, Vendor to_vendor, int domain) {
   auto from = open_bus(options(from_vendor, domain));
   auto to = open_bus(options(to_vendor, domain));
   to->follow_group(2);  // commands and group states have a topic per group
+  to->follow_group(4);
   // Cells and the commands from group agent 5 to robot agent 7 too: this opens the readers.
   to->publish(a::Interest{{3}, {5}, 7});
   const auto sent = samples();

@@ -36,7 +36,9 @@ void StepStates::take(int step, std::vector<MovingDisk>& states, Points& goals,
 void StepStates::forget_before(int step) { steps_.erase(steps_.begin(), steps_.lower_bound(step)); }
 
 void check_states(const States& s, std::size_t robots) {
-  if (s.robots.size() != s.states.size() || s.goals.size() != s.robots.size())
+  if (s.robots.size() != s.states.size() ||
+      (s.goals.size() != s.robots.size() && s.goal_index.size() != s.robots.size()) ||
+      (!s.goals.empty() && !s.goal_index.empty()))
     throw std::runtime_error("malformed States message");
   for (int id : s.robots)
     if (id < 0 || static_cast<std::size_t>(id) >= robots)

@@ -44,7 +44,7 @@ std::vector<Message> Coordinator::handle(const Message& m) {
     return maybe_start();
   }
   if (s->step < step_ || !lock_.seen.first(s->step, sender)) return {};
-  lock_.states.add(s->step, s->robots, s->states, s->goals);
+  lock_.states.add(s->step, s->robots, s->states, book_.goals_of(*s));
   if (clock_ == Clock::kRealtime && s->time_ns > 0) {
     auto [it, fresh] = lock_.taken_ns.try_emplace(s->step, s->time_ns);
     if (!fresh) it->second = std::min(it->second, s->time_ns);
@@ -82,6 +82,7 @@ std::vector<Message> Coordinator::on_hello(const Hello& hello) {
   }
   if (present_count_ < n_ || step_ > 0) return {};
   plan_ = make_plan(scenario_, starts_, seed_, method_);
+  book_ = GoalBook(plan_.group_of_robot(), plan_.goal_of_robot());
   begin_run(result_, scenario_, plan_, options_.trajectory);
   current_.assign(n_, MovingDisk{});
   for (std::size_t i = 0; i < n_; ++i) current_[i].position = starts_[i];

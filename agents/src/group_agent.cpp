@@ -60,8 +60,8 @@ class GroupAgent::Steering {
     return out;
   }
 
-  // Its robots of a States sample, at `at` in it.
-  void on_states(const States& s, const std::vector<std::size_t>& at) {
+  // Its robots of a States sample, at `at` in it; `goals`: the sample's (GoalBook::goals_of).
+  void on_states(const States& s, const std::vector<std::size_t>& at, const Points& goals) {
     if (!controller_) return;
     if (clock_ == Clock::kRealtime) {
       if (s.step == 0 || s.step <= live_.latest_step[s.agent]) return;
@@ -79,13 +79,13 @@ class GroupAgent::Steering {
     if (s.step < next_ - 1 || !lock_.seen.first(s.step, s.agent)) return;
     std::vector<int> robots;
     std::vector<MovingDisk> states;
-    Points goals;
+    Points mine;
     for (std::size_t i : at) {
       robots.push_back(s.robots[i]);
       states.push_back(s.states[i]);
-      goals.push_back(s.goals[i]);
+      mine.push_back(goals[i]);
     }
-    lock_.states.add(s.step, robots, states, goals);
+    lock_.states.add(s.step, robots, states, mine);
   }
 
   // Lock step: each of its robots' states after step next_ - 1 is in.
@@ -196,6 +196,7 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
       throw std::runtime_error("malformed Grouping message: no robot agent for each robot");
     group_of_ = g->group_of;
     agent_of_ = g->agent_of;
+    book_ = GoalBook(g->group_of, g->goals);
     if (clock_ == Clock::kRealtime && g->start_ns > 0)
       origin_ = std::chrono::steady_clock::now() +
                 std::chrono::nanoseconds(g->start_ns - wall_ns()) +
@@ -233,8 +234,9 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
                       s->robots[i], g));
     at[static_cast<std::size_t>(slot)].push_back(i);
   }
+  const Points goals = book_.goals_of(*s);
   for (std::size_t k = 0; k < groups_.size(); ++k)
-    if (!at[k].empty()) groups_[k]->on_states(*s, at[k]);
+    if (!at[k].empty()) groups_[k]->on_states(*s, at[k], goals);
   return out;
 }
 

@@ -58,7 +58,8 @@ std::size_t payload_bytes(const Message& m) {
         else if constexpr (std::is_same_v<T, Command>)
           return 4 * kInt + ints(x.goal_index) + ints(x.groups);
         else if constexpr (std::is_same_v<T, States>)
-          return 4 * kInt + 8 + ints(x.robots) + motions(x.states) + points(x.goals);
+          return 4 * kInt + 8 + ints(x.robots) + motions(x.states) + points(x.goals) +
+                 ints(x.goal_index);
         else if constexpr (std::is_same_v<T, Heartbeat>)
           return 4 * kInt + 8 + text(x.host);
         else if constexpr (std::is_same_v<T, Verdict>)

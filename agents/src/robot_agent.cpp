@@ -118,6 +118,7 @@ std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
     if (it != slot_.end()) gg.mine.push_back(static_cast<int>(it->second));
     gg.goals.push_back(g.goals[i]);
   }
+  book_ = GoalBook(g.group_of, g.goals);
   // Step 1 starts from the starts, which the grouping gives for every robot.
   for (const auto& p : g.starts) before_.push_back(MovingDisk{p, Vec2::Zero()});
   before_goals_ = g.goals;  // as in sim: the plan's goal stands for the one held before step 1
@@ -241,7 +242,7 @@ void RobotAgent::on_neighbours(const States& s) {
   if (clock_ == Clock::kRealtime) return take_latest(s);
   if (s.step < step_ - 1 || !lock_.seen_cells.first(s.step, s.agent * cells_.count() + s.cell))
     return;
-  lock_.neighbours.add(s.step, s.robots, s.states, s.goals);
+  lock_.neighbours.add(s.step, s.robots, s.states, book_.goals_of(s));
   auto& heard = lock_.heard[s.step];
   heard.resize(static_cast<std::size_t>(cells_.count()), 0);
   heard[static_cast<std::size_t>(s.cell)] += static_cast<int>(s.robots.size());
@@ -320,8 +321,8 @@ std::vector<Message> RobotAgent::copies(int step, const std::vector<MovingDisk>&
           j);
   }
   std::vector<Message> out;
-  for (auto& [g, s] : by_group) out.push_back(std::move(s));
-  for (auto& [c, s] : by_cell) out.push_back(std::move(s));
+  for (auto& [g, s] : by_group) book_.compact(s), out.push_back(std::move(s));
+  for (auto& [c, s] : by_cell) book_.compact(s), out.push_back(std::move(s));
   return out;
 }
 
@@ -420,6 +421,7 @@ void RobotAgent::hear(int robot, const Heard& h) {
 
 void RobotAgent::take_latest(const States& s) {
   if (live_.latest.empty()) return;
+  const Points goals = book_.goals_of(s);
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const auto id = static_cast<std::size_t>(s.robots[i]);
     if (slot_.count(s.robots[i]) || s.step <= live_.latest[id] - kHistory) continue;
@@ -434,7 +436,7 @@ void RobotAgent::take_latest(const States& s) {
       live_.heard[id].clear();
       continue;
     }
-    hear(s.robots[i], Heard{s.step, s.states[i], s.goals[i], s.time_ns});
+    hear(s.robots[i], Heard{s.step, s.states[i], goals[i], s.time_ns});
   }
 }
 

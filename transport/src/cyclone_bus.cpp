@@ -157,10 +157,11 @@ void to_wire(const a::States& m, swarmform_wire_RobotStates& o, Scratch& s) {
   o.group = m.group;
   o.cell = m.cell;
   o.time_ns = m.time_ns;
+  lend(o.goal_index, m.goal_index, s);
 }
 a::States from_wire(const swarmform_wire_RobotStates& o) {
-  return {o.step,          o.agent, ints(o.robots), motions(o.states),
-          points(o.goals), o.group, o.cell,         o.time_ns};
+  return {o.step,  o.agent, ints(o.robots), motions(o.states), points(o.goals),
+          o.group, o.cell,  o.time_ns,      ints(o.goal_index)};
 }
 
 void to_wire(const a::Verdict& m, swarmform_wire_Verdict& o, Scratch& s) {

@@ -155,10 +155,11 @@ void to_wire(const a::States& m, w::RobotStates& o) {
   o.group(m.group);
   o.cell(m.cell);
   o.time_ns(m.time_ns);
+  o.goal_index(m.goal_index);
 }
 a::States from_wire(const w::RobotStates& o) {
-  return {o.step(),         o.agent(), o.robots(), plain(o.states()),
-          plain(o.goals()), o.group(), o.cell(),   o.time_ns()};
+  return {o.step(),  o.agent(), o.robots(),  plain(o.states()), plain(o.goals()),
+          o.group(), o.cell(),  o.time_ns(), o.goal_index()};
 }
 
 void to_wire(const a::Verdict& m, w::Verdict& o) {

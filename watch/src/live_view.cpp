@@ -70,6 +70,7 @@ void LiveView::take(const std::vector<agents::Message>& messages, Clock::time_po
     } else if (const auto* g = std::get_if<agents::GroupingMsg>(&m)) {
       size_for(g->group_of.size());
       group_of_ = g->group_of;
+      book_ = agents::GoalBook(g->group_of, g->goals);
       for (std::size_t id = 0; id < g->starts.size(); ++id)
         if (robot_step_[id] < 0) place(id, g->starts[id], xy_);
       for (std::size_t id = 0; id < g->goals.size(); ++id) place(id, g->goals[id], goals_);
@@ -77,7 +78,12 @@ void LiveView::take(const std::vector<agents::Message>& messages, Clock::time_po
       ++setup_version_;
       if (state_ == RunState::kWaiting) state_ = RunState::kRunning;
     } else if (const auto* s = std::get_if<agents::States>(&m)) {
-      take_states(s->step, s->robots, s->states, s->goals, s->time_ns, now);
+      Points goals;  // by index, known once the grouping is: until then, positions only
+      try {
+        goals = book_.goals_of(*s);
+      } catch (const std::runtime_error&) {
+      }
+      take_states(s->step, s->robots, s->states, goals, s->time_ns, now);
     } else if (const auto* v = std::get_if<agents::Verdict>(&m)) {
       take_states(v->step, v->robots, v->states, v->goals, v->time_ns, now);
     } else if (const auto* b = std::get_if<agents::Heartbeat>(&m)) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "swarmform/agents/agent.hpp"
+#include "swarmform/agents/goal_book.hpp"
 #include "swarmform/cells.hpp"
 #include "swarmform/sim.hpp"
 #include "swarmform/step.hpp"
@@ -67,6 +68,7 @@ class Coordinator : public Agent {
   std::vector<char> present_;
   std::size_t present_count_ = 0;
   std::map<int, std::vector<int>> agents_;  // robot agent -> its robots
+  GoalBook book_;                           // every group's goals, once the plan is made
   // The run.
   Plan plan_;
   std::map<int, PlanMsg> plans_;  // group agents that reported their plan

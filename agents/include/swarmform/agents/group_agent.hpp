@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "swarmform/agents/agent.hpp"
+#include "swarmform/agents/goal_book.hpp"
 #include "swarmform/step.hpp"
 
 namespace swarmform {
@@ -50,6 +51,7 @@ class GroupAgent : public Agent {
   std::vector<int> slot_of_group_;                 // group id -> index into groups_, or -1
   std::vector<int> group_of_;                      // every robot's, once the grouping is in
   std::vector<int> agent_of_;                      // every robot's robot agent (lock step)
+  GoalBook book_;                                  // every group's goals, from the grouping
   std::unique_ptr<ThreadPool> pool_;
   // Lock step: the coordinator's Control of step 0 came (connecting), and its go (step 1).
   bool control0_ = false, go_ = false;

@@ -95,6 +95,8 @@ struct Command {
 // robot agents near that cell (its robots in the cell, cells.hpp).
 // `time_ns` is when the step was taken (wall_ns(), data_age.hpp): realtime runs measure the age
 // of what they act on by it.
+// `goal_index`: instead of `goals`, each goal as an index into its robot's group's goals
+// (goal_book.hpp; 4 bytes instead of 16).
 struct States {
   int step = 0;
   int agent = 0;
@@ -104,6 +106,7 @@ struct States {
   int group = -1;
   int cell = -1;
   std::int64_t time_ns = 0;
+  std::vector<int> goal_index = {};
 };
 
 // Coordinator -> robot agents, after each step of the lock step: what the next step needs of

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "swarmform/agents/agent.hpp"
+#include "swarmform/agents/goal_book.hpp"
 #include "swarmform/cells.hpp"
 #include "swarmform/step.hpp"
 
@@ -71,6 +72,7 @@ class RobotAgent : public Agent {
     Points goals;
   };
   std::map<int, GroupGoals> group_goals_;
+  GoalBook book_;  // every group's goals: States name them by index
   std::unique_ptr<ThreadPool> pool_;
   int step_ = 1;  // the next step to compute
   // Every robot's state after step_ - 1 and the goal it headed for, by robot id: valid for

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "swarmform/agents/data_age.hpp"
+#include "swarmform/agents/goal_book.hpp"
 #include "swarmform/agents/messages.hpp"
 #include "swarmform/scenario.hpp"
 
@@ -80,6 +81,7 @@ class LiveView {
   std::optional<Scenario> scenario_;
   std::string scenario_name_, scenario_problem_, clock_;
   std::vector<int> group_of_;
+  agents::GoalBook book_;          // the groups' goals, which States name by index
   std::vector<float> xy_, goals_;  // 2 per robot; NaN until heard
   std::uint64_t goals_version_ = 0, setup_version_ = 0;
   bool goals_changed_ = false;

@@ -1,0 +1,58 @@
+#include "swarmform/agents/goal_book.hpp"
+
+#include <bit>
+#include <stdexcept>
+
+namespace swarmform::agents {
+
+namespace {
+std::pair<std::uint64_t, std::uint64_t> bits(const Vec2& p) {
+  return {std::bit_cast<std::uint64_t>(p.x()), std::bit_cast<std::uint64_t>(p.y())};
+}
+}  // namespace
+
+GoalBook::GoalBook(const std::vector<int>& group_of, const Points& goals) : group_of_(group_of) {
+  for (std::size_t i = 0; i < group_of.size() && i < goals.size(); ++i) {
+    const int g = group_of[i];
+    if (g < 0) continue;
+    const auto k = static_cast<std::size_t>(g);
+    if (k >= goals_.size()) goals_.resize(k + 1), index_.resize(k + 1);
+    index_[k].try_emplace(bits(goals[i]), static_cast<int>(goals_[k].size()));
+    goals_[k].push_back(goals[i]);
+  }
+}
+
+void GoalBook::compact(States& s) const {
+  if (s.goals.size() != s.robots.size() || s.goals.empty()) return;
+  std::vector<int> index;
+  index.reserve(s.goals.size());
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const auto id = static_cast<std::size_t>(s.robots[i]);
+    if (id >= group_of_.size() || group_of_[id] < 0) return;
+    const auto& in = index_[static_cast<std::size_t>(group_of_[id])];
+    const auto it = in.find(bits(s.goals[i]));
+    if (it == in.end()) return;
+    index.push_back(it->second);
+  }
+  s.goal_index = std::move(index);
+  s.goals.clear();
+}
+
+Points GoalBook::goals_of(const States& s) const {
+  if (s.goal_index.empty()) return s.goals;
+  if (s.goal_index.size() != s.robots.size())
+    throw std::runtime_error("malformed States message: one goal per robot");
+  Points goals;
+  goals.reserve(s.goal_index.size());
+  for (std::size_t i = 0; i < s.goal_index.size(); ++i) {
+    const auto id = static_cast<std::size_t>(s.robots[i]);
+    const int g = id < group_of_.size() ? group_of_[id] : -1;
+    const int j = s.goal_index[i];
+    if (g < 0 || j < 0 || static_cast<std::size_t>(j) >= goals_[static_cast<std::size_t>(g)].size())
+      throw std::runtime_error("malformed States message: no such goal");
+    goals.push_back(goals_[static_cast<std::size_t>(g)][static_cast<std::size_t>(j)]);
+  }
+  return goals;
+}
+
+}  // namespace swarmform::agents

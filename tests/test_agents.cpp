@@ -164,11 +164,6 @@ TEST(Agents, TheStepsBeginOnlyOnceEveryPathHasCarriedAStepZeroSample) {
          const auto* c = std::get_if<agents::Command>(&m);
          return from == 2 && to == 6 && c && c->agent < 0;
        }},
-      {"group agent 1 -> each of its robot agents (the probe on the topic to it)",
-       [](int from, int to, const agents::Message& m) {
-         const auto* c = std::get_if<agents::Command>(&m);
-         return from == 2 && c && c->agent >= 0 && to == 4 + c->agent;  // roles 4-7
-       }},
       {"the coordinator -> robot agent 1 (its verdict)",
        [](int, int to, const agents::Message& m) {
          return to == 5 && std::holds_alternative<agents::Verdict>(m);
@@ -178,9 +173,25 @@ TEST(Agents, TheStepsBeginOnlyOnceEveryPathHasCarriedAStepZeroSample) {
          return to == 3 && std::holds_alternative<agents::Control>(m);
        }},
   };
-  for (const auto& [name, hold] : paths) {
+  // One group agent hosting all three groups, two robot agents of 16 robots in several of
+  // them: its commands go on its topics to each robot agent (roles: the coordinator, the group
+  // agent, robot agents 0 and 1).
+  const std::vector<std::pair<const char*, HeldRun::Hold>> direct = {
+      {"the group agent -> robot agent 0 (the probe on group 2's topic)",
+       [](int, int to, const agents::Message& m) {
+         const auto* c = std::get_if<agents::Command>(&m);
+         return to == 2 && c && c->agent < 0 && c->group == 2;
+       }},
+      {"the group agent -> robot agent 1 (the probe on the topic to it)",
+       [](int, int to, const agents::Message& m) {
+         const auto* c = std::get_if<agents::Command>(&m);
+         return to == 3 && c && c->agent == 1;
+       }},
+  };
+  auto held_back = [&](const char* name, const HeldRun::Hold& hold, int per_agent,
+                       int groups_per_agent) {
     SCOPED_TRACE(name);
-    HeldRun run(s, hold);
+    HeldRun run(s, hold, per_agent, false, groups_per_agent);
     run.settle();
     ASSERT_FALSE(run.coordinator->done());
     ASSERT_FALSE(run.held.empty()) << "nothing went on that path";
@@ -190,7 +201,9 @@ TEST(Agents, TheStepsBeginOnlyOnceEveryPathHasCarriedAStepZeroSample) {
     ASSERT_TRUE(run.coordinator->done());
     EXPECT_TRUE(run.coordinator->started_at().has_value());
     expect_same(run.coordinator->result(), sim);
-  }
+  };
+  for (const auto& [name, hold] : paths) held_back(name, hold, 8, 1);
+  for (const auto& [name, hold] : direct) held_back(name, hold, 16, 3);
 }
 
 TEST(Agents, ARobotAgentIsSentOneCommandAStepByEachGroupAgent) {
@@ -235,8 +248,8 @@ TEST(Agents, ARobotAgentTakesGoalsOnlyFromTheGroupAgentHostingTheGroup) {
                                                   Points{starts[0], starts[1]}, Clock::kLockstep);
     a->handle(g);
     for (int group : {0, 1}) {
-      const auto out = a->handle(agents::Command{0, group, {}, group, -1, {}});
-      // It reads that group agent's topic to it from now on.
+      const auto out = a->handle(agents::Command{0, group, {}, group, -1, {group}});
+      // The group is direct: it reads that group agent's topic to it from now on.
       EXPECT_EQ(out.size(), 1u);
       if (!out.empty()) {
         EXPECT_EQ(std::get<agents::Interest>(out[0]).hosts, std::vector<int>{group});

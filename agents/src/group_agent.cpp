@@ -203,12 +203,30 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
                 std::chrono::microseconds(static_cast<long>(scenario_.controller.dt * 0.8e6));
     for (auto& s : groups_)
       for (auto& o : s->on_grouping(*g)) out.push_back(std::move(o));
-    // Lock step: a probe on the path to each robot agent of my robots too (RobotAgent::connect).
     if (clock_ == Clock::kLockstep) {
-      std::set<int> agents;
-      for (const auto& s : groups_)
-        for (int id : s->robots()) agents.insert(agent_of_[static_cast<std::size_t>(id)]);
-      for (int a : agents) out.push_back(Command{0, id_, {}, id_, a, {}});
+      // A group goes to each robot agent with the others of mine it is in (one sample for all)
+      // if one of its robot agents is in another of my groups; else on its own topic (one
+      // sample to all, as good: each of its agents needs only it). Its probe says which, and a
+      // probe goes on the path to each robot agent that direct groups reach (RobotAgent::connect).
+      std::map<int, int> groups_of_agent;  // robot agent -> how many of my groups it is in
+      std::vector<std::set<int>> agents(groups_.size());
+      for (std::size_t k = 0; k < groups_.size(); ++k) {
+        for (int id : groups_[k]->robots())
+          agents[k].insert(agent_of_[static_cast<std::size_t>(id)]);
+        for (int a : agents[k]) ++groups_of_agent[a];
+      }
+      direct_.assign(groups_.size(), 0);
+      std::set<int> reached;
+      for (std::size_t k = 0; k < groups_.size(); ++k) {
+        for (int a : agents[k]) direct_[k] = direct_[k] || groups_of_agent[a] > 1;
+        if (direct_[k]) reached.insert(agents[k].begin(), agents[k].end());
+      }
+      for (auto& o : out)
+        if (auto* c = std::get_if<Command>(&o);
+            c &&
+            direct_[static_cast<std::size_t>(slot_of_group_[static_cast<std::size_t>(c->group)])])
+          c->groups = {c->group};
+      for (int a : reached) out.push_back(Command{0, id_, {}, id_, a, {}});
     }
     return out;
   }
@@ -280,11 +298,16 @@ std::vector<Message> GroupAgent::commands(const std::vector<Steering*>& ready, b
   else
     for (std::size_t k = 0; k < ready.size(); ++k) one(k);
   if (clock_ == Clock::kRealtime) return {each.begin(), each.end()};
-  // Lock step: one sample per robot agent and step for all the groups it is in, in group
-  // order, its robots of each in ascending id order.
+  // Lock step: a direct group's goals in one sample per robot agent and step for all the
+  // direct groups it is in, in group order, its robots of each in ascending id order.
+  std::vector<Message> out;
   std::map<std::pair<int, int>, Command> to;  // (step, robot agent)
   for (std::size_t k = 0; k < ready.size(); ++k) {
-    const Command& c = each[k];
+    Command& c = each[k];
+    if (!direct_[static_cast<std::size_t>(slot_of_group_[static_cast<std::size_t>(c.group)])]) {
+      out.push_back(std::move(c));
+      continue;
+    }
     const std::vector<int>& robots = ready[k]->robots();
     for (std::size_t j = 0; j < robots.size(); ++j) {
       const int a = agent_of_[static_cast<std::size_t>(robots[j])];
@@ -294,7 +317,6 @@ std::vector<Message> GroupAgent::commands(const std::vector<Steering*>& ready, b
       mine.goal_index.push_back(c.goal_index[j]);
     }
   }
-  std::vector<Message> out;
   for (auto& [key, c] : to) out.push_back(std::move(c));
   return out;
 }

@@ -60,7 +60,10 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
         // From now on, that agent's commands to this one.
         if (clock_ == Clock::kLockstep) {
           lock_.probed.insert(c->group);
-          if (lock_.hosts.insert(c->host).second) out.push_back(Interest{{}, {c->host}, agent_});
+          // Its commands come on the host's topic to this agent (`groups` names it), else on
+          // this one.
+          if (!c->groups.empty() && lock_.hosts.insert(c->host).second)
+            out.push_back(Interest{{}, {c->host}, agent_});
         }
       } else {
         if (c->goal_index.size() != gg.slots.size())

@@ -29,8 +29,8 @@ class GoalBook {
  private:
   using Bits = std::pair<std::uint64_t, std::uint64_t>;
   std::vector<int> group_of_;
-  std::vector<Points> goals_;                 // by group
-  std::vector<std::map<Bits, int>> index_;    // by group: a goal's bits -> its index
+  std::vector<Points> goals_;               // by group
+  std::vector<std::map<Bits, int>> index_;  // by group: a goal's bits -> its index
 };
 
 }  // namespace swarmform::agents

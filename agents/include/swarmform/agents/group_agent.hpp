@@ -52,6 +52,9 @@ class GroupAgent : public Agent {
   std::vector<int> group_of_;                      // every robot's, once the grouping is in
   std::vector<int> agent_of_;                      // every robot's robot agent (lock step)
   GoalBook book_;                                  // every group's goals, from the grouping
+  // Lock step, by slot: the group's commands go to each robot agent with the others of mine
+  // it is in, not on the group's topic (GroupAgent::handle, the grouping).
+  std::vector<char> direct_;
   std::unique_ptr<ThreadPool> pool_;
   // Lock step: the coordinator's Control of step 0 came (connecting), and its go (step 1).
   bool control0_ = false, go_ = false;

@@ -74,12 +74,13 @@ struct Control {
 // its first group): robot agents send that agent one States copy for all their robots of its
 // groups. Two forms (docs/distributed.md):
 // - `agent` < 0, on the group's own topic: the goals of `group`'s robots in ascending id order.
-//   Realtime, every command; lock step, only the probe of step 0 (no goals), which tells the
-//   robot agents of the group its host.
-// - `agent` >= 0, lock step, on the topic from `host` to robot agent `agent`: for each group
-//   of `groups` (ascending), the goals of that agent's robots of it in ascending id order; one
-//   sample for all the groups the host commands at once, instead of one a group. Step 0: the
-//   probe of that path, no groups. `group` is `host` (the topic's one key).
+//   Step 0 (lock step): the probe, no goals, which tells the robot agents of the group its
+//   host, and with `groups` = {group} that the group is direct (below).
+// - `agent` >= 0, lock step, a direct group's (one of whose robot agents is in another group
+//   of the host): on the topic from `host` to robot agent `agent`, for each group of `groups`
+//   (ascending), the goals of that agent's robots of it in ascending id order; one sample for
+//   all the direct groups the host commands at once, instead of one a group. Step 0: the probe
+//   of that path, no groups. `group` is `host` (the topic's one key).
 struct Command {
   int step = 0;
   int group = 0;

@@ -57,11 +57,10 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
         throw std::runtime_error(fmt::format("group {} has two group agents, {} and {}", c->group,
                                              host->second, c->host));
       if (c->step == 0) {  // lock step: the probe of its group agent, before step 1 (connect())
-        // From now on, that agent's commands to this one.
         if (clock_ == Clock::kLockstep) {
           lock_.probed.insert(c->group);
-          // Its commands come on the host's topic to this agent (`groups` names it), else on
-          // this one.
+          // A direct group (`groups` names it): its commands come on the host's topic to this
+          // agent, which this agent reads from now on; else on the group's.
           if (!c->groups.empty() && lock_.hosts.insert(c->host).second)
             out.push_back(Interest{{}, {c->host}, agent_});
         }

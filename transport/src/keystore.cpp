@@ -275,7 +275,7 @@ Grants grants_of(const IdentitySpec& id) {
 // participant of the run that sniffs cannot read the group agents' and the coordinator's
 // inputs. The topics every robot agent may read (config, grouping, control, verdict, pulse,
 // commands, cells) are not: a stolen robot-agent key reads them as a reader anyway, and the
-// second pass cost Fast DDS a sixth of its secured rate (docs/dds-notes.md 9b).
+// second pass cost Fast DDS an eighth of its secured rate (docs/dds-notes.md 9b).
 std::string governance_xml(int domain) {
   std::string rules;
   auto rule = [&](const std::string& expression, const char* data) {

@@ -25,6 +25,7 @@ class GroupAgent::Steering {
         n_(static_cast<std::size_t>(scenario.robots.count)) {}
 
   int group() const { return group_; }
+  bool direct() const { return direct_; }
   const std::vector<int>& robots() const { return controller_->group().robots; }
   int last_step() const { return next_ - 1; }
   PlanMsg plan() const { return {group_, controller_->group().robots, controller_->group().goals}; }
@@ -37,8 +38,11 @@ class GroupAgent::Steering {
     return plan();
   }
 
-  std::vector<Message> on_grouping(const GroupingMsg& g) {
+  // `direct`: lock step, its commands go to each robot agent with the host's other direct
+  // groups (GroupAgent::direct_groups); its probe says so.
+  std::vector<Message> on_grouping(const GroupingMsg& g, bool direct) {
     if (controller_) return {};
+    direct_ = direct;
     PlannedGroup mine;  // its robots in ascending id order, each with its planned goal
     mine.id = group_;
     for (std::size_t i = 0; i < n_; ++i)
@@ -53,7 +57,9 @@ class GroupAgent::Steering {
     before_goals_ = g.starts;
     // Lock step: a probe first (RobotAgent::connect); step 1 once every robot's States{0} is
     // in and the coordinator has every group's plan (GroupAgent::flush).
-    if (clock_ == Clock::kLockstep) return {Command{0, group_, {}, host_}};
+    if (clock_ == Clock::kLockstep)
+      return {Command{
+          0, group_, {}, host_, -1, direct ? std::vector<int>{group_} : std::vector<int>{}}};
     planned_ = true;
     std::vector<Message> out{plan()};
     out.push_back(command());  // step 1: from the starts
@@ -150,6 +156,7 @@ class GroupAgent::Steering {
   std::optional<GroupController> controller_;  // once the grouping is in
   int next_ = 1;                               // the next step to command
   bool planned_ = false;                       // its plan went out
+  bool direct_ = false;                        // on_grouping's `direct`
   std::vector<MovingDisk> before_;             // by robot id; its own robots only
   Points before_goals_;
 
@@ -201,33 +208,13 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
       origin_ = std::chrono::steady_clock::now() +
                 std::chrono::nanoseconds(g->start_ns - wall_ns()) +
                 std::chrono::microseconds(static_cast<long>(scenario_.controller.dt * 0.8e6));
-    for (auto& s : groups_)
-      for (auto& o : s->on_grouping(*g)) out.push_back(std::move(o));
-    if (clock_ == Clock::kLockstep) {
-      // A group goes to each robot agent with the others of mine it is in (one sample for all)
-      // if one of its robot agents is in another of my groups; else on its own topic (one
-      // sample to all, as good: each of its agents needs only it). Its probe says which, and a
-      // probe goes on the path to each robot agent that direct groups reach (RobotAgent::connect).
-      std::map<int, int> groups_of_agent;  // robot agent -> how many of my groups it is in
-      std::vector<std::set<int>> agents(groups_.size());
-      for (std::size_t k = 0; k < groups_.size(); ++k) {
-        for (int id : groups_[k]->robots())
-          agents[k].insert(agent_of_[static_cast<std::size_t>(id)]);
-        for (int a : agents[k]) ++groups_of_agent[a];
-      }
-      direct_.assign(groups_.size(), 0);
-      std::set<int> reached;
-      for (std::size_t k = 0; k < groups_.size(); ++k) {
-        for (int a : agents[k]) direct_[k] = direct_[k] || groups_of_agent[a] > 1;
-        if (direct_[k]) reached.insert(agents[k].begin(), agents[k].end());
-      }
-      for (auto& o : out)
-        if (auto* c = std::get_if<Command>(&o);
-            c &&
-            direct_[static_cast<std::size_t>(slot_of_group_[static_cast<std::size_t>(c->group)])])
-          c->groups = {c->group};
-      for (int a : reached) out.push_back(Command{0, id_, {}, id_, a, {}});
-    }
+    std::set<int> reached;  // lock step: the robot agents of my direct groups
+    const std::vector<char> direct =
+        clock_ == Clock::kLockstep ? direct_groups(reached) : std::vector<char>(groups_.size(), 0);
+    for (std::size_t k = 0; k < groups_.size(); ++k)
+      for (auto& o : groups_[k]->on_grouping(*g, direct[k])) out.push_back(std::move(o));
+    // A probe on the path to each of those robot agents too (RobotAgent::connect).
+    for (int a : reached) out.push_back(Command{0, id_, {}, id_, a, {}});
     return out;
   }
   if (const auto* c = std::get_if<Control>(&m)) {
@@ -252,7 +239,8 @@ std::vector<Message> GroupAgent::handle(const Message& m) {
                       s->robots[i], g));
     at[static_cast<std::size_t>(slot)].push_back(i);
   }
-  const Points goals = book_.goals_of(*s);
+  const Points goals =
+      clock_ == Clock::kLockstep ? book_.goals_of(*s) : Points{};  // realtime: unused
   for (std::size_t k = 0; k < groups_.size(); ++k)
     if (!at[k].empty()) groups_[k]->on_states(*s, at[k], goals);
   return out;
@@ -288,6 +276,28 @@ std::vector<Message> GroupAgent::flush() {
   return out;
 }
 
+// A group is direct if one of its robot agents is in another of my groups: its commands then
+// go to each robot agent with the others it is in (one sample for all); else on its own topic
+// (one sample to all, as good: each of its robot agents needs only it). By slot, from the
+// grouping; `reached` gets the robot agents of the direct groups.
+std::vector<char> GroupAgent::direct_groups(std::set<int>& reached) const {
+  std::vector<std::set<int>> agents(groups_.size());
+  for (std::size_t i = 0; i < group_of_.size(); ++i) {
+    const auto g = static_cast<std::size_t>(group_of_[i]);
+    if (g < slot_of_group_.size() && slot_of_group_[g] >= 0)
+      agents[static_cast<std::size_t>(slot_of_group_[g])].insert(agent_of_[i]);
+  }
+  std::map<int, int> groups_of_agent;  // robot agent -> how many of my groups it is in
+  for (const auto& in : agents)
+    for (int a : in) ++groups_of_agent[a];
+  std::vector<char> direct(groups_.size(), 0);
+  for (std::size_t k = 0; k < groups_.size(); ++k) {
+    for (int a : agents[k]) direct[k] = direct[k] || groups_of_agent[a] > 1;
+    if (direct[k]) reached.insert(agents[k].begin(), agents[k].end());
+  }
+  return direct;
+}
+
 std::vector<Message> GroupAgent::commands(const std::vector<Steering*>& ready, bool fresh) {
   std::vector<Command> each(ready.size());
   auto one = [&](std::size_t k) {
@@ -304,7 +314,7 @@ std::vector<Message> GroupAgent::commands(const std::vector<Steering*>& ready, b
   std::map<std::pair<int, int>, Command> to;  // (step, robot agent)
   for (std::size_t k = 0; k < ready.size(); ++k) {
     Command& c = each[k];
-    if (!direct_[static_cast<std::size_t>(slot_of_group_[static_cast<std::size_t>(c.group)])]) {
+    if (!ready[k]->direct()) {
       out.push_back(std::move(c));
       continue;
     }

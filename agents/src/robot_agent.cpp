@@ -68,7 +68,7 @@ std::vector<Message> RobotAgent::handle(const Message& m) {
         if (c->goal_index.size() != gg.slots.size())
           throw std::runtime_error("malformed Command message: one goal per robot of the group");
         for (int j : c->goal_index)
-          if (j < 0 || static_cast<std::size_t>(j) >= gg.goals.size())
+          if (j < 0 || static_cast<std::size_t>(j) >= book_.goals(c->group).size())
             throw std::runtime_error("malformed Command message: no such goal");
         on_command(*c);
       }
@@ -118,7 +118,6 @@ std::vector<Message> RobotAgent::on_grouping(const GroupingMsg& g) {
     const auto it = slot_.find(static_cast<int>(i));
     gg.slots.push_back(it == slot_.end() ? -1 : static_cast<int>(it->second));
     if (it != slot_.end()) gg.mine.push_back(static_cast<int>(it->second));
-    gg.goals.push_back(g.goals[i]);
   }
   book_ = GoalBook(g.group_of, g.goals);
   // Step 1 starts from the starts, which the grouping gives for every robot.
@@ -187,11 +186,12 @@ std::vector<Message> RobotAgent::connect() {
 
 void RobotAgent::on_command(const Command& c) {
   const GroupGoals& gg = group_goals_.at(c.group);
+  const Points& goals_of_group = book_.goals(c.group);
   auto take = [&](Points& goals) {
     for (std::size_t j = 0; j < gg.slots.size(); ++j)
       if (gg.slots[j] >= 0)
         goals[static_cast<std::size_t>(gg.slots[j])] =
-            gg.goals[static_cast<std::size_t>(c.goal_index[j])];
+            goals_of_group[static_cast<std::size_t>(c.goal_index[j])];
   };
   if (clock_ == Clock::kRealtime) {  // the newest only: a twin's copy may arrive out of order
     int& newest = live_.command_step[c.group];
@@ -199,10 +199,17 @@ void RobotAgent::on_command(const Command& c) {
     newest = c.step;
     return take(live_.goals);
   }
-  if (c.step < step_ || !lock_.seen_commands.first(c.step, c.group)) return;
-  PendingCommands& p = lock_.commands[c.step];
+  if (c.step < step_) return;
+  if (Points* goals = pending_goals(c.step, c.group)) take(*goals);
+}
+
+// Lock step: the goals of my robots for `step` that `group`'s command fills in, or null if it
+// came before (a twin's copy).
+Points* RobotAgent::pending_goals(int step, int group) {
+  if (!lock_.seen_commands.first(step, group)) return nullptr;
+  PendingCommands& p = lock_.commands[step];
   if (p.groups_heard++ == 0) p.goals = starts_;
-  take(p.goals);
+  return &p.goals;
 }
 
 // Lock step: the goals of my robots of the groups a group agent commands at once.
@@ -223,18 +230,14 @@ void RobotAgent::on_my_command(const Command& c) {
   if (c.step < step_) return;
   std::size_t at = 0;
   for (int g : c.groups) {
-    const GroupGoals& gg = group_goals_.at(g);
-    const bool first = lock_.seen_commands.first(c.step, g);  // a twin's copy: once
-    PendingCommands* p = nullptr;
-    if (first) {
-      p = &lock_.commands[c.step];
-      if (p->groups_heard++ == 0) p->goals = starts_;
-    }
-    for (int slot : gg.mine) {
+    const Points& goals_of_group = book_.goals(g);
+    Points* goals = pending_goals(c.step, g);
+    for (int slot : group_goals_.at(g).mine) {
       const int j = c.goal_index[at++];
-      if (j < 0 || static_cast<std::size_t>(j) >= gg.goals.size())
+      if (j < 0 || static_cast<std::size_t>(j) >= goals_of_group.size())
         throw std::runtime_error("malformed Command message: no such goal");
-      if (p) p->goals[static_cast<std::size_t>(slot)] = gg.goals[static_cast<std::size_t>(j)];
+      if (goals)
+        (*goals)[static_cast<std::size_t>(slot)] = goals_of_group[static_cast<std::size_t>(j)];
     }
   }
 }

@@ -11,6 +11,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -57,16 +58,18 @@ class TopicBus : public DdsBus {
     if (const auto* c = std::get_if<agents::Command>(&m)) {
       if (c->agent >= 0)
         return write_step(direct_commands_, twin_direct_commands_, path_key(c->host, c->agent),
-                          command_topic_name(c->host, c->agent), *c, bytes);
+                          command_topic_name(c->host, c->agent), *c, bytes,
+                          agents::Role::kGroupAgent);
       return write_step(commands_, twin_commands_, c->group, command_topic_name(c->group), *c,
-                        bytes);
+                        bytes, std::nullopt);
     }
     if (const auto* s = std::get_if<agents::States>(&m)) {
       if (s->group >= 0)
         return write_step(group_states_, twin_group_states_, s->group,
-                          group_states_topic_name(s->group), *s, bytes);
+                          group_states_topic_name(s->group), *s, bytes, agents::Role::kRobotAgent);
       if (s->cell >= 0)
-        return write_step(cells_, twin_cells_, s->cell, cell_topic_name(s->cell), *s, bytes);
+        return write_step(cells_, twin_cells_, s->cell, cell_topic_name(s->cell), *s, bytes,
+                          agents::Role::kRobotAgent);
     }
     if (const auto* i = std::get_if<agents::Interest>(&m)) {  // never sent: open the readers
       for (int cell : i->cells)
@@ -195,19 +198,17 @@ class TopicBus : public DdsBus {
     }
     return *t;
   }
-  // The same, with a writer. A group agent's own groups' command writers are opened with the
-  // bus, those to robot agents as it needs them; a robot agent opens writers for its groups'
-  // states and its cells as it needs them; a process with no role (tests, tools) writes
-  // anything.
+  // The same, with a writer, which `opener` (the role that makes such writers as it needs
+  // them: a robot agent its groups' states and its cells, a group agent its commands to robot
+  // agents) or a process with no role (tests, tools) opens on first use; a group agent's own
+  // groups' command writers (no opener) are opened with the bus.
   template <class M>
-  TopicT<M>& writable(TopicMap<M>& map, std::int64_t key, const std::string& name) {
+  TopicT<M>& writable(TopicMap<M>& map, std::int64_t key, const std::string& name,
+                      std::optional<agents::Role> opener) {
     auto& t = topic(map, key, name);
     if (!t.writes()) {
-      const bool may_open =
-          !role_ || (std::is_same_v<M, agents::States> && role_ == agents::Role::kRobotAgent) ||
-          (std::is_same_v<M, agents::Command> && role_ == agents::Role::kGroupAgent &&
-           static_cast<const void*>(&map) == &direct_commands_);
-      if (!may_open) throw std::logic_error(fmt::format("this process does not write {}", name));
+      if (role_ && role_ != opener)
+        throw std::logic_error(fmt::format("this process does not write {}", name));
       t.open(false, true);
     }
     return t;
@@ -215,8 +216,8 @@ class TopicBus : public DdsBus {
   // A step sample: to its topic and, with twins on and if it fits a datagram, to its twin.
   template <class M>
   void write_step(TopicMap<M>& map, TopicMap<M>& twins, std::int64_t key, const std::string& name,
-                  const M& msg, std::size_t bytes) {
-    writable(map, key, name).write(msg);
+                  const M& msg, std::size_t bytes, std::optional<agents::Role> opener) {
+    writable(map, key, name, opener).write(msg);
     if (!twins_ || bytes > kTwinMaxBytes) return;
     auto& twin = topic(twins, key, name + kTwinSuffix);
     if (!twin.writes()) twin.open(false, true, Delivery::kTwin);

@@ -20,6 +20,8 @@ class GoalBook {
   // of its robots in ascending id order.
   GoalBook(const std::vector<int>& group_of, const Points& goals);
   bool empty() const { return group_of_.empty(); }
+  // Group `group`'s goals, which indices name (a group of the grouping).
+  const Points& goals(int group) const { return goals_.at(static_cast<std::size_t>(group)); }
   // s.goals as s.goal_index, if every goal is one of its robot's group's; else s as it is.
   void compact(States& s) const;
   // The goal of each robot of `s`, from its points or its indices; throws std::runtime_error

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "swarmform/agents/agent.hpp"
@@ -44,6 +45,7 @@ class GroupAgent : public Agent {
   // Each ready group's command, assigned in parallel; `fresh`: from a new step of all its
   // robots. Realtime: one per group; lock step: one per robot agent of their robots.
   std::vector<Message> commands(const std::vector<Steering*>& ready, bool fresh = false);
+  std::vector<char> direct_groups(std::set<int>& reached) const;  // lock step, by slot
   const Scenario& scenario_;
   Clock clock_;
   int id_;
@@ -52,9 +54,6 @@ class GroupAgent : public Agent {
   std::vector<int> group_of_;                      // every robot's, once the grouping is in
   std::vector<int> agent_of_;                      // every robot's robot agent (lock step)
   GoalBook book_;                                  // every group's goals, from the grouping
-  // Lock step, by slot: the group's commands go to each robot agent with the others of mine
-  // it is in, not on the group's topic (GroupAgent::handle, the grouping).
-  std::vector<char> direct_;
   std::unique_ptr<ThreadPool> pool_;
   // Lock step: the coordinator's Control of step 0 came (connecting), and its go (step 1).
   bool control0_ = false, go_ = false;

@@ -43,7 +43,7 @@ class RobotAgent : public Agent {
 
  private:
   std::vector<Message> on_grouping(const GroupingMsg& g);
-  void on_command(const Command& c);     // a group's (realtime)
+  void on_command(const Command& c);     // on a group's topic
   void on_my_command(const Command& c);  // to this agent, for some of its groups (lock step)
   void on_neighbours(const States& s);
   // Step step_ of my robots from before_ (valid for known_) and the goals of my robots;
@@ -65,11 +65,10 @@ class RobotAgent : public Agent {
   std::vector<int> group_of_;   // of my robots, once the grouping is in
   std::map<int, int> host_of_;  // group -> the group agent hosting it, from its commands
   // Each of my robots' groups, from the grouping: the slot in robots_ of each of its robots in
-  // ascending id order (-1: not mine), and its goals, which a command indexes.
+  // ascending id order (-1: not mine). Its goals, which a command indexes, are book_'s.
   struct GroupGoals {
     std::vector<int> slots;
     std::vector<int> mine;  // the slots of my robots of it, in ascending id order
-    Points goals;
   };
   std::map<int, GroupGoals> group_goals_;
   GoalBook book_;  // every group's goals: States name them by index
@@ -106,6 +105,7 @@ class RobotAgent : public Agent {
     bool connected = false;                 // they went
   } lock_;
   std::vector<Message> connect();
+  Points* pending_goals(int step, int group);
   std::vector<Message> try_step();
   // My robots' States copies after `step` (their states `after` and goals, by slot): one per
   // group agent of their groups, and one per cell; `left`: realtime, each one's cell before.

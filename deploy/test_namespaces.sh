@@ -41,7 +41,11 @@ if [ "${LOST:-0}" = 1 ] && [ -n "$scenario" ]; then
 fi
 
 for n in "${ns[@]}"; do ip netns add "$n"; ip -n "$n" link set lo up; done
-# Namespace a holds the bridge; b and c hang off it by veth pairs.
+# Namespace a holds the bridge; b and c hang off it by veth pairs. The bridge stands for a
+# switch, which does not run the firewall on the frames it forwards: br_netfilter off (per
+# namespace; Docker's hosts turn it on, a few per cent of the rate at 2,000 robots).
+ip netns exec "${ns[0]}" sysctl -qw net.bridge.bridge-nf-call-iptables=0 \
+  net.bridge.bridge-nf-call-ip6tables=0 net.bridge.bridge-nf-call-arptables=0 2>/dev/null || true
 ip -n "${ns[0]}" link add br0 type bridge
 ip -n "${ns[0]}" link set br0 up
 ip -n "${ns[0]}" addr add "$net.1/24" dev br0

@@ -298,6 +298,13 @@ TEST(GoalBook, StatesNameGoalsByIndexAndGetTheSamePointsBack) {
   book.compact(other);
   EXPECT_TRUE(other.goal_index.empty());
   EXPECT_EQ(book.goals_of(other), Points{goals[0]});
+  // A hint is tried first and checked bit for bit: a wrong one finds the goal all the same.
+  EXPECT_EQ(book.index_of(4, goals[2], 1), 1);
+  EXPECT_EQ(book.index_of(4, goals[2], 0), 1);
+  EXPECT_EQ(book.index_of(4, goals[2], 99), 1);
+  EXPECT_EQ(book.index_of(3, goals[3], 0), 1) << "hint 0 is -0.0, the goal 0.0";
+  EXPECT_EQ(book.index_of(1, goals[0], 0), -1) << "not one of group 1's goals";
+  EXPECT_EQ(book.index_of(6, goals[0]), -1) << "no such robot";
   // An index past its group's goals is refused, not read.
   agents::States bad{3, 1, {1}, std::vector<MovingDisk>(1), {}};
   bad.goal_index = {3};

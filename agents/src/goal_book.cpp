@@ -1,5 +1,6 @@
 #include "swarmform/agents/goal_book.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <stdexcept>
 
@@ -24,18 +25,30 @@ GoalBook::GoalBook(const std::vector<int>& group_of, const Points& goals) : grou
 
 void GoalBook::compact(States& s) const {
   if (s.goals.size() != s.robots.size() || s.goals.empty()) return;
-  std::vector<int> index;
-  index.reserve(s.goals.size());
-  for (std::size_t i = 0; i < s.robots.size(); ++i) {
-    const auto id = static_cast<std::size_t>(s.robots[i]);
-    if (id >= group_of_.size() || group_of_[id] < 0) return;
-    const auto& in = index_[static_cast<std::size_t>(group_of_[id])];
-    const auto it = in.find(bits(s.goals[i]));
-    if (it == in.end()) return;
-    index.push_back(it->second);
-  }
-  s.goal_index = std::move(index);
-  s.goals.clear();
+  s.goal_index.clear();
+  for (std::size_t i = 0; i < s.robots.size(); ++i)
+    s.goal_index.push_back(index_of(s.robots[i], s.goals[i]));
+  keep_one(s);
+}
+
+int GoalBook::index_of(int id, const Vec2& goal, int hint) const {
+  const auto k = static_cast<std::size_t>(id);
+  if (id < 0 || k >= group_of_.size() || group_of_[k] < 0) return -1;
+  const auto g = static_cast<std::size_t>(group_of_[k]);
+  const Bits b = bits(goal);
+  if (hint >= 0 && static_cast<std::size_t>(hint) < goals_[g].size() &&
+      bits(goals_[g][static_cast<std::size_t>(hint)]) == b)
+    return hint;
+  const auto it = index_[g].find(b);
+  return it == index_[g].end() ? -1 : it->second;
+}
+
+void GoalBook::keep_one(States& s) {
+  if (s.goal_index.size() != s.goals.size() ||
+      std::find(s.goal_index.begin(), s.goal_index.end(), -1) != s.goal_index.end())
+    s.goal_index.clear();
+  else
+    s.goals.clear();
 }
 
 Points GoalBook::goals_of(const States& s) const {

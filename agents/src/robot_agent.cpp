@@ -304,10 +304,15 @@ std::vector<Message> RobotAgent::copies(int step, const std::vector<MovingDisk>&
   // agent is not known yet (realtime, before its first command) is addressed by its own id.
   const bool realtime = clock_ == Clock::kRealtime;
   std::map<int, States> by_group, by_cell;
+  // Each goal's index once per robot (both its copies name it), tried first at last step's.
+  goal_hint_.resize(robots_.size(), -1);
+  for (std::size_t j = 0; j < robots_.size(); ++j)
+    goal_hint_[j] = book_.index_of(robots_[j], goals[j], goal_hint_[j]);
   auto add = [&](States& s, std::size_t j) {
     s.robots.push_back(robots_[j]);
     s.states.push_back(after[j]);
     s.goals.push_back(goals[j]);
+    s.goal_index.push_back(goal_hint_[j]);
   };
   const bool cells = cells_.count() > 1 || realtime;
   if (cells) mine_per_cell_.assign(static_cast<std::size_t>(cells_.count()), 0);
@@ -326,8 +331,8 @@ std::vector<Message> RobotAgent::copies(int step, const std::vector<MovingDisk>&
           j);
   }
   std::vector<Message> out;
-  for (auto& [g, s] : by_group) book_.compact(s), out.push_back(std::move(s));
-  for (auto& [c, s] : by_cell) book_.compact(s), out.push_back(std::move(s));
+  for (auto& [g, s] : by_group) GoalBook::keep_one(s), out.push_back(std::move(s));
+  for (auto& [c, s] : by_cell) GoalBook::keep_one(s), out.push_back(std::move(s));
   return out;
 }
 

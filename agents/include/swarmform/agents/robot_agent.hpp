@@ -71,7 +71,8 @@ class RobotAgent : public Agent {
     std::vector<int> mine;  // the slots of my robots of it, in ascending id order
   };
   std::map<int, GroupGoals> group_goals_;
-  GoalBook book_;  // every group's goals: States name them by index
+  GoalBook book_;               // every group's goals: States name them by index
+  std::vector<int> goal_hint_;  // by robot of mine: its goal's index at the last step (or -1)
   std::unique_ptr<ThreadPool> pool_;
   int step_ = 1;  // the next step to compute
   // Every robot's state after step_ - 1 and the goal it headed for, by robot id: valid for

@@ -3,8 +3,9 @@
 # group agent hosting every group in one, a robot agent in each of the other three) run
 # scenarios/swarm2000.yaml or swarm10000.yaml for STEPS steps, and the script prints the run's
 # steps/s beside `swarmform sim`'s and whether the trajectories are identical. Needs root.
-# Usage: [TWINS=auto|on|off] bench/bench_namespaces.sh [STEPS] [N ...]   (default: 300 steps;
-#   2000 10000 robots; twins as the launch plan says, docs/dds-notes.md 9c)
+# Usage: [TWINS=auto|on|off] [DEAL=spatial|turns] bench/bench_namespaces.sh [STEPS] [N ...]
+#   (default: 300 steps; 2000 10000 robots; twins as the launch plan says, docs/dds-notes.md 9c;
+#   the groups dealt to the robot hosts in runs that lie together, or in turn)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 steps=${1:-300}
@@ -19,7 +20,7 @@ for n in "${sizes[@]}"; do
   sed -E "s/max_steps: [0-9]+/max_steps: $steps/; s/^name: .*/name: ns$n/" "scenarios/swarm$n.yaml" \
     > "$work/swarm$n.yaml"
   domain=$((domain + 1))
-  echo "== $n robots, $steps steps, 4 namespaces (Cyclone DDS, twins ${TWINS:-auto})"
+  echo "== $n robots, $steps steps, 4 namespaces (Cyclone DDS, twins ${TWINS:-auto}, deal ${DEAL:-spatial})"
   deploy/test_namespaces.sh build/bin/swarmform "$PWD" "$work/ns$n" "$domain" cyclonedds \
     "$work/swarm$n.yaml" 3 | grep -E "steps/s|wire:|PASS|FAIL"
 done

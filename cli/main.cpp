@@ -14,6 +14,7 @@
 
 #include "run.hpp"
 #include "swarmform/error.hpp"
+#include "swarmform/launch/layout.hpp"
 #include "swarmform/node/options.hpp"
 #include "swarmform/node/process.hpp"
 #include "swarmform/output.hpp"
@@ -33,7 +34,8 @@ struct CommonOptions {
   std::optional<std::uint64_t> seed;
   Method method = Method::kGrouped;
   std::string out;
-  int trajectory_every = 0;  // sim only; 0: by size
+  int trajectory_every = 0;        // sim only; 0: by size
+  std::optional<int> robot_hosts;  // plan only
 };
 
 void add_common(CLI::App* cmd, CommonOptions& o) {
@@ -49,8 +51,21 @@ int run_plan(const CommonOptions& o) {
   const std::uint64_t seed = o.seed.value_or(s.robots.seed);
   const Method method = o.method;
   const Plan plan = make_plan(s, seed, method);
+  nlohmann::json out = to_json(plan);
+  std::vector<std::vector<int>> hosts;
+  if (o.robot_hosts) {
+    try {
+      hosts = launch::robot_host_layout(plan.starts, plan.group_of_robot(), *o.robot_hosts);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("command line", "--robot-hosts",
+                       fmt::format("{} robot hosts for {} group(s): each host takes whole "
+                                   "groups, so give between 1 and {}",
+                                   *o.robot_hosts, plan.groups.size(), plan.groups.size()));
+    }
+    out["robot_hosts"] = hosts;
+  }
   const fs::path dir = out_dir(o.out, s.name);
-  write_json(dir / "plan.json", to_json(plan));
+  write_json(dir / "plan.json", out);
 
   fmt::print("{}: {} robots, {} pattern(s), method {}, seed {}\n", s.name, s.robots.count,
              s.patterns.size(), to_string(method), seed);
@@ -71,6 +86,8 @@ int run_plan(const CommonOptions& o) {
         "  not proven optimal: gap {:.2f} % (lower bound {:.3f}; {} letters competed for room{})\n",
         100 * plan.gap(), plan.lower_bound, plan.largest_component,
         plan.greedy_cost > 0 ? fmt::format(", greedy placement {:.3f}", plan.greedy_cost) : "");
+  for (std::size_t h = 0; h < hosts.size(); ++h)
+    fmt::print("  robot host {}: {} robots (plan.json robot_hosts[{}])\n", h, hosts[h].size(), h);
   fmt::print("  wrote {}\n", (dir / "plan.json").string());
   return kExitDone;
 }
@@ -211,6 +228,9 @@ int main(int argc, char** argv) {
   CommonOptions plan_opts;
   auto* plan = app.add_subcommand("plan", "grouping and optimal patterns only; writes plan.json");
   add_common(plan, plan_opts);
+  plan->add_option("--robot-hosts", plan_opts.robot_hosts,
+                   "also deal the robots out to N robot hosts for a launch plan: whole groups "
+                   "that lie together, in plan.json robot_hosts");
   CommonOptions sim_opts;
   auto* sim = app.add_subcommand(
       "sim", "the whole method in one process; writes report.json, trajectory.csv");

@@ -13,9 +13,11 @@
 #   (`swarmform watch --plan PLAN --host a`) must see the run to its end, every process of
 #   every host in its table.
 #   TWINS=on|off: the plan's `twins` (default auto: on, as these hosts are not loopback).
+#   DEAL=spatial|turns: how a scenario's groups go to its robot hosts (default spatial).
 #   default: ZZU on 3 namespaces; with a scenario, its groups are dealt out to ROBOT_HOSTS
-#   robot hosts in turn (from `swarmform plan`), so each host holds whole groups, and each host
-#   runs one process per role: one group agent hosts every group, one robot agent per host
+#   robot hosts, whole: in runs of groups that lie together (`swarmform plan --robot-hosts`),
+#   or with DEAL=turns one group to each host in turn (robots of every host everywhere), and
+#   each host runs one process per role: one group agent hosts every group, one robot agent per host
 #   hosts its robots. It prints the run's and sim's steps/s (bench/bench_namespaces.sh).
 set -euo pipefail
 cli=$1 src=$2 work=$3 domain=$4 dds=${5:-mixed}
@@ -79,15 +81,19 @@ hosts:
   - {name: c, address: $net.3, netns: ${ns[2]}, robots: 16-31, robots_per_agent: $rpa_c}
 PLAN
 else
-  "$cli" plan "$scenario" --out "$work/planned" > /dev/null
-  python3 - "$work/planned/plan.json" "$scenario" "$dds" "$domain" "$net" "${ns[*]}" > "$work/plan.yaml" <<'PY'
+  "$cli" plan "$scenario" --out "$work/planned" --robot-hosts "$robot_hosts" > /dev/null
+  python3 - "$work/planned/plan.json" "$scenario" "$dds" "$domain" "$net" "${ns[*]}" "${DEAL:-spatial}" \
+    > "$work/plan.yaml" <<'PY'
 import json, sys
-plan, scenario, dds, domain, net, names = sys.argv[1:7]
+plan, scenario, dds, domain, net, names, deal = sys.argv[1:8]
 ns = names.split()
-groups = json.load(open(plan))["groups"]
-hosts = [[] for _ in ns[1:]]
-for i, g in enumerate(groups):
-    hosts[i % len(hosts)] += g["robots"]
+planned = json.load(open(plan))
+groups = planned["groups"]
+hosts = planned["robot_hosts"]
+if deal == "turns":
+    hosts = [[] for _ in ns[1:]]
+    for i, g in enumerate(groups):
+        hosts[i % len(hosts)] += g["robots"]
 print(f"# Written by deploy/test_namespaces.sh: {len(ns)} hosts, each a network namespace.")
 print(f"scenario: {scenario}\ndds: {dds}\ndomain: {domain}\nhosts:")
 print(f"  - {{name: a, address: {net}.1, netns: {ns[0]}, coordinator: true, "

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 namespace fs = std::filesystem;
@@ -61,6 +62,33 @@ TEST(Cli, PlanWritesPlanJson) {
     robots += g["robots"].size();
   }
   EXPECT_EQ(robots, 32u);
+  fs::remove_all(out);
+}
+
+TEST(Cli, PlanDealsTheRobotsOutToRobotHostsAsWholeGroups) {
+  const fs::path out = temp_dir("robot_hosts");
+  const Result r = run("plan " + scenario("zzu.yaml") + " --robot-hosts 2 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("robot host 1:"), std::string::npos) << r.output;
+  std::ifstream f(out / "plan.json");
+  const auto j = nlohmann::json::parse(f);
+  ASSERT_EQ(j["robot_hosts"].size(), 2u);
+  std::map<int, int> host_of;
+  for (int h = 0; h < 2; ++h) {
+    EXPECT_FALSE(j["robot_hosts"][h].empty());
+    for (int id : j["robot_hosts"][h]) EXPECT_TRUE(host_of.emplace(id, h).second) << id;
+  }
+  EXPECT_EQ(host_of.size(), 32u);
+  for (const auto& g : j["groups"])  // each group on one host
+    for (int id : g["robots"]) EXPECT_EQ(host_of[id], host_of[g["robots"][0].get<int>()]);
+  for (const char* n : {"0", "4", "-1"}) {
+    const Result bad =
+        run("plan " + scenario("zzu.yaml") + " --robot-hosts " + n + " --out " + out.string());
+    EXPECT_EQ(bad.code, 2) << n;
+    EXPECT_NE(bad.output.find("--robot-hosts: " + std::string(n) + " robot hosts for 3 group(s)"),
+              std::string::npos)
+        << bad.output;
+  }
   fs::remove_all(out);
 }
 

@@ -62,3 +62,53 @@ TEST(Layout, RobotAgentsHostEveryRobotOnceAndKeepGroupsTogether) {
     }
   }
 }
+
+TEST(Layout, RobotHostsTakeWholeGroupsThatLieTogether) {
+  // Four far-apart blobs at the corners of a square, three groups of 10 robots in each; the
+  // group ids are dealt so that consecutive ids lie in different blobs.
+  Points starts;
+  std::vector<int> group_of;
+  const Vec2 corners[4] = {{0, 0}, {1000, 0}, {0, 1000}, {1000, 1000}};
+  auto blob_of = [](int group) { return group % 4; };
+  for (int g = 0; g < 12; ++g)
+    for (int k = 0; k < 10; ++k) {
+      starts.push_back(corners[blob_of(g)] + Vec2(g * 3.0 + k * 0.1, k * 0.2));
+      group_of.push_back(g);
+    }
+  for (int hosts = 1; hosts <= 12; ++hosts) {
+    SCOPED_TRACE(testing::Message() << hosts << " hosts");
+    const auto out = launch::robot_host_layout(starts, group_of, hosts);
+    ASSERT_EQ(out.size(), static_cast<std::size_t>(hosts));
+    std::map<int, int> host_of_group;
+    std::set<int> seen;
+    std::size_t least = starts.size(), most = 0;
+    for (std::size_t h = 0; h < out.size(); ++h) {
+      ASSERT_FALSE(out[h].empty());
+      EXPECT_TRUE(std::is_sorted(out[h].begin(), out[h].end()));
+      least = std::min(least, out[h].size());
+      most = std::max(most, out[h].size());
+      for (int id : out[h]) {
+        EXPECT_TRUE(seen.insert(id).second) << "robot " << id << " twice";
+        const auto [it, fresh] =
+            host_of_group.try_emplace(group_of[static_cast<std::size_t>(id)], static_cast<int>(h));
+        EXPECT_EQ(it->second, static_cast<int>(h)) << "group " << it->first << " split";
+      }
+    }
+    EXPECT_EQ(seen.size(), starts.size());
+    if (12 % hosts == 0) {
+      EXPECT_EQ(most, least) << "groups of one size deal out evenly";
+    }
+    // With 1, 2 or 4 hosts no blob is split: its three groups are on one host.
+    if (4 % hosts == 0) {
+      for (int g = 0; g < 12; ++g)
+        EXPECT_EQ(host_of_group[g], host_of_group[blob_of(g)]) << "group " << g;
+    }
+    if (hosts == 4) {
+      std::set<int> blob_hosts;
+      for (int b = 0; b < 4; ++b) blob_hosts.insert(host_of_group[b]);
+      EXPECT_EQ(blob_hosts.size(), 4u) << "a blob per host";
+    }
+  }
+  EXPECT_THROW(launch::robot_host_layout(starts, group_of, 0), std::invalid_argument);
+  EXPECT_THROW(launch::robot_host_layout(starts, group_of, 13), std::invalid_argument);
+}

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cstdint>
 #include <map>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace swarmform::launch {
 
@@ -26,7 +29,59 @@ std::uint64_t hilbert(std::uint32_t x, std::uint32_t y) {
   return d;
 }
 
+// Where p lies along the Hilbert curve through the box [lo, lo + size].
+std::uint64_t curve_index(const Vec2& p, const Vec2& lo, const Vec2& size) {
+  const Vec2 u =
+      (p - lo).cwiseQuotient(size).cwiseMax(Vec2::Zero()).cwiseMin(Vec2::Ones()) * 65535.0;
+  return hilbert(static_cast<std::uint32_t>(u.x()), static_cast<std::uint32_t>(u.y()));
+}
+
+// The box of the starts (never of zero size).
+std::pair<Vec2, Vec2> bounds(const Points& starts) {
+  Vec2 lo = starts.empty() ? Vec2::Zero() : starts[0], hi = lo;
+  for (const auto& p : starts) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return {lo, (hi - lo).cwiseMax(Vec2(1e-9, 1e-9))};
+}
+
 }  // namespace
+
+std::vector<std::vector<int>> robot_host_layout(const Points& starts,
+                                                const std::vector<int>& group_of, int hosts) {
+  std::map<int, std::vector<int>> by_group;
+  for (std::size_t i = 0; i < starts.size() && i < group_of.size(); ++i)
+    by_group[group_of[i]].push_back(static_cast<int>(i));
+  if (hosts < 1 || static_cast<std::size_t>(hosts) > by_group.size())
+    throw std::invalid_argument("robot hosts: between 1 and the number of groups (" +
+                                std::to_string(by_group.size()) + "), not " +
+                                std::to_string(hosts));
+  const auto [lo, size] = bounds(starts);
+  std::vector<std::pair<std::uint64_t, const std::vector<int>*>> order;
+  for (const auto& [group, robots] : by_group) {
+    Vec2 sum = Vec2::Zero();
+    for (int r : robots) sum += starts[static_cast<std::size_t>(r)];
+    order.push_back({curve_index(sum / static_cast<double>(robots.size()), lo, size), &robots});
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  const auto h_count = static_cast<std::size_t>(hosts);
+  std::vector<std::vector<int>> out(h_count);
+  std::size_t total = 0, h = 0, done = 0;
+  for (const auto& [key, robots] : order) total += robots->size();
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const auto& robots = *order[k].second;
+    out[h].insert(out[h].end(), robots.begin(), robots.end());
+    done += robots.size();
+    // On to the next host once this one holds its share, or when each host left needs one of
+    // the groups left.
+    const std::size_t groups_left = order.size() - k - 1, hosts_left = h_count - h - 1;
+    if (hosts_left > 0 && (groups_left == hosts_left || done * h_count >= (h + 1) * total)) ++h;
+  }
+  for (auto& ids : out) std::sort(ids.begin(), ids.end());
+  return out;
+}
 
 std::vector<std::vector<int>> robot_agent_layout(const Points& starts,
                                                  const std::vector<int>& group_of, int per_agent) {
@@ -36,19 +91,10 @@ std::vector<std::vector<int>> robot_agent_layout(const Points& starts,
     for (std::size_t i = 0; i < n; ++i) agents.push_back({static_cast<int>(i)});
     return agents;
   }
-  Vec2 lo = starts.empty() ? Vec2::Zero() : starts[0], hi = lo;
-  for (const auto& p : starts) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const Vec2 size = (hi - lo).cwiseMax(Vec2(1e-9, 1e-9));
+  const auto [lo, size] = bounds(starts);
   std::map<int, std::vector<std::pair<std::uint64_t, int>>> by_group;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 u = (starts[i] - lo).cwiseQuotient(size) * 65535.0;
-    by_group[group_of[i]].push_back(
-        {hilbert(static_cast<std::uint32_t>(u.x()), static_cast<std::uint32_t>(u.y())),
-         static_cast<int>(i)});
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    by_group[group_of[i]].push_back({curve_index(starts[i], lo, size), static_cast<int>(i)});
   // Groups in the Hilbert order of their first robot along the curve, so that whole groups
   // packed into one agent lie close together.
   std::vector<std::vector<std::pair<std::uint64_t, int>>> groups;

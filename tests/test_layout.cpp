@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <numeric>
 #include <set>
@@ -108,6 +109,26 @@ TEST(Layout, RobotHostsTakeWholeGroupsThatLieTogether) {
       for (int b = 0; b < 4; ++b) blob_hosts.insert(host_of_group[b]);
       EXPECT_EQ(blob_hosts.size(), 4u) << "a blob per host";
     }
+  }
+  // Groups of unequal sizes (1 to 30 robots, scattered): each host within one group's size of
+  // its share.
+  Points scattered;
+  std::vector<int> sized;
+  std::size_t largest = 0;
+  for (int g = 0; g < 20; ++g) {
+    const int size = 1 + (g * 7919) % 30;
+    largest = std::max(largest, static_cast<std::size_t>(size));
+    for (int k = 0; k < size; ++k) {
+      scattered.emplace_back((g * 37) % 11 * 100.0 + k, (g * 53) % 7 * 100.0);
+      sized.push_back(g);
+    }
+  }
+  for (int hosts = 1; hosts <= 8; ++hosts) {
+    const auto out = launch::robot_host_layout(scattered, sized, hosts);
+    const double share = static_cast<double>(scattered.size()) / hosts;
+    for (const auto& ids : out)
+      EXPECT_LE(std::abs(static_cast<double>(ids.size()) - share), static_cast<double>(largest))
+          << hosts << " hosts: " << ids.size() << " robots for a share of " << share;
   }
   EXPECT_THROW(launch::robot_host_layout(starts, group_of, 0), std::invalid_argument);
   EXPECT_THROW(launch::robot_host_layout(starts, group_of, 13), std::invalid_argument);

@@ -72,12 +72,15 @@ std::vector<std::vector<int>> robot_host_layout(const Points& starts,
   for (const auto& [key, robots] : order) total += robots->size();
   for (std::size_t k = 0; k < order.size(); ++k) {
     const auto& robots = *order[k].second;
+    // On to the next host when this group would take this one further past its share than it
+    // now is short of it, or when each host left needs one of the groups left.
+    const std::size_t hosts_after = h_count - h - 1, groups_from_here = order.size() - k;
+    if (!out[h].empty() && hosts_after > 0 &&
+        (groups_from_here == hosts_after ||
+         (2 * done + robots.size()) * h_count > 2 * (h + 1) * total))
+      ++h;
     out[h].insert(out[h].end(), robots.begin(), robots.end());
     done += robots.size();
-    // On to the next host once this one holds its share, or when each host left needs one of
-    // the groups left.
-    const std::size_t groups_left = order.size() - k - 1, hosts_left = h_count - h - 1;
-    if (hosts_left > 0 && (groups_left == hosts_left || done * h_count >= (h + 1) * total)) ++h;
   }
   for (auto& ids : out) std::sort(ids.begin(), ids.end());
   return out;

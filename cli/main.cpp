@@ -56,7 +56,7 @@ int run_plan(const CommonOptions& o) {
   if (o.robot_hosts) {
     try {
       hosts = launch::robot_host_layout(plan.starts, plan.group_of_robot(), *o.robot_hosts);
-    } catch (const std::invalid_argument& e) {
+    } catch (const std::invalid_argument&) {
       throw InputError("command line", "--robot-hosts",
                        fmt::format("{} robot hosts for {} group(s): each host takes whole "
                                    "groups, so give between 1 and {}",

@@ -44,8 +44,9 @@ fi
 
 for n in "${ns[@]}"; do ip netns add "$n"; ip -n "$n" link set lo up; done
 # Namespace a holds the bridge; b and c hang off it by veth pairs. The bridge stands for a
-# switch, which does not run the firewall on the frames it forwards: br_netfilter off (per
-# namespace; Docker's hosts turn it on, a few per cent of the rate at 2,000 robots).
+# switch, which does not run the firewall on the frames it forwards: br_netfilter off. Once its
+# module is loaded (Docker loads it) every new namespace starts with it on; the setting is per
+# namespace since Linux 5.3 (on older kernels this fails quietly and the hooks stay on).
 ip netns exec "${ns[0]}" sysctl -qw net.bridge.bridge-nf-call-iptables=0 \
   net.bridge.bridge-nf-call-ip6tables=0 net.bridge.bridge-nf-call-arptables=0 2>/dev/null || true
 ip -n "${ns[0]}" link add br0 type bridge
@@ -81,15 +82,20 @@ hosts:
   - {name: c, address: $net.3, netns: ${ns[2]}, robots: 16-31, robots_per_agent: $rpa_c}
 PLAN
 else
-  "$cli" plan "$scenario" --out "$work/planned" --robot-hosts "$robot_hosts" > /dev/null
-  python3 - "$work/planned/plan.json" "$scenario" "$dds" "$domain" "$net" "${ns[*]}" "${DEAL:-spatial}" \
+  deal=${DEAL:-spatial}
+  case $deal in
+    spatial) "$cli" plan "$scenario" --out "$work/planned" --robot-hosts "$robot_hosts" > /dev/null ;;
+    turns) "$cli" plan "$scenario" --out "$work/planned" > /dev/null ;;
+    *) echo "DEAL=$deal: spatial or turns"; exit 2 ;;
+  esac
+  python3 - "$work/planned/plan.json" "$scenario" "$dds" "$domain" "$net" "${ns[*]}" "$deal" \
     > "$work/plan.yaml" <<'PY'
 import json, sys
 plan, scenario, dds, domain, net, names, deal = sys.argv[1:8]
 ns = names.split()
 planned = json.load(open(plan))
 groups = planned["groups"]
-hosts = planned["robot_hosts"]
+hosts = planned.get("robot_hosts")
 if deal == "turns":
     hosts = [[] for _ in ns[1:]]
     for i, g in enumerate(groups):

@@ -305,6 +305,18 @@ TEST(GoalBook, StatesNameGoalsByIndexAndGetTheSamePointsBack) {
   EXPECT_EQ(book.index_of(3, goals[3], 0), 1) << "hint 0 is -0.0, the goal 0.0";
   EXPECT_EQ(book.index_of(1, goals[0], 0), -1) << "not one of group 1's goals";
   EXPECT_EQ(book.index_of(6, goals[0]), -1) << "no such robot";
+  // keep_one: the indices alone if every goal has one, else the points alone.
+  agents::States mixed{3, 1, {4, 1}, std::vector<MovingDisk>(2), {goals[2], goals[0]}};
+  mixed.goal_index = {1, -1};
+  agents::GoalBook::keep_one(mixed);
+  EXPECT_TRUE(mixed.goal_index.empty());
+  EXPECT_EQ(mixed.goals, (Points{goals[2], goals[0]}));
+  mixed.goal_index = {1, 0};
+  agents::GoalBook::keep_one(mixed);
+  EXPECT_TRUE(mixed.goals.empty());
+  EXPECT_EQ(mixed.goal_index, (std::vector<int>{1, 0}));
+  agents::GoalBook::keep_one(mixed);  // no points to choose against: left as it is
+  EXPECT_EQ(mixed.goal_index, (std::vector<int>{1, 0}));
   // An index past its group's goals is refused, not read.
   agents::States bad{3, 1, {1}, std::vector<MovingDisk>(1), {}};
   bad.goal_index = {3};
@@ -336,6 +348,17 @@ TEST(Agents, WithCellsTheNeighboursPathsConnectToo) {
   run.settle();
   ASSERT_TRUE(run.coordinator->done());
   expect_same(run.coordinator->result(), sim);
+  // From step 1 on the robot agents name every goal by its index, in group and cell copies.
+  int group_copies = 0, cell_copies = 0;
+  for (const auto& sent : run.log) {
+    const auto* st = std::get_if<agents::States>(&sent.m);
+    if (!st || st->step < 1 || sent.from < run.first_robot_agent) continue;
+    ++(st->cell >= 0 ? cell_copies : group_copies);
+    EXPECT_TRUE(st->goals.empty()) << "step " << st->step << " from " << sent.from;
+    EXPECT_EQ(st->goal_index.size(), st->robots.size());
+  }
+  EXPECT_GT(group_copies, 0);
+  EXPECT_GT(cell_copies, 0);
   HeldRun twice(s, nullptr, 150, true);
   twice.settle();
   ASSERT_TRUE(twice.coordinator->done());

@@ -6,6 +6,8 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <stdexcept>
+#include <vector>
 
 #include "swarmform/launch/layout.hpp"
 

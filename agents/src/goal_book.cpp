@@ -44,6 +44,7 @@ int GoalBook::index_of(int id, const Vec2& goal, int hint) const {
 }
 
 void GoalBook::keep_one(States& s) {
+  if (s.goals.empty()) return;
   if (s.goal_index.size() != s.goals.size() ||
       std::find(s.goal_index.begin(), s.goal_index.end(), -1) != s.goal_index.end())
     s.goal_index.clear();

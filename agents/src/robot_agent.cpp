@@ -304,7 +304,7 @@ std::vector<Message> RobotAgent::copies(int step, const std::vector<MovingDisk>&
   // agent is not known yet (realtime, before its first command) is addressed by its own id.
   const bool realtime = clock_ == Clock::kRealtime;
   std::map<int, States> by_group, by_cell;
-  // Each goal's index once per robot (both its copies name it), tried first at last step's.
+  // Each goal's index once per robot (all its copies name it), tried first at last step's.
   goal_hint_.resize(robots_.size(), -1);
   for (std::size_t j = 0; j < robots_.size(); ++j)
     goal_hint_[j] = book_.index_of(robots_[j], goals[j], goal_hint_[j]);

@@ -98,7 +98,7 @@ std::vector<std::vector<int>> robot_agent_layout(const Points& starts,
   std::map<int, std::vector<std::pair<std::uint64_t, int>>> by_group;
   for (std::size_t i = 0; i < n; ++i)
     by_group[group_of[i]].push_back({curve_index(starts[i], lo, size), static_cast<int>(i)});
-  // Groups in the Hilbert order of their first robot along the curve, so that whole groups
+  // Groups in the Hilbert order of their median robot along the curve, so that whole groups
   // packed into one agent lie close together.
   std::vector<std::vector<std::pair<std::uint64_t, int>>> groups;
   for (auto& [group, robots] : by_group) {

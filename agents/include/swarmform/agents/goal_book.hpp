@@ -22,13 +22,14 @@ class GoalBook {
   bool empty() const { return group_of_.empty(); }
   // Group `group`'s goals, which indices name (a group of the grouping).
   const Points& goals(int group) const { return goals_.at(static_cast<std::size_t>(group)); }
-  // s.goals as s.goal_index, if every goal is one of its robot's group's; else s as it is.
+  // s.goals as s.goal_index, if every goal is one of its robot's group's; else s as it is (a
+  // whole sample at once; a robot agent indexes each robot once for all its copies instead).
   void compact(States& s) const;
   // The index of `goal` among robot `id`'s group's goals, or -1 if it is none of them. `hint`
   // (the index it had last step, say) is tried first: a robot's goal rarely changes.
   int index_of(int id, const Vec2& goal, int hint = -1) const;
   // s with both its goals and their indices (-1 for none): the indices alone if every goal has
-  // one, else the points alone.
+  // one, else the points alone. A sample without points is left as it is.
   static void keep_one(States& s);
   // The goal of each robot of `s`, from its points or its indices; throws std::runtime_error
   // if an index names no goal of the robot's group (the ids are check_states's).

@@ -140,15 +140,22 @@ set_tests_properties(Deploy.SecureThreeNamespacesMatchSim_cyclonedds Deploy.Secu
                      PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 
 # The same at swarm scale: 2,000 robots of 20 groups on four namespaces (the coordinator and the
-# group agents on one, whole groups on each of three robot hosts), the whole formation. About
-# 100 s here; not in the sanitizer build, whose ManyCells test runs the same protocol at 600.
+# group agents on one, whole groups on each of three robot hosts), the whole formation: dealt
+# out as `swarmform plan --robot-hosts` does, and in turn (every host's robots everywhere, the
+# most neighbours across hosts). About 10 s each here; not in the sanitizer build, whose
+# ManyCells test runs the same protocol at 600.
 if(NOT SWARMFORM_SANITIZE)
   add_test(NAME Deploy.FourNamespaces2000RobotsMatchSim
            COMMAND ${CMAKE_COMMAND} -E env WATCH=1 ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/namespaces4_test 123 cyclonedds
                    ${PROJECT_SOURCE_DIR}/scenarios/swarm2000.yaml 3)
-  set_tests_properties(Deploy.FourNamespaces2000RobotsMatchSim PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
-                       SKIP_RETURN_CODE 77)
+  add_test(NAME Deploy.FourNamespaces2000RobotsDealtInTurnMatchSim
+           COMMAND ${CMAKE_COMMAND} -E env DEAL=turns ${PROJECT_SOURCE_DIR}/deploy/test_namespaces.sh $<TARGET_FILE:swarmform> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/namespaces4_turns_test 124 cyclonedds
+                   ${PROJECT_SOURCE_DIR}/scenarios/swarm2000.yaml 3)
+  set_tests_properties(Deploy.FourNamespaces2000RobotsMatchSim
+                       Deploy.FourNamespaces2000RobotsDealtInTurnMatchSim
+                       PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 endif()
 
 # DDS-Security: key sets (unit), secure runs of each vendor against sim, intruders, the wire.

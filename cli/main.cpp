@@ -10,7 +10,6 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -53,24 +52,18 @@ int run_plan(const CommonOptions& o) {
   const Scenario s = load_scenario(o.scenario);
   const std::uint64_t seed = o.seed.value_or(s.robots.seed);
   const Method method = o.method;
-  auto bad_hosts = [&](std::size_t groups) {
-    return InputError("command line", "--robot-hosts",
-                      fmt::format("{} robot hosts for {} group(s): each host takes whole groups, "
-                                  "so give between 1 and {}",
-                                  *o.robot_hosts, groups, groups));
-  };
-  const auto groups = static_cast<std::size_t>(group_count(s, method));
-  if (o.robot_hosts && (*o.robot_hosts < 1 || static_cast<std::size_t>(*o.robot_hosts) > groups))
-    throw bad_hosts(groups);  // before the planning, which takes seconds at scale
+  const int groups = group_count(s, method);
+  // Refused before the planning, which takes seconds at scale.
+  if (o.robot_hosts && (*o.robot_hosts < 1 || *o.robot_hosts > groups))
+    throw InputError("command line", "--robot-hosts",
+                     fmt::format("{} robot hosts for {} group(s): each host takes whole groups, "
+                                 "so give between 1 and {}",
+                                 *o.robot_hosts, groups, groups));
   const Plan plan = make_plan(s, seed, method);
   nlohmann::json out = to_json(plan);
   std::vector<std::vector<int>> hosts;
   if (o.robot_hosts) {
-    try {
-      hosts = launch::robot_host_layout(plan.starts, plan.group_of_robot(), *o.robot_hosts);
-    } catch (const std::invalid_argument&) {
-      throw bad_hosts(plan.groups.size());
-    }
+    hosts = launch::robot_host_layout(plan.starts, plan.group_of_robot(), *o.robot_hosts);
     out["robot_hosts"] = hosts;
   }
   const fs::path dir = out_dir(o.out, s.name);

@@ -84,10 +84,11 @@ PLAN
 else
   deal=${DEAL:-spatial}
   case $deal in
-    spatial) "$cli" plan "$scenario" --out "$work/planned" --robot-hosts "$robot_hosts" > /dev/null ;;
-    turns) "$cli" plan "$scenario" --out "$work/planned" > /dev/null ;;
+    spatial) deal_option=(--robot-hosts "$robot_hosts") ;;
+    turns) deal_option=() ;;
     *) echo "DEAL=$deal: spatial or turns"; exit 2 ;;
   esac
+  "$cli" plan "$scenario" --out "$work/planned" "${deal_option[@]}" > /dev/null
   python3 - "$work/planned/plan.json" "$scenario" "$dds" "$domain" "$net" "${ns[*]}" "$deal" \
     > "$work/plan.yaml" <<'PY'
 import json, sys
